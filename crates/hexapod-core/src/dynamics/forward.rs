@@ -1,0 +1,77 @@
+//! Forward dynamics: state and actuator forces → accelerations.
+
+use nalgebra::{Matrix3, Matrix6};
+
+use super::{friction_forces, newton_euler, FrictionMode};
+use crate::data::Data;
+use crate::kinematics::inverse_position;
+use crate::leg;
+use crate::math::so3::skew;
+use crate::model::Model;
+use crate::pose::{Pose, TaskVector};
+
+/// The task-space mass matrix `M(x)` at the pose of the last position
+/// kinematics, written to `data.mass_matrix`.
+///
+/// The platform's spatial inertia about its origin, `[mE, −m[r_c]×; m[r_c]×, I_o]`,
+/// plus each leg's effective inertia `Mᵢ` (3×3) through `Jₐᵢ = [E, −[rᵢ]×]`.
+pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data) -> &'d Matrix6<f64> {
+    debug_assert!(data.belongs_to(model));
+    let body = model.platform();
+    let r = &data.rotation_bp;
+    let m = body.mass_kg;
+    let mrc = skew(&(r * body.com_m)) * m;
+    let i_o = r * body.inertia_origin_kg_m2() * r.transpose();
+    let mm = &mut data.mass_matrix;
+    mm.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
+    mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-mrc));
+    mm.fixed_view_mut::<3, 3>(3, 0).copy_from(&mrc);
+    mm.fixed_view_mut::<3, 3>(3, 3).copy_from(&i_o);
+
+    // legs: Jₐᵢᵀ Mᵢ Jₐᵢ
+    for (i, spec) in model.legs().iter().enumerate() {
+        let ld = &data.legs[i];
+        let mi = leg::effective_inertia(spec, ld);
+        let s = skew(&ld.arm_b_m);
+        let mis = mi * s;
+        let mut block = mm.fixed_view_mut::<3, 3>(0, 0);
+        block += mi;
+        let mut block = mm.fixed_view_mut::<3, 3>(0, 3);
+        block -= mis;
+        let mut block = mm.fixed_view_mut::<3, 3>(3, 0);
+        block += s * mi;
+        let mut block = mm.fixed_view_mut::<3, 3>(3, 3);
+        block -= s * mis;
+    }
+    &data.mass_matrix
+}
+
+/// The task-space acceleration `ẍ = M⁻¹(Jᵀ(F − f(q̇)) + W − h)` [m/s², rad/s²]
+/// at `pose` with `twist = [v; ω]`, actuator forces `forces_n` [N] and external
+/// wrench `wrench` [N, N·m], all in {B}.
+///
+/// Writes `data.mass_matrix`, `data.bias`, `data.friction_forces_n` and
+/// `data.acceleration`, and returns the acceleration (NaN if `M` is not
+/// positive definite, which a validated model never gives).
+pub fn forward<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    pose: &Pose,
+    twist: &TaskVector,
+    forces_n: &TaskVector,
+    wrench: &TaskVector,
+    friction: FrictionMode,
+) -> &'d TaskVector {
+    inverse_position(model, data, pose);
+    // bias h(x, ẋ): the generalized force at zero acceleration
+    data.bias = *newton_euler::generalized_force(model, data, twist, &TaskVector::zeros());
+    friction_forces(model, data, friction);
+    mass_matrix(model, data);
+
+    let rhs = data.jacobian.transpose() * (forces_n - data.friction_forces_n) + wrench - data.bias;
+    data.acceleration = match data.mass_matrix.cholesky() {
+        Some(chol) => chol.solve(&rhs),
+        None => TaskVector::repeat(f64::NAN),
+    };
+    &data.acceleration
+}

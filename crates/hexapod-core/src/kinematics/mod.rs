@@ -1,0 +1,9 @@
+//! Inverse and forward kinematics, the Jacobian and nearness to singularity.
+
+mod forward;
+mod inverse;
+mod jacobian;
+
+pub use forward::{forward, FkError, FkOptions, FkSolution};
+pub use inverse::{inverse, inverse_acceleration, inverse_position, inverse_velocity};
+pub use jacobian::{condition_number, jacobian};

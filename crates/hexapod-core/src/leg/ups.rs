@@ -1,0 +1,208 @@
+//! The UPS leg: universal joint at the base point `b`, actuated prismatic
+//! joint, spherical joint at the platform joint `a`.
+//!
+//! With `L = a − b`, `l = |L|` and `u = L/l`, the actuator coordinate is the
+//! leg length `q = l` and its gradient is `∂l/∂a = u`. The lower body (mass
+//! `m₁`, centre of mass `c₁` from `b`, transverse inertia `I₁`) turns about
+//! `b`; the upper body (`m₂`, centre of mass `c₂` from `a` back along the leg,
+//! `I₂`) slides in it; the rotor adds the reflected mass `m_r` along the leg.
+//! Neither body has inertia about the leg axis, so only the transverse angular
+//! velocity `u × u̇` matters and the leg's spin drops out. Numbered equations:
+//!
+//! ```text
+//! (1) l̇ = u·ȧ,   u̇ = (ȧ − u l̇)/l
+//! (2) l̈ = u·ä + (|ȧ|² − l̇²)/l,   ü = (ä − u l̈ − 2 u̇ l̇)/l
+//! (3) P⊥ = E − u uᵀ  (projection across the leg)
+//! (4) T = ½ α l̇² + ½ β |P⊥ȧ|²,   α = m₂ + m_r,   β(l) = m₂ − 2 m₂c₂/l + (J₁ + J₂)/l²
+//!     with J₁ = m₁c₁² + I₁ (lower body about b), J₂ = m₂c₂² + I₂ (upper body about a)
+//! (5) V = −g·[(m₁ + m₂) b + γ(l) L],   γ(l) = m₂ + (m₁c₁ − m₂c₂)/l
+//! ```
+
+use nalgebra::{Matrix3, SMatrix, Vector3};
+
+use super::LEG_PARAMETERS;
+use crate::data::LegData;
+use crate::model::{Leg, UpsLeg};
+
+/// Names of the six inertial parameters of a UPS leg, in regressor order.
+pub const PARAMETER_NAMES: [&str; LEG_PARAMETERS] = [
+    "upper_mass_kg",
+    "upper_first_moment_kg_m",
+    "upper_inertia_about_platform_joint_kg_m2",
+    "lower_inertia_about_base_joint_kg_m2",
+    "lower_first_moment_kg_m",
+    "rotor_reflected_mass_kg",
+];
+
+/// `P⊥ x`: the part of `x` across the unit vector `u`, eq. (3).
+#[inline]
+fn across(u: &Vector3<f64>, x: &Vector3<f64>) -> Vector3<f64> {
+    x - u * u.dot(x)
+}
+
+/// Leg vector, length, unit vector and gradient from the platform joint.
+#[inline]
+pub fn position(ups: &UpsLeg, ld: &mut LegData) -> f64 {
+    ld.link_b_m = ld.joint_b_m - ups.base_joint_b_m;
+    ld.link_length_m = ld.link_b_m.norm();
+    ld.axis_b = ld.link_b_m / ld.link_length_m;
+    ld.gradient_b = ld.axis_b;
+    ld.link_length_m
+}
+
+/// Leg rate and the rate of the unit vector, eq. (1).
+#[inline]
+pub fn velocity(ld: &mut LegData) -> f64 {
+    let u = ld.axis_b;
+    let ad = ld.joint_velocity_b_m_s;
+    let ld_rate = u.dot(&ad);
+    ld.axis_rate_b = (ad - u * ld_rate) / ld.link_length_m;
+    ld_rate
+}
+
+/// Leg acceleration and the second derivative of the unit vector, eq. (2).
+#[inline]
+pub fn acceleration(ld: &mut LegData, qd: f64) -> f64 {
+    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let ad = ld.joint_velocity_b_m_s;
+    let add = ld.joint_acceleration_b_m_s2;
+    let qdd = u.dot(&add) + (ad.norm_squared() - qd * qd) / l;
+    ld.axis_acceleration_b = (add - u * qdd - ld.axis_rate_b * (2.0 * qd)) / l;
+    qdd
+}
+
+/// Joint force by Newton-Euler on each body, projected through its Jacobian.
+///
+/// Each body's centre-of-mass velocity is a linear map of `ȧ` (lower:
+/// `(c₁/l) P⊥`; upper: `u uᵀ + ((l − c₂)/l) P⊥`; eq. (1)), and so is its
+/// transverse angular velocity (`u × ȧ / l`); the transposed maps take the
+/// body's Newton force and Euler torque to the platform joint (virtual work).
+pub fn joint_force_newton_euler(
+    leg: &Leg,
+    ups: &UpsLeg,
+    ld: &LegData,
+    qd: f64,
+    qdd: f64,
+    gravity: &Vector3<f64>,
+) -> Vector3<f64> {
+    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let (ud, udd) = (ld.axis_rate_b, ld.axis_acceleration_b);
+    let lower = &ups.lower;
+    let upper = &ups.upper;
+
+    // lower body: centre of mass b + c₁u, rate of angular momentum I₁ u × ü
+    let c1 = lower.com_from_joint_m;
+    let newton1 = (udd * c1 - gravity) * lower.mass_kg;
+    let euler1 = u.cross(&udd) * lower.transverse_inertia_kg_m2;
+    let f1 = across(&u, &newton1) * (c1 / l) + euler1.cross(&u) / l;
+
+    // upper body: centre of mass b + (l − c₂)u
+    let c2 = upper.com_from_joint_m;
+    let acc2 = u * qdd + ud * (2.0 * qd) + udd * (l - c2);
+    let newton2 = (acc2 - gravity) * upper.mass_kg;
+    let euler2 = u.cross(&udd) * upper.transverse_inertia_kg_m2;
+    let f2 = u * u.dot(&newton2) + across(&u, &newton2) * ((l - c2) / l) + euler2.cross(&u) / l;
+
+    // rotor: reflected mass along the leg
+    let fr = u * (leg.actuator.reflected_mass_kg() * qdd);
+    f1 + f2 + fr
+}
+
+/// Joint force from the Lagrangian (4)–(5) in the Cartesian coordinates `a`:
+/// `f = d/dt ∂T/∂ȧ − ∂T/∂a + ∂V/∂a`, differentiated by hand:
+///
+/// ```text
+/// (6) f = (α − β) l̈ u + β ä + β' l̇ ȧ − ½ β' (l̇² + |ȧ|²) u − γ g − γ' (g·L) u
+///     β' = 2 m₂c₂/l² − 2 (J₁ + J₂)/l³,   γ' = −(m₁c₁ − m₂c₂)/l²
+/// ```
+pub fn joint_force_lagrange(
+    leg: &Leg,
+    ups: &UpsLeg,
+    ld: &LegData,
+    qd: f64,
+    qdd: f64,
+    gravity: &Vector3<f64>,
+) -> Vector3<f64> {
+    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let (ad, add) = (ld.joint_velocity_b_m_s, ld.joint_acceleration_b_m_s2);
+    let [m2, h2, j2, j1, h1, mr] = parameters(leg, ups);
+
+    // coefficients of eqs. (4)–(6)
+    let alpha = m2 + mr;
+    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
+    let beta_prime = 2.0 * h2 / (l * l) - 2.0 * (j1 + j2) / (l * l * l);
+    let gamma = m2 + (h1 - h2) / l;
+    let gamma_prime = -(h1 - h2) / (l * l);
+
+    // eq. (6)
+    u * ((alpha - beta) * qdd - 0.5 * beta_prime * (qd * qd + ad.norm_squared())
+        - gamma_prime * gravity.dot(&ld.link_b_m))
+        + add * beta
+        + ad * (beta_prime * qd)
+        - gravity * gamma
+}
+
+/// Joint force in linear form `f = Y θ`, θ = [m₂, m₂c₂, J₂, J₁, m₁c₁, m_r].
+///
+/// From the Newton-Euler form with the parameters collected:
+/// `f = m₂(ä − g) − m₂c₂ (ü + P⊥(ä − g)/l) + (J₁ + J₂) P⊥ü/l − m₁c₁ P⊥g/l + m_r l̈ u`.
+/// `J₁` and `J₂` have the same column: only their sum can be identified.
+#[inline]
+pub fn joint_regressor(
+    ld: &LegData,
+    qdd: f64,
+    gravity: &Vector3<f64>,
+) -> SMatrix<f64, 3, LEG_PARAMETERS> {
+    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let udd = ld.axis_acceleration_b;
+    let rel = ld.joint_acceleration_b_m_s2 - gravity;
+    let turn = across(&u, &udd) / l;
+    let mut y = SMatrix::<f64, 3, LEG_PARAMETERS>::zeros();
+    y.set_column(0, &rel);
+    y.set_column(1, &-(udd + across(&u, &rel) / l));
+    y.set_column(2, &turn);
+    y.set_column(3, &turn);
+    y.set_column(4, &(-across(&u, gravity) / l));
+    y.set_column(5, &(u * qdd));
+    y
+}
+
+/// The six parameters θ = [m₂, m₂c₂, m₂c₂² + I₂, m₁c₁² + I₁, m₁c₁, m_r].
+pub fn parameters(leg: &Leg, ups: &UpsLeg) -> [f64; LEG_PARAMETERS] {
+    let (lo, up) = (&ups.lower, &ups.upper);
+    [
+        up.mass_kg,
+        up.mass_kg * up.com_from_joint_m,
+        up.mass_kg * up.com_from_joint_m.powi(2) + up.transverse_inertia_kg_m2,
+        lo.mass_kg * lo.com_from_joint_m.powi(2) + lo.transverse_inertia_kg_m2,
+        lo.mass_kg * lo.com_from_joint_m,
+        leg.actuator.reflected_mass_kg(),
+    ]
+}
+
+/// Effective inertia `α u uᵀ + β P⊥` [kg], eq. (4).
+#[inline]
+pub fn effective_inertia(leg: &Leg, ups: &UpsLeg, ld: &LegData) -> Matrix3<f64> {
+    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let [m2, h2, j2, j1, _, mr] = parameters(leg, ups);
+    let alpha = m2 + mr;
+    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
+    let uut = u * u.transpose();
+    uut * alpha + (Matrix3::identity() - uut) * beta
+}
+
+/// Kinetic energy [J], eq. (4).
+pub fn kinetic_energy(leg: &Leg, ups: &UpsLeg, ld: &LegData, qd: f64) -> f64 {
+    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let [m2, h2, j2, j1, _, mr] = parameters(leg, ups);
+    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
+    0.5 * (m2 + mr) * qd * qd + 0.5 * beta * across(&u, &ld.joint_velocity_b_m_s).norm_squared()
+}
+
+/// Potential energy [J], eq. (5) written per body.
+pub fn potential_energy(ups: &UpsLeg, ld: &LegData, gravity: &Vector3<f64>) -> f64 {
+    let (b, u, l) = (ups.base_joint_b_m, ld.axis_b, ld.link_length_m);
+    let com1 = b + u * ups.lower.com_from_joint_m;
+    let com2 = b + u * (l - ups.upper.com_from_joint_m);
+    -gravity.dot(&(com1 * ups.lower.mass_kg + com2 * ups.upper.mass_kg))
+}

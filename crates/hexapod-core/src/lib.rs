@@ -1,0 +1,36 @@
+//! hexapod-core: mechanism models, exact kinematics and rigid-body dynamics of
+//! six-legged parallel manipulators.
+//!
+//! The equations solved are, in task space with `x` the pose of the platform
+//! frame {P} in the base frame {B}, `ẋ = [v; ω]` and `ẍ = [a; α]` in {B}:
+//!
+//! ```text
+//! q = IK(x),   q̇ = J(x)·ẋ,   M(x)·ẍ + h(x, ẋ) = Jᵀ·(F − f(q̇)) + W = Y(x, ẋ, ẍ)·p − Jᵀ f + …
+//! ```
+//!
+//! # The Model/Data contract
+//! A [`Model`] is immutable and made only by validating a model file. A
+//! [`Data`] made by [`Model::make_data`] holds every result and scratch
+//! buffer; hot functions take `(&Model, &mut Data, inputs…)`, write into the
+//! `Data` and allocate nothing.
+//!
+//! # Modules
+//! - [`model`]: the file format, validation, legs, inertia.
+//! - [`kinematics`]: inverse and forward kinematics, Jacobian, conditioning.
+//! - [`dynamics`]: Newton-Euler and Lagrange derivations, regressor, forward
+//!   and inverse dynamics, energy.
+//! - [`leg`]: what each kind of leg contributes (UPS now).
+//! - [`math`]: rotations and the Euler-rate map.
+
+pub mod data;
+pub mod dynamics;
+pub mod kinematics;
+pub mod leg;
+pub mod math;
+pub mod model;
+pub mod pose;
+
+pub use data::{Data, LegData};
+pub use dynamics::FrictionMode;
+pub use model::{Model, ModelError, LEGS};
+pub use pose::{Pose, TaskVector};
