@@ -9,20 +9,53 @@ use hexapod_core::kinematics::inverse_position;
 use hexapod_core::TaskVector;
 use proptest::prelude::*;
 
-/// Static leg forces at home, from an independent hand calculation of the
-/// shipped model (platform weight and the legs' own weight shared by symmetry).
+/// Static leg forces at home: 134.058 N per leg, checked against a hand
+/// calculation from statics alone. Each leg is in moment balance about its base
+/// joint, which fixes the part across the leg of the force `f` it exerts on the
+/// platform, `P⊥f = (k/l)·P⊥g` with `k = m₁c₁ + m₂(l − c₂)`; the platform's
+/// vertical force balance then fixes the axial part `a` (equal on every leg by
+/// the platform's three-fold mirror symmetry), and the upper body's axial
+/// balance gives the actuator force `F = a + m₂·g₀·u_z`. Agreement to 1e-9 N
+/// leaves only round-off.
 #[test]
 fn static_leg_forces_at_home_are_134_058_n() {
     let model = flight_sim();
     let mut data = model.make_data();
     let zero = TaskVector::zeros();
-    let f = *dynamics::inverse(&model, &mut data, &model.home().clone(), &zero, &zero, &zero, FrictionMode::Excluded);
+    let home = *model.home();
+    let f = *dynamics::inverse(
+        &model,
+        &mut data,
+        &home,
+        &zero,
+        &zero,
+        &zero,
+        FrictionMode::Excluded,
+    );
+
+    // hand statics with the shipped model's figures
+    let g0 = 9.81;
+    let (m, m1, c1, m2, c2) = (45.2, 6.0, 0.30, 3.0, 0.25);
+    let leg = nalgebra::Vector3::new(
+        0.6 * (-60f64).to_radians().cos() - (-10f64).to_radians().cos(),
+        0.6 * (-60f64).to_radians().sin() - (-10f64).to_radians().sin(),
+        1.0,
+    );
+    let l = leg.norm();
+    let uz = leg.z / l;
+    let k = m1 * c1 + m2 * (l - c2);
+    let axial = (m * g0 + 6.0 * (k / l) * g0 * (1.0 - uz * uz)) / (6.0 * uz);
+    let expected = axial + m2 * g0 * uz;
+
+    assert!((expected - 134.058).abs() < 5e-4, "hand figure {expected}");
     for i in 0..6 {
-        // the hand figure is given to 1e-3 N; the code must hold it to 1e-6 N
-        assert!((f[i] - 134.058).abs() < 5e-4, "leg {}: {}", i + 1, f[i]);
+        assert!(
+            (f[i] - expected).abs() < 1e-9,
+            "leg {}: {} vs {expected}",
+            i + 1,
+            f[i]
+        );
     }
-    assert!((f.max() - f.min()) < 1e-9, "symmetric platform, equal forces: {f}");
-    println!("static forces {:.9}", f[0]);
 }
 
 proptest! {

@@ -23,7 +23,8 @@ pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data) -> &'d Matrix6<f64> {
     let mrc = skew(&(r * body.com_m)) * m;
     let i_o = r * body.inertia_origin_kg_m2() * r.transpose();
     let mm = &mut data.mass_matrix;
-    mm.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
+    mm.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * m));
     mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-mrc));
     mm.fixed_view_mut::<3, 3>(3, 0).copy_from(&mrc);
     mm.fixed_view_mut::<3, 3>(3, 3).copy_from(&i_o);

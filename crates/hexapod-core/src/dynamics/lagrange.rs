@@ -25,7 +25,12 @@ use crate::pose::{split, stack, TaskVector};
 /// The generalized force `M(x)·ẍ + h(x, ẋ)` [N, N·m] from the energies, at the
 /// pose of the last position kinematics. Runs the velocity and acceleration
 /// kinematics; returns the result without storing it.
-pub fn generalized_force(model: &Model, data: &mut Data, twist: &TaskVector, accel: &TaskVector) -> TaskVector {
+pub fn generalized_force(
+    model: &Model,
+    data: &mut Data,
+    twist: &TaskVector,
+    accel: &TaskVector,
+) -> TaskVector {
     inverse_velocity(model, data, twist);
     inverse_acceleration(model, data, twist, accel);
     let g = model.gravity_b_m_s2();

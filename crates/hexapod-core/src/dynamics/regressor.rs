@@ -133,14 +133,17 @@ pub fn regressor<'d>(
     let w = skew(&omega);
     let force_h: Matrix3<f64> = (skew(&alpha) + w * w) * r;
     let moment_h: Matrix3<f64> = -skew(&rel) * r;
-    y.fixed_view_mut::<3, 3>(0, PLATFORM_FIRST_MOMENT).copy_from(&force_h);
-    y.fixed_view_mut::<3, 3>(3, PLATFORM_FIRST_MOMENT).copy_from(&moment_h);
+    y.fixed_view_mut::<3, 3>(0, PLATFORM_FIRST_MOMENT)
+        .copy_from(&force_h);
+    y.fixed_view_mut::<3, 3>(3, PLATFORM_FIRST_MOMENT)
+        .copy_from(&moment_h);
 
     // platform inertia about the origin: moment R (I α_b + Ω × I Ω)
     let rt = r.transpose();
     let (wb, alpha_b) = (rt * omega, rt * alpha);
     let moment_i = r * (inertia_map(&alpha_b) + skew(&wb) * inertia_map(&wb));
-    y.fixed_view_mut::<3, 6>(3, PLATFORM_INERTIA).copy_from(&moment_i);
+    y.fixed_view_mut::<3, 6>(3, PLATFORM_INERTIA)
+        .copy_from(&moment_i);
 
     // legs: joint-force regressor through Jₐᵢᵀ, then the friction columns
     for (i, spec) in model.legs().iter().enumerate() {
@@ -154,7 +157,8 @@ pub fn regressor<'d>(
         let jrow = data.jacobian.row(i).transpose();
         y.fixed_view_mut::<6, 1>(0, coulomb(i))
             .copy_from(&(jrow * sign(qd)));
-        y.fixed_view_mut::<6, 1>(0, viscous(i)).copy_from(&(jrow * qd));
+        y.fixed_view_mut::<6, 1>(0, viscous(i))
+            .copy_from(&(jrow * qd));
     }
     &data.regressor
 }

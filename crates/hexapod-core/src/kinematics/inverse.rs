@@ -31,7 +31,11 @@ pub fn inverse_position<'d>(model: &Model, data: &'d mut Data, pose: &Pose) -> &
 ///
 /// Writes the joint velocities and axis rates of `data.legs` and
 /// `data.rates_m_s` [m/s]; returns the rates.
-pub fn inverse_velocity<'d>(model: &Model, data: &'d mut Data, twist: &TaskVector) -> &'d TaskVector {
+pub fn inverse_velocity<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    twist: &TaskVector,
+) -> &'d TaskVector {
     debug_assert!(data.belongs_to(model));
     let (v, omega) = split(twist);
     for (i, spec) in model.legs().iter().enumerate() {
@@ -68,7 +72,13 @@ pub fn inverse_acceleration<'d>(
 }
 
 /// All three stages at once: position, velocity and acceleration kinematics.
-pub fn inverse(model: &Model, data: &mut Data, pose: &Pose, twist: &TaskVector, accel: &TaskVector) {
+pub fn inverse(
+    model: &Model,
+    data: &mut Data,
+    pose: &Pose,
+    twist: &TaskVector,
+    accel: &TaskVector,
+) {
     inverse_position(model, data, pose);
     inverse_velocity(model, data, twist);
     inverse_acceleration(model, data, twist, accel);

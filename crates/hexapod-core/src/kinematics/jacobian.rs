@@ -32,7 +32,9 @@ pub fn condition_number(model: &Model, data: &Data) -> f64 {
         scaled.column_mut(c).scale_mut(inv_len);
     }
     let sv = scaled.singular_values();
-    let (max, min) = sv.iter().fold((0.0_f64, f64::INFINITY), |(hi, lo), &s| (hi.max(s), lo.min(s)));
+    let (max, min) = sv.iter().fold((0.0_f64, f64::INFINITY), |(hi, lo), &s| {
+        (hi.max(s), lo.min(s))
+    });
     if min > 0.0 {
         max / min
     } else {

@@ -135,7 +135,8 @@ pub fn joint_force_lagrange(
     let gamma_prime = -(h1 - h2) / (l * l);
 
     // eq. (6)
-    u * ((alpha - beta) * qdd - 0.5 * beta_prime * (qd * qd + ad.norm_squared())
+    u * ((alpha - beta) * qdd
+        - 0.5 * beta_prime * (qd * qd + ad.norm_squared())
         - gamma_prime * gravity.dot(&ld.link_b_m))
         + add * beta
         + ad * (beta_prime * qd)

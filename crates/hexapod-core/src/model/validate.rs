@@ -99,7 +99,10 @@ pub(super) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelErro
     if file.name.trim().is_empty() {
         return Err(ck.invalid("name", "\"\"", "a non-empty name"));
     }
-    let gravity = ck.vector("gravity_m_s2", file.gravity_m_s2.unwrap_or([0.0, 0.0, -9.81]))?;
+    let gravity = ck.vector(
+        "gravity_m_s2",
+        file.gravity_m_s2.unwrap_or([0.0, 0.0, -9.81]),
+    )?;
     let platform = platform(&ck, &file.platform)?;
     let legs = legs(&ck, &file.legs)?;
 
@@ -219,7 +222,11 @@ fn joints(
     match (list, radius, angles_deg) {
         (Some(points), None, None) => {
             if z.is_some() {
-                return Err(ck.invalid(&key_z, "given", &format!("no `{key_z}` beside `{key_list}`")));
+                return Err(ck.invalid(
+                    &key_z,
+                    "given",
+                    &format!("no `{key_z}` beside `{key_list}`"),
+                ));
             }
             if points.len() != LEGS {
                 return Err(ck.invalid(&key_list, format!("{} points", points.len()), "6 points"));
@@ -232,7 +239,11 @@ fn joints(
             let r = ck.positive(&key_radius, r)?;
             let z = ck.finite(&key_z, z.unwrap_or(0.0))?;
             if angles.len() != LEGS {
-                return Err(ck.invalid(&key_angles, format!("{} angles", angles.len()), "6 angles"));
+                return Err(ck.invalid(
+                    &key_angles,
+                    format!("{} angles", angles.len()),
+                    "6 angles",
+                ));
             }
             for (i, a) in angles.iter().enumerate() {
                 let a = ck.finite(&format!("{key_angles}[{i}]"), *a)?.to_radians();
@@ -256,7 +267,8 @@ fn leg_body(ck: &Checker, key: &str, raw: &Option<LegBodyFile>) -> Result<LegBod
         .ok_or_else(|| ck.invalid(key, "missing", &format!("a `[{key}]` table for ups legs")))?;
     Ok(LegBody {
         mass_kg: ck.positive(&format!("{key}.mass_kg"), raw.mass_kg)?,
-        com_from_joint_m: ck.non_negative(&format!("{key}.com_from_joint_m"), raw.com_from_joint_m)?,
+        com_from_joint_m: ck
+            .non_negative(&format!("{key}.com_from_joint_m"), raw.com_from_joint_m)?,
         transverse_inertia_kg_m2: ck.non_negative(
             &format!("{key}.transverse_inertia_kg_m2"),
             raw.transverse_inertia_kg_m2,
@@ -321,7 +333,8 @@ fn legs(ck: &Checker, raw: &LegsFile) -> Result<[Leg; LEGS], ModelError> {
     };
     let friction = JointFriction {
         coulomb_n: ck.non_negative("legs.friction.coulomb_n", raw.friction.coulomb_n)?,
-        viscous_n_s_m: ck.non_negative("legs.friction.viscous_n_s_m", raw.friction.viscous_n_s_m)?,
+        viscous_n_s_m: ck
+            .non_negative("legs.friction.viscous_n_s_m", raw.friction.viscous_n_s_m)?,
     };
     Ok(std::array::from_fn(|i| Leg {
         kind: LegKind::Ups(UpsLeg {

@@ -2,6 +2,9 @@
 //! inside its workspace.
 #![allow(dead_code)] // each test binary uses its own subset of these helpers
 
+use std::sync::OnceLock;
+
+use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Model, Pose, TaskVector};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -17,8 +20,8 @@ pub fn model_path(name: &str) -> String {
     format!("{}/../../models/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Poses in the reachable workspace of the flight simulator: ±0.15 m and
-/// ±0.25 rad about home, which keeps every leg inside its stroke.
+/// Poses in the reachable workspace of the flight simulator: within ±0.15 m
+/// and ±0.25 rad of home, with every leg at least 1 cm inside its stroke.
 pub fn pose() -> impl Strategy<Value = Pose> {
     (
         prop::array::uniform3(-0.15..0.15f64),
@@ -30,6 +33,24 @@ pub fn pose() -> impl Strategy<Value = Pose> {
                 Vector3::new(r[0], r[1], r[2]),
             )
         })
+        .prop_filter("every leg 1 cm inside its stroke", reachable)
+}
+
+fn shared_model() -> &'static Model {
+    static MODEL: OnceLock<Model> = OnceLock::new();
+    MODEL.get_or_init(flight_sim)
+}
+
+/// Whether every leg of `x` is at least 1 cm inside its stroke.
+pub fn reachable(x: &Pose) -> bool {
+    let model = shared_model();
+    let mut data = model.make_data();
+    let q = *inverse_position(model, &mut data, x);
+    model
+        .legs()
+        .iter()
+        .enumerate()
+        .all(|(i, leg)| q[i] > leg.stroke.min_m + 0.01 && q[i] < leg.stroke.max_m - 0.01)
 }
 
 /// Task-space vectors with linear parts up to `lin` and angular parts up to `ang`.

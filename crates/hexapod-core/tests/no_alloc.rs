@@ -1,0 +1,98 @@
+//! The hot paths allocate nothing: a counting global allocator watches IK with
+//! the Jacobian, warm-started FK, both dynamics, both derivations, the
+//! regressor and the energy terms after a warm-up call.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hexapod_core::dynamics::{self, lagrange, newton_euler, regressor, FrictionMode};
+use hexapod_core::kinematics::{self, FkOptions};
+use hexapod_core::{Pose, TaskVector};
+use nalgebra::Vector3;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded unchanged to the system allocator, which
+// upholds the GlobalAlloc contract; the counter has no effect on memory.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same layout the caller gave us, forwarded as is.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: ptr was returned by System.alloc with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: forwarded unchanged; the caller guarantees the contract.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `f`.
+fn count(mut f: impl FnMut()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn hot_paths_allocate_nothing() {
+    let model = common::flight_sim();
+    let mut data = model.make_data();
+    let pose = Pose::from_rpy(
+        Vector3::new(0.03, -0.02, 1.05),
+        Vector3::new(0.05, -0.04, 0.1),
+    );
+    let near = pose.perturbed(&TaskVector::repeat(1e-4));
+    let xd = TaskVector::new(0.1, -0.2, 0.05, 0.3, -0.1, 0.2);
+    let xdd = TaskVector::new(1.0, 0.5, -0.3, 2.0, -1.0, 0.5);
+    let w = TaskVector::new(500.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let f = TaskVector::repeat(150.0);
+    let options = FkOptions::default();
+    let q = *kinematics::inverse_position(&model, &mut data, &pose);
+
+    let mut all = || {
+        kinematics::inverse(&model, &mut data, &pose, &xd, &xdd);
+        kinematics::forward(&model, &mut data, &q, &near, &options).unwrap();
+        dynamics::inverse(
+            &model,
+            &mut data,
+            &pose,
+            &xd,
+            &xdd,
+            &w,
+            FrictionMode::Included,
+        );
+        dynamics::forward(
+            &model,
+            &mut data,
+            &pose,
+            &xd,
+            &f,
+            &w,
+            FrictionMode::Included,
+        );
+        newton_euler::generalized_force(&model, &mut data, &xd, &xdd);
+        lagrange::generalized_force(&model, &mut data, &xd, &xdd);
+        regressor::regressor(&model, &mut data, &xd, &xdd);
+        dynamics::kinetic_energy(&model, &mut data, &xd);
+        dynamics::potential_energy(&model, &data);
+        dynamics::power(&model, &mut data, &xd, &f, &w, FrictionMode::Included);
+        kinematics::condition_number(&model, &data);
+    };
+    all(); // warm-up
+    assert_eq!(count(&mut all), 0);
+    // the counter does see allocations
+    assert!(count(|| drop(std::hint::black_box(vec![1u8; 16]))) >= 1);
+}
