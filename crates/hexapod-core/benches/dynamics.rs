@@ -1,6 +1,8 @@
 //! Per-call cost of inverse and forward dynamics and of the regressor on the
 //! flight-simulator model (each includes the kinematics it needs).
 
+#![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use hexapod_core::dynamics::{self, lagrange, regressor, FrictionMode};
 use hexapod_core::kinematics;

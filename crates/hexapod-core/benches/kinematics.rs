@@ -1,6 +1,8 @@
 //! Per-call cost of inverse kinematics (with the Jacobian) and warm-started
 //! forward kinematics on the flight-simulator model.
 
+#![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use hexapod_core::kinematics::{self, FkOptions};
 use hexapod_core::{Model, Pose, TaskVector};

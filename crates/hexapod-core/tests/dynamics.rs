@@ -95,3 +95,79 @@ proptest! {
         prop_assert!(rel_err(&acc, &xdd) < 1e-9, "{acc} vs {xdd}");
     }
 }
+
+/// Wu & Gu's payload vector `[m, Ixx, Iyy, Izz, m·r_z, m·r_z²]` (inertia about
+/// the centre of mass) is expressible in the regressor: `Y_a·p_a` equals the
+/// platform columns of `Y·p`. Their `m·r_z²` column is the sum of the `Ixx`
+/// and `Iyy` columns, which is why it cannot be identified apart from them.
+#[test]
+fn wu_gu_payload_parameters_are_expressible() {
+    let model = flight_sim();
+    let mut data = model.make_data();
+    let x = hexapod_core::Pose::from_rpy(
+        nalgebra::Vector3::new(0.05, -0.02, 1.04),
+        nalgebra::Vector3::new(0.1, -0.15, 0.2),
+    );
+    let xd = TaskVector::new(0.2, -0.1, 0.3, 0.5, -0.4, 0.6);
+    let xdd = TaskVector::new(1.5, -2.0, 0.7, 3.0, 2.0, -1.0);
+    inverse_position(&model, &mut data, &x);
+    regressor::regressor(&model, &mut data, &xd, &xdd);
+    let ya = regressor::wu_gu_payload_regressor(&data);
+    let (m, rz) = (45.2, 0.25);
+    let pa = nalgebra::Vector6::new(m, 11.9, 12.6, 11.3, m * rz, m * rz * rz);
+    let p = regressor::parameters(&model);
+    let platform = data.regressor.columns(0, 10) * p.rows(0, 10);
+    assert!(
+        rel_err(&(ya * pa), &platform) < 1e-12,
+        "{} vs {platform}",
+        ya * pa
+    );
+    let dependent = ya.column(5) - ya.column(1) - ya.column(2);
+    assert!(dependent.amax() < 1e-12);
+}
+
+/// A payload change gives a new validated model whose static forces grow by
+/// the added weight shared over the legs.
+#[test]
+fn heavier_payload_raises_static_forces_by_its_weight() {
+    let model = flight_sim();
+    let mut heavy = *model.platform();
+    heavy.mass_kg += 60.0;
+    let heavier = model.with_platform(heavy).unwrap();
+    let zero = TaskVector::zeros();
+    let home = *model.home();
+    let mut d0 = model.make_data();
+    let mut d1 = heavier.make_data();
+    let f0 = *dynamics::inverse(
+        &model,
+        &mut d0,
+        &home,
+        &zero,
+        &zero,
+        &zero,
+        FrictionMode::Excluded,
+    );
+    let f1 = *dynamics::inverse(
+        &heavier,
+        &mut d1,
+        &home,
+        &zero,
+        &zero,
+        &zero,
+        FrictionMode::Excluded,
+    );
+    // a centred weight splits equally; each leg carries weight/6 along z
+    let uz = d0.legs[0].axis_b.z;
+    let expected = 60.0 * 9.81 / (6.0 * uz);
+    assert!(((f1 - f0).amax() - expected).abs() < 1e-9);
+    assert!(((f1 - f0).amin() - expected).abs() < 1e-9);
+    let bad = hexapod_core::model::RigidInertia {
+        mass_kg: -1.0,
+        ..heavy
+    };
+    assert!(model
+        .with_platform(bad)
+        .unwrap_err()
+        .to_string()
+        .contains("platform.mass_kg"));
+}

@@ -66,7 +66,7 @@ pub fn task_vector(lin: f64, ang: f64) -> impl Strategy<Value = TaskVector> {
 pub fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
-        rng_seed: RngSeed::Fixed(0x6865_7861_706f_64),
+        rng_seed: RngSeed::Fixed(20_261_214),
         failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
         ..ProptestConfig::default()
     }

@@ -1,0 +1,90 @@
+//! Command-line definitions (clap derive): every subcommand and flag, with the
+//! help text users see.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// Models, kinematics and dynamics of six-legged parallel manipulators.
+///
+/// The batch commands (ik, fk, dynamics) read one JSON object per line on
+/// standard input and write one JSON line per input line on standard output.
+/// A line that fails gets {"error": "..."} and the rest go on; the exit status
+/// is then 1. Units are SI; poses and twists are in the base frame {B}.
+#[derive(Debug, Parser)]
+#[command(name = "hexapod", version, about, long_about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Validate a model file and print its key figures.
+    Check(CheckArgs),
+    /// Inverse kinematics: {"position":[x,y,z],"quaternion":[w,x,y,z]} (or "rpy":[roll,pitch,yaw] rad) → {"lengths":[…]}.
+    Ik(ModelArg),
+    /// Forward kinematics: {"lengths":[…], "guess": pose?} → {"position","quaternion","iterations"}.
+    Fk(FkArgs),
+    /// Forward and inverse dynamics.
+    Dynamics {
+        /// Which direction.
+        #[command(subcommand)]
+        command: DynamicsCommand,
+    },
+}
+
+/// `hexapod check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The model file (TOML).
+    pub model: PathBuf,
+    /// Print the figures as one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A model file argument.
+#[derive(Debug, Args)]
+pub struct ModelArg {
+    /// The model file (TOML).
+    pub model: PathBuf,
+}
+
+/// `hexapod fk`.
+#[derive(Debug, Args)]
+pub struct FkArgs {
+    /// The model file (TOML).
+    pub model: PathBuf,
+    /// Start every line from the home pose. By default a line without "guess"
+    /// starts from the previous line's solution (home for the first line).
+    #[arg(long)]
+    pub cold: bool,
+    /// Stop when every length is within this of its target [m].
+    #[arg(long, default_value_t = 1e-12)]
+    pub tolerance: f64,
+    /// Give up after this many Newton iterations.
+    #[arg(long, default_value_t = 30)]
+    pub max_iterations: usize,
+}
+
+/// `hexapod dynamics forward|inverse`.
+#[derive(Debug, Subcommand)]
+pub enum DynamicsCommand {
+    /// {"position","quaternion"|"rpy","velocity","angular_velocity","forces":[…]} → {"linear_acceleration","angular_acceleration"}.
+    Forward(DynamicsArgs),
+    /// {"position","quaternion"|"rpy","velocity","angular_velocity","linear_acceleration","angular_acceleration"} → {"forces":[…]}.
+    Inverse(DynamicsArgs),
+}
+
+/// Options of both dynamics commands.
+#[derive(Debug, Args)]
+pub struct DynamicsArgs {
+    /// The model file (TOML).
+    pub model: PathBuf,
+    /// Leave the actuator friction out.
+    #[arg(long)]
+    pub no_friction: bool,
+}

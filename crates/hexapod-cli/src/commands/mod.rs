@@ -1,0 +1,15 @@
+//! One file per subcommand.
+
+pub mod check;
+pub mod dynamics;
+pub mod fk;
+pub mod ik;
+
+use anyhow::{Context, Result};
+use hexapod_core::Model;
+use std::path::Path;
+
+/// Load a model; the error already names the file and key.
+pub fn load(path: &Path) -> Result<Model> {
+    Model::load(path).context("invalid model")
+}

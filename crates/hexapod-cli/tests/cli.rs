@@ -1,0 +1,196 @@
+//! The `hexapod` binary as users and tools drive it: exit codes, messages on
+//! stderr, and the JSON-lines batch behaviour.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+const MODEL: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../models/flight-sim-6-3.toml"
+);
+
+fn hexapod(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn lines(out: &Output) -> Vec<serde_json::Value> {
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("every output line is JSON"))
+        .collect()
+}
+
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn check_prints_the_key_figures() {
+    let out = hexapod(&["check", MODEL], "");
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for part in [
+        "valid",
+        "1.2604",
+        "134.058",
+        "condition number",
+        "99.200 kg",
+    ] {
+        assert!(text.contains(part), "`{part}` missing from:\n{text}");
+    }
+}
+
+#[test]
+fn check_json_gives_static_forces_to_a_micronewton() {
+    let out = hexapod(&["check", MODEL, "--json"], "");
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for f in numbers(&v["static_forces_n"]) {
+        assert!((f - 134.058_280_307).abs() < 1e-6, "{f}");
+    }
+}
+
+#[test]
+fn bad_model_fails_with_file_and_key() {
+    let bad = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../hexapod-core/tests/data/bad/negative_platform_mass.toml"
+    );
+    let out = hexapod(&["check", bad], "");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("negative_platform_mass.toml") && err.contains("platform.mass_kg"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn missing_model_file_is_an_error() {
+    let out = hexapod(&["ik", "nowhere.toml"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read model file 'nowhere.toml'"));
+}
+
+#[test]
+fn bad_arguments_exit_with_usage_error() {
+    let out = hexapod(&["fly", MODEL], "");
+    assert_eq!(out.status.code(), Some(2));
+    let out = hexapod(&["fk", MODEL, "--tolerance=-1"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--tolerance"));
+}
+
+#[test]
+fn batch_lines_fail_one_at_a_time() {
+    let input = concat!(
+        "{\"position\":[0,0,1],\"quaternion\":[1,0,0,0]}\n",
+        "not json\n",
+        "{\"position\":[0,0,1],\"quaternion\":[1,0,0,0],\"rpy\":[0,0,0]}\n",
+        "{\"position\":[0,0,1],\"quaternion\":[2,0,0,0]}\n",
+        "{\"position\":[0.05,0,1],\"rpy\":[0,0.1,0]}\n",
+    );
+    let out = hexapod(&["ik", MODEL], input);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a failed line makes the exit status 1"
+    );
+    let v = lines(&out);
+    assert_eq!(v.len(), 5, "one output line per input line");
+    assert!(v[0]["lengths"].is_array());
+    assert!(v[1]["error"].as_str().unwrap().contains("line 2"));
+    assert!(v[2]["error"].as_str().unwrap().contains("not both"));
+    assert!(v[3]["error"].as_str().unwrap().contains("unit quaternion"));
+    assert!(v[4]["lengths"].is_array());
+}
+
+#[test]
+fn fk_inverts_ik_through_the_command_line() {
+    let pose = "{\"position\":[0.04,-0.03,1.06],\"rpy\":[0.05,-0.08,0.12]}\n";
+    let ik = lines(&hexapod(&["ik", MODEL], pose));
+    let q = ik[0]["lengths"].to_string();
+    let fk = lines(&hexapod(&["fk", MODEL], &format!("{{\"lengths\":{q}}}\n")));
+    let p = numbers(&fk[0]["position"]);
+    let rpy = numbers(&fk[0]["rpy"]);
+    for (a, b) in p.iter().zip([0.04, -0.03, 1.06]) {
+        assert!((a - b).abs() < 1e-10);
+    }
+    for (a, b) in rpy.iter().zip([0.05, -0.08, 0.12]) {
+        assert!((a - b).abs() < 1e-10);
+    }
+    assert!(fk[0]["iterations"].as_u64().unwrap() >= 1);
+}
+
+#[test]
+fn fk_out_of_stroke_is_an_error_line() {
+    let out = hexapod(&["fk", MODEL], "{\"lengths\":[1,1,1,1,1,2]}\n");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(lines(&out)[0]["error"]
+        .as_str()
+        .unwrap()
+        .contains("leg 6 length 2 m is outside its stroke"));
+}
+
+#[test]
+fn dynamics_round_trip_and_statics() {
+    let state = "\"position\":[0.02,0.01,1.03],\"rpy\":[0.03,-0.02,0.05],\"velocity\":[0.1,-0.2,0.05],\"angular_velocity\":[0.3,0.1,-0.2]";
+    let inv = lines(&hexapod(
+        &["dynamics", "inverse", MODEL],
+        &format!("{{{state},\"linear_acceleration\":[1,-0.5,0.2],\"angular_acceleration\":[0.4,0.3,-1]}}\n"),
+    ));
+    let forces = inv[0]["forces"].to_string();
+    let fwd = lines(&hexapod(
+        &["dynamics", "forward", MODEL],
+        &format!("{{{state},\"forces\":{forces}}}\n"),
+    ));
+    let a = numbers(&fwd[0]["linear_acceleration"]);
+    let alpha = numbers(&fwd[0]["angular_acceleration"]);
+    for (x, y) in a
+        .iter()
+        .chain(alpha.iter())
+        .zip([1.0, -0.5, 0.2, 0.4, 0.3, -1.0])
+    {
+        assert!((x - y).abs() < 1e-9, "{x} vs {y}");
+    }
+
+    let home = "{\"position\":[0,0,1],\"quaternion\":[1,0,0,0],\"linear_acceleration\":[0,0,0],\"angular_acceleration\":[0,0,0]}\n";
+    let stat = lines(&hexapod(
+        &["dynamics", "inverse", MODEL, "--no-friction"],
+        home,
+    ));
+    for f in numbers(&stat[0]["forces"]) {
+        assert!((f - 134.058_280_307).abs() < 1e-6, "{f}");
+    }
+}
+
+#[test]
+fn dynamics_rejects_poses_outside_the_stroke() {
+    let out = hexapod(
+        &["dynamics", "forward", MODEL],
+        "{\"position\":[0,0,1.5],\"quaternion\":[1,0,0,0],\"forces\":[0,0,0,0,0,0]}\n",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(lines(&out)[0]["error"]
+        .as_str()
+        .unwrap()
+        .contains("outside its stroke"));
+}
