@@ -64,6 +64,19 @@ pub fn forward<'d>(
     friction: FrictionMode,
 ) -> &'d TaskVector {
     inverse_position(model, data, pose);
+    forward_at_current_pose(model, data, twist, forces_n, wrench, friction)
+}
+
+/// [`forward`] at the pose of the last position kinematics, for callers that
+/// have already run them (a simulator that needs the leg rates first).
+pub fn forward_at_current_pose<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    twist: &TaskVector,
+    forces_n: &TaskVector,
+    wrench: &TaskVector,
+    friction: FrictionMode,
+) -> &'d TaskVector {
     // bias h(x, ẋ): the generalized force at zero acceleration
     data.bias = *newton_euler::generalized_force(model, data, twist, &TaskVector::zeros());
     friction_forces(model, data, friction);

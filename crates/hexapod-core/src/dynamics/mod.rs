@@ -19,7 +19,7 @@ pub mod newton_euler;
 pub mod regressor;
 
 pub use energy::{kinetic_energy, potential_energy, power, Power};
-pub use forward::{forward, mass_matrix};
+pub use forward::{forward, forward_at_current_pose, mass_matrix};
 pub use inverse::inverse;
 
 use crate::data::Data;

@@ -1,0 +1,124 @@
+//! Task-space computed torque with the controller's model: the reference for
+//! what perfect knowledge of the mechanism gives.
+//!
+//! `ẍ_c = ẍ_d + K_d·(ẋ_d − ẋ) + K_p·e`, `F = J⁻ᵀ(M(x)·ẍ_c + h(x, ẋ)) + f(q̇)`,
+//! with `e = [p_d − p; log(R_d Rᵀ)]`. The gains put both closed-loop poles of
+//! every axis at `ω_n` with damping `ζ`: `K_p = ω_n²`, `K_d = 2ζω_n`.
+//!
+//! Hold compensation. The force is held for a whole control period `T`, so a
+//! force computed for the start of the period is late by `T/2` on average: on a
+//! trajectory with jerk `j` this leaves an acceleration error `j·T/2`, which the
+//! loop turns into a position error `j·T/(2·K_p)` (about 2e-6 m on the 1 Hz,
+//! 0.1 m sine with a 15 Hz loop at 1 kHz). With compensation the law is
+//! evaluated at the middle of the hold: the state is predicted half a period
+//! ahead with the reference acceleration, the reference is taken there, and the
+//! friction is averaged over the period (`laws::hold_average_friction_n`).
+
+use hexapod_core::dynamics::{self, FrictionMode};
+use hexapod_core::{Data, Model, TaskVector};
+
+use crate::controller::{pose_error, ControlInput, Controller};
+use crate::laws::hold_average_friction_n;
+
+/// Gains and options of computed torque.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComputedTorqueGains {
+    /// Closed-loop natural frequency of every axis [Hz].
+    pub natural_frequency_hz: f64,
+    /// Closed-loop damping ratio [-].
+    pub damping_ratio: f64,
+    /// Evaluate the law at the middle of the hold (see the module doc).
+    pub hold_compensation: bool,
+    /// Compensate the model's actuator friction.
+    pub friction: FrictionMode,
+    /// Regularization `ε` [m/s] of the Coulomb term `fc·tanh(q̇/ε)` assumed for
+    /// the plant; 0 for a sharp sign.
+    pub friction_smoothing_m_s: f64,
+}
+
+/// Task-space computed torque.
+#[derive(Debug, Clone)]
+pub struct ComputedTorque {
+    gains: ComputedTorqueGains,
+    kp: f64,
+    kd: f64,
+    model: Model,
+    data: Data,
+}
+
+impl ComputedTorque {
+    /// A computed-torque controller with `model` as its knowledge of the plant.
+    pub fn new(model: &Model, gains: ComputedTorqueGains) -> Self {
+        let wn = std::f64::consts::TAU * gains.natural_frequency_hz;
+        Self {
+            gains,
+            kp: wn * wn,
+            kd: 2.0 * gains.damping_ratio * wn,
+            model: model.clone(),
+            data: model.make_data(),
+        }
+    }
+}
+
+impl Controller for ComputedTorque {
+    fn name(&self) -> &str {
+        "computed torque"
+    }
+
+    fn reset(&mut self) {}
+
+    fn step(&mut self, input: &ControlInput) -> TaskVector {
+        let m = input.measured;
+        let t = input.period_s;
+        // where the law is evaluated: now, or the middle of the hold
+        let (pose, twist, r) = if self.gains.hold_compensation {
+            let acc = input.reference.accel;
+            let pose = m
+                .pose
+                .perturbed(&(m.twist * (0.5 * t) + acc * (0.125 * t * t)));
+            (pose, m.twist + acc * (0.5 * t), input.reference_mid)
+        } else {
+            (m.pose, m.twist, input.reference)
+        };
+
+        // commanded acceleration and the forces that produce it
+        let e = pose_error(&r.pose, &pose);
+        let accel = r.accel + (r.twist - twist) * self.kd + e * self.kp;
+        let zero = TaskVector::zeros();
+        let mut f = *dynamics::inverse(
+            &self.model,
+            &mut self.data,
+            &pose,
+            &twist,
+            &accel,
+            &zero,
+            FrictionMode::Excluded,
+        );
+
+        // friction along each leg, over the hold when compensating it
+        if self.gains.friction == FrictionMode::Included {
+            for (i, leg) in self.model.legs().iter().enumerate() {
+                f[i] += if self.gains.hold_compensation {
+                    let a = self.data.accelerations_m_s2[i];
+                    let v0 = m.rates_m_s[i];
+                    hold_average_friction_n(
+                        &leg.friction,
+                        self.gains.friction_smoothing_m_s,
+                        v0,
+                        a,
+                        t,
+                    )
+                } else {
+                    hold_average_friction_n(
+                        &leg.friction,
+                        self.gains.friction_smoothing_m_s,
+                        m.rates_m_s[i],
+                        0.0,
+                        t,
+                    )
+                };
+            }
+        }
+        f
+    }
+}

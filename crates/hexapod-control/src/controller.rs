@@ -1,0 +1,142 @@
+//! The `Controller` trait: what every controller of hexapod implements, and
+//! what it is given at each control tick.
+
+use hexapod_core::kinematics::inverse;
+use hexapod_core::math::so3;
+use hexapod_core::{Data, Model, Pose, TaskVector};
+use nalgebra::{Vector3, Vector6};
+
+/// What the sensors tell the controller at a tick (all in {B}).
+#[derive(Debug, Clone, Copy)]
+pub struct Measurement {
+    /// Measured leg lengths [m].
+    pub lengths_m: Vector6<f64>,
+    /// Estimated leg rates [m/s].
+    pub rates_m_s: Vector6<f64>,
+    /// Platform pose, measured or from forward kinematics of the lengths.
+    pub pose: Pose,
+    /// Platform twist `[v; ω]` [m/s, rad/s].
+    pub twist: TaskVector,
+}
+
+/// The reference motion at one instant, in task space and, through the
+/// inverse kinematics of the controller's model, in joint space.
+#[derive(Debug, Clone, Copy)]
+pub struct Reference {
+    /// Time of this reference [s].
+    pub time_s: f64,
+    /// Pose coordinates `[x, y, z, roll, pitch, yaw]` [m, rad] (Z-Y-X Euler angles).
+    pub coordinates: Vector6<f64>,
+    /// Their time derivatives [m/s, rad/s].
+    pub coordinate_rates: Vector6<f64>,
+    /// Their second derivatives [m/s², rad/s²].
+    pub coordinate_accelerations: Vector6<f64>,
+    /// The pose.
+    pub pose: Pose,
+    /// Twist `[v; ω]` in {B} [m/s, rad/s].
+    pub twist: TaskVector,
+    /// Its derivative `[a; α]` in {B} [m/s², rad/s²].
+    pub accel: TaskVector,
+    /// Leg lengths [m].
+    pub lengths_m: Vector6<f64>,
+    /// Leg rates [m/s].
+    pub rates_m_s: Vector6<f64>,
+    /// Leg accelerations [m/s²].
+    pub accelerations_m_s2: Vector6<f64>,
+}
+
+impl Reference {
+    /// The reference for pose coordinates `x = [p; rpy]` and their first two
+    /// derivatives: `ω = E(rpy)·rpy'`, `α = E·rpy'' + Ė·rpy'` (`math::so3`), then
+    /// inverse kinematics on `model` for the joint-space part. Allocates nothing.
+    pub fn from_coordinates(
+        model: &Model,
+        data: &mut Data,
+        time_s: f64,
+        x: &Vector6<f64>,
+        xd: &Vector6<f64>,
+        xdd: &Vector6<f64>,
+    ) -> Self {
+        let rpy = Vector3::new(x[3], x[4], x[5]);
+        let rpy_rate = Vector3::new(xd[3], xd[4], xd[5]);
+        let rpy_acc = Vector3::new(xdd[3], xdd[4], xdd[5]);
+        let e = so3::euler_rate_matrix(&rpy);
+        let omega = e * rpy_rate;
+        let alpha = e * rpy_acc + so3::euler_rate_matrix_derivative(&rpy, &rpy_rate) * rpy_rate;
+        let pose = Pose::from_rpy(Vector3::new(x[0], x[1], x[2]), rpy);
+        let twist = TaskVector::new(xd[0], xd[1], xd[2], omega.x, omega.y, omega.z);
+        let accel = TaskVector::new(xdd[0], xdd[1], xdd[2], alpha.x, alpha.y, alpha.z);
+        inverse(model, data, &pose, &twist, &accel);
+        Self {
+            time_s,
+            coordinates: *x,
+            coordinate_rates: *xd,
+            coordinate_accelerations: *xdd,
+            pose,
+            twist,
+            accel,
+            lengths_m: data.lengths_m,
+            rates_m_s: data.rates_m_s,
+            accelerations_m_s2: data.accelerations_m_s2,
+        }
+    }
+
+    /// A reference at rest at `pose` (regulation).
+    pub fn at_rest(model: &Model, data: &mut Data, time_s: f64, pose: &Pose) -> Self {
+        let rpy = pose.rpy_rad();
+        let p = pose.position_m;
+        let x = Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z);
+        Self::from_coordinates(
+            model,
+            data,
+            time_s,
+            &x,
+            &Vector6::zeros(),
+            &Vector6::zeros(),
+        )
+    }
+}
+
+/// Everything a controller is given at one tick.
+#[derive(Debug, Clone, Copy)]
+pub struct ControlInput<'a> {
+    /// Time of the tick [s].
+    pub time_s: f64,
+    /// Control period: the output is held this long [s].
+    pub period_s: f64,
+    /// What the sensors say now.
+    pub measured: &'a Measurement,
+    /// The reference now.
+    pub reference: &'a Reference,
+    /// The reference half a period ahead, the middle of the hold.
+    pub reference_mid: &'a Reference,
+}
+
+/// A controller: immutable gains from the scenario, its own state, six forces
+/// per tick. `step` must not allocate.
+pub trait Controller: Send {
+    /// The method's name, for summaries and plots.
+    fn name(&self) -> &str;
+    /// Forget all state (integrals, estimates, filters) and start afresh.
+    fn reset(&mut self);
+    /// The actuator forces [N] (positive extending) to hold over the next period.
+    fn step(&mut self, input: &ControlInput) -> TaskVector;
+    /// Names of the internal signals this controller exposes for recording,
+    /// with units (`s_x_m_s`, `m_hat_kg`, …). Called once, before the run.
+    fn signal_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Write the current internal signals into `out`, in the order of
+    /// [`Controller::signal_names`]. Called after every `step`.
+    fn signals(&self, out: &mut [f64]) {
+        let _ = out;
+    }
+}
+
+/// The pose error `[p_d − p; log(R_d·Rᵀ)]` in {B} [m, rad]: the displacement
+/// that takes `actual` to `desired` (rotation on the {B} side).
+pub fn pose_error(desired: &Pose, actual: &Pose) -> TaskVector {
+    let dp = desired.position_m - actual.position_m;
+    let dr = (desired.rotation * actual.rotation.inverse()).scaled_axis();
+    TaskVector::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}

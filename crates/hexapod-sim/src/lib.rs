@@ -1,0 +1,23 @@
+//! hexapod-sim: plants, trajectories, scenarios and the simulation loop.
+//!
+//! A [`Scenario`] (read from TOML) names a model, says what the plant really is
+//! ([`plant`], [`friction`], [`actuator`]), what the sensors give ([`sensor`]),
+//! the reference ([`trajectory`]) and the controller. [`run::run`] steps it at
+//! the control rate with RK4 substeps ([`integrator`]) and hands every tick to a
+//! [`record::Sink`]; [`summary::Summary`] is the `summary.json` of a run.
+
+pub mod actuator;
+pub mod friction;
+pub mod integrator;
+pub mod plant;
+pub mod record;
+pub mod run;
+pub mod scenario;
+pub mod sensor;
+pub mod summary;
+pub mod trajectory;
+
+pub use record::{CsvSink, MemorySink, Sink, Tee};
+pub use run::{run, Outcome, StopReason};
+pub use scenario::{ControllerSpec, Scenario, ScenarioError};
+pub use summary::Summary;

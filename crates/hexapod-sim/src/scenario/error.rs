@@ -1,0 +1,48 @@
+//! Errors from reading and validating a scenario file.
+
+use std::path::PathBuf;
+
+use hexapod_core::ModelError;
+
+/// Why a scenario file could not be turned into a [`crate::Scenario`].
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("cannot read scenario file '{path}': {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, or a key is unknown, missing or of the wrong type.
+    #[error("scenario file '{path}': {}{message}", if key.is_empty() || key == "." { String::new() } else { format!("key `{key}`: ") })]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The key path.
+        key: String,
+        /// What the TOML reader said.
+        message: String,
+    },
+    /// A value is out of range or inconsistent.
+    #[error("scenario file '{path}': key `{key}` = {value}: expected {expected}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The key path.
+        key: String,
+        /// The value found.
+        value: String,
+        /// What it must be.
+        expected: String,
+    },
+    /// The model the scenario names is invalid.
+    #[error("scenario file '{path}': key `model`: {source}")]
+    Model {
+        /// The scenario file.
+        path: PathBuf,
+        /// The model's own error.
+        source: ModelError,
+    },
+}

@@ -1,0 +1,139 @@
+//! Scenarios: a model, what the plant really is, a trajectory, a controller
+//! with its gains, rates, sensors, duration and seed. Read in two stages like
+//! the model: `file.rs` mirrors the TOML, `validate.rs` makes a [`Scenario`].
+
+mod error;
+pub mod file;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+use hexapod_control::{ComputedTorque, ComputedTorqueGains, Controller, JointPd, JointPdGains};
+use hexapod_core::Model;
+use nalgebra::Vector6;
+
+pub use error::ScenarioError;
+
+use crate::actuator::ActuatorModel;
+use crate::friction::PlantFriction;
+use crate::plant::{Plant, WrenchEvent};
+use crate::sensor::SensorSpec;
+use crate::trajectory::Trajectory;
+
+/// Which controller a scenario runs, with its gains.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerSpec {
+    /// `kind = "joint-pd"`.
+    JointPd(JointPdGains),
+    /// `kind = "computed-torque"`.
+    ComputedTorque(ComputedTorqueGains),
+}
+
+impl ControllerSpec {
+    /// A fresh controller that knows `model` (the scenario's nominal model).
+    pub fn build(&self, model: &Model) -> Box<dyn Controller> {
+        match self {
+            ControllerSpec::JointPd(g) => Box::new(JointPd::new(model, *g)),
+            ControllerSpec::ComputedTorque(g) => Box::new(ComputedTorque::new(model, *g)),
+        }
+    }
+
+    /// The `kind` key of this controller.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ControllerSpec::JointPd(_) => "joint-pd",
+            ControllerSpec::ComputedTorque(_) => "computed-torque",
+        }
+    }
+}
+
+/// Limits that stop a run when passed; `None` means no limit.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Limits {
+    /// Largest position error [m].
+    pub max_position_error_m: Option<f64>,
+    /// Largest orientation error [rad].
+    pub max_orientation_error_rad: Option<f64>,
+    /// Largest commanded force magnitude [N].
+    pub max_force_n: Option<f64>,
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name (the file stem unless given).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The scenario file.
+    pub path: PathBuf,
+    /// The model as the file gives it: what the controller knows.
+    pub model: Model,
+    /// Simulated time [s].
+    pub duration_s: f64,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// Control rate [Hz].
+    pub control_hz: f64,
+    /// RK4 steps per control period.
+    pub substeps: usize,
+    /// The reference.
+    pub trajectory: Trajectory,
+    /// The controller.
+    pub controller: ControllerSpec,
+    /// The plant's true model from each time on [s], the first from 0.
+    pub plant_phases: Vec<(f64, Model)>,
+    /// Plant friction.
+    pub friction: PlantFriction,
+    /// Plant actuators.
+    pub actuator: ActuatorModel,
+    /// External wrenches.
+    pub wrenches: Vec<WrenchEvent>,
+    /// Sensors.
+    pub sensors: SensorSpec,
+    /// Initial displacement from the reference [m, rad] in pose coordinates.
+    pub initial_offset: Vector6<f64>,
+    /// Whether the plant starts at rest rather than with the reference's velocity.
+    pub initial_at_rest: bool,
+    /// Limits that stop the run.
+    pub limits: Limits,
+}
+
+impl Scenario {
+    /// Read and validate a scenario file (its model path is relative to it).
+    pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// Validate scenario TOML text; `path` names it and anchors the model path.
+    pub fn from_toml_str(text: &str, path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
+        let path = path.as_ref();
+        let file = validate::parse(text, path)?;
+        validate::validate(&file, path)
+    }
+
+    /// Control period [s].
+    pub fn period_s(&self) -> f64 {
+        1.0 / self.control_hz
+    }
+
+    /// Number of control ticks in the run.
+    pub fn ticks(&self) -> usize {
+        (self.duration_s * self.control_hz).round() as usize
+    }
+
+    /// The plant this scenario describes.
+    pub fn plant(&self) -> Plant {
+        Plant::new(
+            self.plant_phases.clone(),
+            self.friction.clone(),
+            self.actuator.clone(),
+            self.wrenches.clone(),
+        )
+    }
+}

@@ -1,0 +1,514 @@
+//! Raw scenario file → [`Scenario`]; every check names the file, the key, the
+//! value and what was expected.
+
+use std::path::Path;
+
+use hexapod_control::{ComputedTorqueGains, JointPdGains};
+use hexapod_core::dynamics::FrictionMode;
+use hexapod_core::kinematics::inverse_position;
+use hexapod_core::model::RigidInertia;
+use hexapod_core::Model;
+use nalgebra::{Matrix3, Vector3, Vector6};
+
+use super::file::{ControllerFile, ScenarioFile, TrajectoryFile};
+use super::{ControllerSpec, Limits, Scenario, ScenarioError};
+use crate::actuator::ActuatorModel;
+use crate::friction::PlantFriction;
+use crate::plant::WrenchEvent;
+use crate::sensor::{PoseEstimate, SensorSpec, VelocityEstimate};
+use crate::trajectory::{Component, Plane, Trajectory};
+
+/// Time step at which the reference is checked against the stroke [s].
+const STROKE_CHECK_STEP_S: f64 = 1e-3;
+
+pub(super) fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioError> {
+    let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {
+        path: path.to_path_buf(),
+        key: String::new(),
+        message: one_line(&e.to_string()),
+    })?;
+    serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Parse {
+        path: path.to_path_buf(),
+        key: e.path().to_string(),
+        message: one_line(&e.inner().to_string()),
+    })
+}
+
+/// Keep a TOML error on one line: the position and the words, not the excerpt.
+fn one_line(message: &str) -> String {
+    let mut lines = message.lines().map(str::trim).filter(|l| !l.is_empty());
+    let mut out = lines.next().unwrap_or("").to_string();
+    for line in lines.filter(|l| !l.contains('|')) {
+        out.push_str(": ");
+        out.push_str(line);
+    }
+    out
+}
+
+struct Ck<'a> {
+    path: &'a Path,
+}
+
+impl Ck<'_> {
+    fn invalid(&self, key: &str, value: impl ToString, expected: &str) -> ScenarioError {
+        ScenarioError::Invalid {
+            path: self.path.to_path_buf(),
+            key: key.to_string(),
+            value: value.to_string(),
+            expected: expected.to_string(),
+        }
+    }
+    fn finite(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a finite number"))
+        }
+    }
+    fn positive(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a positive number"))
+        }
+    }
+    fn non_negative(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a number >= 0"))
+        }
+    }
+    fn array<const N: usize>(&self, key: &str, v: [f64; N]) -> Result<[f64; N], ScenarioError> {
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{key}[{i}]"), *x)?;
+        }
+        Ok(v)
+    }
+    fn vec6(&self, key: &str, v: [f64; 6]) -> Result<Vector6<f64>, ScenarioError> {
+        Ok(Vector6::from(self.array(key, v)?))
+    }
+    fn unused<T>(&self, key: &str, v: &Option<T>, kind: &str) -> Result<(), ScenarioError> {
+        match v {
+            Some(_) => Err(self.invalid(
+                key,
+                "given",
+                &format!("no such key for a {kind} controller"),
+            )),
+            None => Ok(()),
+        }
+    }
+    fn required(&self, key: &str, v: Option<f64>, kind: &str) -> Result<f64, ScenarioError> {
+        let x = v.ok_or_else(|| {
+            self.invalid(
+                key,
+                "missing",
+                &format!("a value: a {kind} controller needs it"),
+            )
+        })?;
+        self.positive(key, x)
+    }
+}
+
+pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, ScenarioError> {
+    let ck = Ck { path };
+    let name = match &file.name {
+        Some(n) if !n.trim().is_empty() => n.clone(),
+        Some(_) => return Err(ck.invalid("name", "\"\"", "a non-empty name")),
+        None => path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".to_string()),
+    };
+
+    // the model, relative to the scenario file
+    let model_path = path.parent().unwrap_or(Path::new(".")).join(&file.model);
+    let model = Model::load(&model_path).map_err(|source| ScenarioError::Model {
+        path: path.to_path_buf(),
+        source,
+    })?;
+
+    let duration_s = ck.positive("duration_s", file.duration_s)?;
+    let control_hz = ck.positive("rates.control_hz", file.rates.control_hz.unwrap_or(1000.0))?;
+    let substeps = file.rates.substeps.unwrap_or(1);
+    if !(1..=1000).contains(&substeps) {
+        return Err(ck.invalid("rates.substeps", substeps, "a whole number from 1 to 1000"));
+    }
+    if (duration_s * control_hz).round() < 1.0 {
+        return Err(ck.invalid("duration_s", duration_s, "at least one control period"));
+    }
+
+    let trajectory = trajectory(&ck, &file.trajectory, &model)?;
+    check_reference_in_stroke(&ck, &model, &trajectory, duration_s)?;
+    let mut controller = controller(&ck, &file.controller)?;
+    let plant_phases = payloads(&ck, file, &model)?;
+
+    // friction
+    let fr = &file.plant.friction;
+    let leg = &model.legs()[0];
+    let coulomb = ck.non_negative(
+        "plant.friction.coulomb_n",
+        fr.coulomb_n.unwrap_or(leg.friction.coulomb_n),
+    )?;
+    let viscous = ck.non_negative(
+        "plant.friction.viscous_n_s_m",
+        fr.viscous_n_s_m.unwrap_or(leg.friction.viscous_n_s_m),
+    )?;
+    let drift_amplitude = ck.non_negative(
+        "plant.friction.drift_amplitude",
+        fr.drift_amplitude.unwrap_or(0.0),
+    )?;
+    if drift_amplitude >= 1.0 {
+        return Err(ck.invalid(
+            "plant.friction.drift_amplitude",
+            drift_amplitude,
+            "a fraction below 1",
+        ));
+    }
+    let friction = PlantFriction {
+        coulomb_n: Vector6::repeat(coulomb),
+        viscous_n_s_m: Vector6::repeat(viscous),
+        stribeck_n: ck.non_negative("plant.friction.stribeck_n", fr.stribeck_n.unwrap_or(0.0))?,
+        stribeck_velocity_m_s: ck.positive(
+            "plant.friction.stribeck_velocity_m_s",
+            fr.stribeck_velocity_m_s.unwrap_or(0.01),
+        )?,
+        smoothing_m_s: ck.non_negative(
+            "plant.friction.smoothing_m_s",
+            fr.smoothing_m_s.unwrap_or(1e-2),
+        )?,
+        drift_amplitude,
+        drift_period_s: ck.positive(
+            "plant.friction.drift_period_s",
+            fr.drift_period_s.unwrap_or(1.0),
+        )?,
+    };
+
+    // actuators
+    let limited = file.plant.actuator.force_limit.unwrap_or(true);
+    let actuator = ActuatorModel {
+        limit_n: Vector6::from_fn(|i, _| {
+            if limited {
+                model.legs()[i].actuator.peak_force_n()
+            } else {
+                f64::INFINITY
+            }
+        }),
+        lag_s: ck.non_negative(
+            "plant.actuator.lag_s",
+            file.plant.actuator.lag_s.unwrap_or(0.0),
+        )?,
+    };
+
+    // wrenches
+    let mut wrenches = Vec::new();
+    for (k, w) in file.plant.wrench.iter().enumerate() {
+        let key = format!("plant.wrench[{k}]");
+        let f = ck.array(&format!("{key}.force_n"), w.force_n.unwrap_or([0.0; 3]))?;
+        let m = ck.array(
+            &format!("{key}.moment_n_m"),
+            w.moment_n_m.unwrap_or([0.0; 3]),
+        )?;
+        wrenches.push(WrenchEvent {
+            start_s: ck.non_negative(&format!("{key}.start_s"), w.start_s)?,
+            duration_s: ck.positive(&format!("{key}.duration_s"), w.duration_s)?,
+            wrench: Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2]),
+        });
+    }
+
+    // computed torque knows the plant's friction law exactly, regularization included
+    if let ControllerSpec::ComputedTorque(g) = &mut controller {
+        g.friction_smoothing_m_s = friction.smoothing_m_s;
+    }
+    let sensors = sensors(&ck, file)?;
+    let initial_offset = ck.vec6("initial.offset", file.initial.offset.unwrap_or([0.0; 6]))?;
+    let limits = Limits {
+        max_position_error_m: file
+            .limits
+            .max_position_error_m
+            .map(|x| ck.positive("limits.max_position_error_m", x))
+            .transpose()?,
+        max_orientation_error_rad: file
+            .limits
+            .max_orientation_error_rad
+            .map(|x| ck.positive("limits.max_orientation_error_rad", x))
+            .transpose()?,
+        max_force_n: file
+            .limits
+            .max_force_n
+            .map(|x| ck.positive("limits.max_force_n", x))
+            .transpose()?,
+    };
+
+    Ok(Scenario {
+        name,
+        description: file.description.clone(),
+        path: path.to_path_buf(),
+        model,
+        duration_s,
+        seed: file.seed,
+        control_hz,
+        substeps: substeps as usize,
+        trajectory,
+        controller,
+        plant_phases,
+        friction,
+        actuator,
+        wrenches,
+        sensors,
+        initial_offset,
+        initial_at_rest: file.initial.at_rest.unwrap_or(false),
+        limits,
+    })
+}
+
+fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, ScenarioError> {
+    let home = model.home();
+    let p = match t.base_position_m {
+        Some(p) => ck.array("trajectory.base_position_m", p)?,
+        None => home.position_m.into(),
+    };
+    let rpy = match t.base_rpy_deg {
+        Some(r) => ck.array("trajectory.base_rpy_deg", r)?.map(f64::to_radians),
+        None => home.rpy_rad().into(),
+    };
+    let mut components = Vec::new();
+    for (k, s) in t.sine.iter().enumerate() {
+        let key = format!("trajectory.sine[{k}]");
+        components.push(Component::Sine {
+            amplitude: ck.vec6(&format!("{key}.amplitude"), s.amplitude)?,
+            period_s: ck.positive(&format!("{key}.period_s"), s.period_s)?,
+            phase_rad: ck
+                .vec6(&format!("{key}.phase_deg"), s.phase_deg.unwrap_or([0.0; 6]))?
+                .map(f64::to_radians),
+        });
+    }
+    for (k, c) in t.circle.iter().enumerate() {
+        let key = format!("trajectory.circle[{k}]");
+        let plane = match c.plane.as_deref().unwrap_or("xy") {
+            "xy" => Plane::Xy,
+            "xz" => Plane::Xz,
+            "yz" => Plane::Yz,
+            other => {
+                return Err(ck.invalid(
+                    &format!("{key}.plane"),
+                    format!("\"{other}\""),
+                    "\"xy\", \"xz\" or \"yz\"",
+                ))
+            }
+        };
+        components.push(Component::Circle {
+            radius_m: ck.positive(&format!("{key}.radius_m"), c.radius_m)?,
+            period_s: ck.positive(&format!("{key}.period_s"), c.period_s)?,
+            plane,
+            phase_rad: ck
+                .finite(&format!("{key}.phase_deg"), c.phase_deg.unwrap_or(0.0))?
+                .to_radians(),
+        });
+    }
+    for (k, s) in t.step.iter().enumerate() {
+        let key = format!("trajectory.step[{k}]");
+        components.push(Component::Step {
+            offset: ck.vec6(&format!("{key}.offset"), s.offset)?,
+            start_s: ck.non_negative(&format!("{key}.start_s"), s.start_s)?,
+            duration_s: ck.positive(&format!("{key}.duration_s"), s.duration_s)?,
+        });
+    }
+    for (k, c) in t.constant.iter().enumerate() {
+        components.push(Component::Constant {
+            offset: ck.vec6(&format!("trajectory.constant[{k}].offset"), c.offset)?,
+        });
+    }
+    Ok(Trajectory {
+        base: Vector6::new(p[0], p[1], p[2], rpy[0], rpy[1], rpy[2]),
+        components,
+    })
+}
+
+/// The reference must keep every leg inside its stroke for the whole run.
+fn check_reference_in_stroke(
+    ck: &Ck,
+    model: &Model,
+    traj: &Trajectory,
+    duration_s: f64,
+) -> Result<(), ScenarioError> {
+    let mut data = model.make_data();
+    let steps = (duration_s / STROKE_CHECK_STEP_S).ceil() as usize;
+    for k in 0..=steps {
+        let t = (k as f64 * STROKE_CHECK_STEP_S).min(duration_s);
+        let (x, _, _) = traj.evaluate(t);
+        let pose = hexapod_core::Pose::from_rpy(
+            Vector3::new(x[0], x[1], x[2]),
+            Vector3::new(x[3], x[4], x[5]),
+        );
+        let q = *inverse_position(model, &mut data, &pose);
+        for (i, leg) in model.legs().iter().enumerate() {
+            if !leg.stroke.contains(q[i]) {
+                return Err(ck.invalid(
+                    "trajectory",
+                    format!("leg {} at {:.4} m at t = {t:.3} s", i + 1, q[i]),
+                    &format!(
+                        "a reference inside the stroke [{}, {}] m",
+                        leg.stroke.min_m, leg.stroke.max_m
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn controller(ck: &Ck, c: &ControllerFile) -> Result<ControllerSpec, ScenarioError> {
+    match c.kind.as_str() {
+        "joint-pd" => {
+            let kind = "joint-pd";
+            ck.unused(
+                "controller.natural_frequency_hz",
+                &c.natural_frequency_hz,
+                kind,
+            )?;
+            ck.unused("controller.damping_ratio", &c.damping_ratio, kind)?;
+            ck.unused("controller.hold_compensation", &c.hold_compensation, kind)?;
+            ck.unused(
+                "controller.friction_compensation",
+                &c.friction_compensation,
+                kind,
+            )?;
+            Ok(ControllerSpec::JointPd(JointPdGains {
+                stiffness_n_m: ck.required("controller.stiffness_n_m", c.stiffness_n_m, kind)?,
+                damping_n_s_m: ck.non_negative(
+                    "controller.damping_n_s_m",
+                    c.damping_n_s_m.ok_or_else(|| {
+                        ck.invalid(
+                            "controller.damping_n_s_m",
+                            "missing",
+                            "a value: a joint-pd controller needs it",
+                        )
+                    })?,
+                )?,
+                gravity_compensation: c.gravity_compensation.unwrap_or(true),
+            }))
+        }
+        "computed-torque" => {
+            let kind = "computed-torque";
+            ck.unused("controller.stiffness_n_m", &c.stiffness_n_m, kind)?;
+            ck.unused("controller.damping_n_s_m", &c.damping_n_s_m, kind)?;
+            ck.unused(
+                "controller.gravity_compensation",
+                &c.gravity_compensation,
+                kind,
+            )?;
+            Ok(ControllerSpec::ComputedTorque(ComputedTorqueGains {
+                natural_frequency_hz: ck.required(
+                    "controller.natural_frequency_hz",
+                    c.natural_frequency_hz,
+                    kind,
+                )?,
+                damping_ratio: ck
+                    .positive("controller.damping_ratio", c.damping_ratio.unwrap_or(1.0))?,
+                hold_compensation: c.hold_compensation.unwrap_or(true),
+                friction: if c.friction_compensation.unwrap_or(true) {
+                    FrictionMode::Included
+                } else {
+                    FrictionMode::Excluded
+                },
+                friction_smoothing_m_s: 0.0, // set from the plant's friction below
+            }))
+        }
+        other => Err(ck.invalid(
+            "controller.kind",
+            format!("\"{other}\""),
+            "\"joint-pd\" or \"computed-torque\"",
+        )),
+    }
+}
+
+fn payloads(
+    ck: &Ck,
+    file: &ScenarioFile,
+    model: &Model,
+) -> Result<Vec<(f64, Model)>, ScenarioError> {
+    let mut phases = vec![(0.0, model.clone())];
+    let mut last_t = -1.0;
+    for (k, p) in file.plant.payload.iter().enumerate() {
+        let key = format!("plant.payload[{k}]");
+        let at = ck.non_negative(&format!("{key}.at_s"), p.at_s)?;
+        if at <= last_t {
+            return Err(ck.invalid(&format!("{key}.at_s"), at, "times in increasing order"));
+        }
+        last_t = at;
+        let base = model.platform();
+        let inertia = match p.inertia_kg_m2 {
+            Some(d) => {
+                let d = ck.array(&format!("{key}.inertia_kg_m2"), d)?;
+                Matrix3::from_diagonal(&Vector3::from(d))
+            }
+            None => base.inertia_com_kg_m2,
+        };
+        let body = RigidInertia {
+            mass_kg: p.mass_kg.unwrap_or(base.mass_kg),
+            com_m: match p.com_m {
+                Some(c) => Vector3::from(ck.array(&format!("{key}.com_m"), c)?),
+                None => base.com_m,
+            },
+            inertia_com_kg_m2: inertia,
+        };
+        let true_model = model
+            .with_platform(body)
+            .map_err(|e| ck.invalid(&key, "a platform", &format!("a physical platform ({e})")))?;
+        if at == 0.0 {
+            phases[0] = (0.0, true_model);
+        } else {
+            phases.push((at, true_model));
+        }
+    }
+    Ok(phases)
+}
+
+fn sensors(ck: &Ck, file: &ScenarioFile) -> Result<SensorSpec, ScenarioError> {
+    let s = &file.sensors;
+    let velocity = match s.velocity.as_deref().unwrap_or("ideal") {
+        "ideal" => VelocityEstimate::Ideal,
+        "difference" => VelocityEstimate::Difference,
+        "filtered" => VelocityEstimate::Filtered {
+            cutoff_hz: ck.positive(
+                "sensors.velocity_cutoff_hz",
+                s.velocity_cutoff_hz.unwrap_or(100.0),
+            )?,
+        },
+        other => {
+            return Err(ck.invalid(
+                "sensors.velocity",
+                format!("\"{other}\""),
+                "\"ideal\", \"difference\" or \"filtered\"",
+            ))
+        }
+    };
+    if !matches!(velocity, VelocityEstimate::Filtered { .. }) && s.velocity_cutoff_hz.is_some() {
+        return Err(ck.invalid(
+            "sensors.velocity_cutoff_hz",
+            "given",
+            "only with velocity = \"filtered\"",
+        ));
+    }
+    let pose = match s.pose.as_deref().unwrap_or("ideal") {
+        "ideal" => PoseEstimate::Ideal,
+        "forward-kinematics" => PoseEstimate::ForwardKinematics,
+        other => {
+            return Err(ck.invalid(
+                "sensors.pose",
+                format!("\"{other}\""),
+                "\"ideal\" or \"forward-kinematics\"",
+            ))
+        }
+    };
+    Ok(SensorSpec {
+        resolution_m: ck.non_negative(
+            "sensors.encoder_resolution_m",
+            s.encoder_resolution_m.unwrap_or(0.0),
+        )?,
+        noise_m: ck.non_negative("sensors.encoder_noise_m", s.encoder_noise_m.unwrap_or(0.0))?,
+        velocity,
+        pose,
+    })
+}

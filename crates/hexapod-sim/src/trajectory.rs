@@ -1,0 +1,206 @@
+//! Reference trajectories in pose coordinates `x = [x, y, z, roll, pitch, yaw]`
+//! [m, rad] (Z-Y-X Euler angles), with analytic first and second derivatives.
+//! A trajectory is a base pose plus a sum of components, each an offset in
+//! those six coordinates.
+
+use std::f64::consts::TAU;
+
+use nalgebra::Vector6;
+
+/// Position, velocity and acceleration in pose coordinates.
+pub type Sample = (Vector6<f64>, Vector6<f64>, Vector6<f64>);
+
+/// The plane a circle lies in, by the two axes of {B} it spans.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// x then y.
+    Xy,
+    /// x then z.
+    Xz,
+    /// y then z.
+    Yz,
+}
+
+impl Plane {
+    fn axes(self) -> (usize, usize) {
+        match self {
+            Plane::Xy => (0, 1),
+            Plane::Xz => (0, 2),
+            Plane::Yz => (1, 2),
+        }
+    }
+}
+
+/// One term of a trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Component {
+    /// `A ⊙ sin(ωt + φ)` per coordinate, `ω = 2π/period` (Wu & Gu's
+    /// `[a sin ωt … b sin ωt]`).
+    Sine {
+        /// Amplitude per coordinate [m, rad].
+        amplitude: Vector6<f64>,
+        /// Period [s].
+        period_s: f64,
+        /// Phase per coordinate [rad].
+        phase_rad: Vector6<f64>,
+    },
+    /// A circle of `radius_m` in `plane`, once per `period_s`, that passes
+    /// through the base pose at t = 0: `r(cos(ωt + φ) − cos φ, sin(ωt + φ) − sin φ)`.
+    Circle {
+        /// Radius [m].
+        radius_m: f64,
+        /// Time for one turn [s].
+        period_s: f64,
+        /// Plane of the circle.
+        plane: Plane,
+        /// Angle on the circle at t = 0 [rad].
+        phase_rad: f64,
+    },
+    /// A smooth step: `offset · s(τ)` with the quintic `s = 10τ³ − 15τ⁴ + 6τ⁵`,
+    /// `τ = (t − start)/duration` clamped to [0, 1]; zero velocity and
+    /// acceleration at both ends.
+    Step {
+        /// Total displacement [m, rad].
+        offset: Vector6<f64>,
+        /// When the step begins [s].
+        start_s: f64,
+        /// How long it takes [s].
+        duration_s: f64,
+    },
+    /// A constant offset (regulation about a pose off the base).
+    Constant {
+        /// Offset [m, rad].
+        offset: Vector6<f64>,
+    },
+}
+
+impl Component {
+    /// This term's offset and its derivatives at `t` [s].
+    pub fn evaluate(&self, t: f64) -> Sample {
+        let z = Vector6::zeros();
+        match self {
+            Component::Sine {
+                amplitude,
+                period_s,
+                phase_rad,
+            } => {
+                let w = TAU / period_s;
+                let s = phase_rad.map(|p| (w * t + p).sin());
+                let c = phase_rad.map(|p| (w * t + p).cos());
+                (
+                    amplitude.component_mul(&s),
+                    amplitude.component_mul(&c) * w,
+                    -amplitude.component_mul(&s) * (w * w),
+                )
+            }
+            Component::Circle {
+                radius_m,
+                period_s,
+                plane,
+                phase_rad,
+            } => {
+                let w = TAU / period_s;
+                let (a, b) = plane.axes();
+                let th = w * t + phase_rad;
+                let (s, c) = th.sin_cos();
+                let (s0, c0) = phase_rad.sin_cos();
+                let (mut x, mut v, mut acc) = (z, z, z);
+                x[a] = radius_m * (c - c0);
+                x[b] = radius_m * (s - s0);
+                v[a] = -radius_m * w * s;
+                v[b] = radius_m * w * c;
+                acc[a] = -radius_m * w * w * c;
+                acc[b] = -radius_m * w * w * s;
+                (x, v, acc)
+            }
+            Component::Step {
+                offset,
+                start_s,
+                duration_s,
+            } => {
+                let tau = (t - start_s) / duration_s;
+                if tau <= 0.0 {
+                    (z, z, z)
+                } else if tau >= 1.0 {
+                    (*offset, z, z)
+                } else {
+                    let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+                    let ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration_s;
+                    let dds =
+                        60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (duration_s * duration_s);
+                    (offset * s, offset * ds, offset * dds)
+                }
+            }
+            Component::Constant { offset } => (*offset, z, z),
+        }
+    }
+}
+
+/// A base pose plus a sum of components.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Base pose coordinates [m, rad].
+    pub base: Vector6<f64>,
+    /// The terms added to it.
+    pub components: Vec<Component>,
+}
+
+impl Trajectory {
+    /// Pose coordinates and their derivatives at `t` [s]. Allocates nothing.
+    pub fn evaluate(&self, t: f64) -> Sample {
+        let mut out = (self.base, Vector6::zeros(), Vector6::zeros());
+        for c in &self.components {
+            let (x, v, a) = c.evaluate(t);
+            out.0 += x;
+            out.1 += v;
+            out.2 += a;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Central differences of position and velocity against the analytic
+    /// derivatives (h = 1e-5: truncation ~h²·|x'''| ≈ 1e-8, round-off ~1e-11).
+    #[test]
+    fn derivatives_match_central_differences() {
+        let traj = Trajectory {
+            base: Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
+            components: vec![
+                Component::Sine {
+                    amplitude: Vector6::new(0.1, 0.1, 0.1, 0.2, 0.2, 0.2),
+                    period_s: 1.0,
+                    phase_rad: Vector6::new(0.0, 0.3, 0.0, 1.0, 0.0, 0.0),
+                },
+                Component::Circle {
+                    radius_m: 0.1,
+                    period_s: 10.0,
+                    plane: Plane::Xz,
+                    phase_rad: 0.4,
+                },
+                Component::Step {
+                    offset: Vector6::new(0.05, 0.0, -0.02, 0.0, 0.1, 0.0),
+                    start_s: 0.2,
+                    duration_s: 0.5,
+                },
+                Component::Constant {
+                    offset: Vector6::new(0.0, 0.01, 0.0, 0.0, 0.0, 0.02),
+                },
+            ],
+        };
+        let h = 1e-5;
+        for &t in &[0.0, 0.31, 0.45, 0.9, 2.5] {
+            let (_, v, a) = traj.evaluate(t);
+            let (xp, vp, _) = traj.evaluate(t + h);
+            let (xm, vm, _) = traj.evaluate(t - h);
+            assert!(((xp - xm) / (2.0 * h) - v).amax() < 1e-6, "t = {t}");
+            assert!(((vp - vm) / (2.0 * h) - a).amax() < 1e-5, "t = {t}");
+        }
+        // the circle passes through the base at t = 0
+        let circle = &traj.components[1];
+        assert!(circle.evaluate(0.0).0.amax() < 1e-15);
+    }
+}

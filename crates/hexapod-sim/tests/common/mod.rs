@@ -1,0 +1,27 @@
+//! Helpers shared by the simulator tests.
+#![allow(dead_code)] // each test binary uses its own subset
+
+use hexapod_sim::{run, MemorySink, Outcome, Scenario};
+
+/// Path of a file in the workspace's `scenarios/` folder.
+pub fn scenario_path(name: &str) -> String {
+    format!("{}/../../scenarios/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A shipped scenario by name.
+pub fn shipped(name: &str) -> Scenario {
+    Scenario::load(scenario_path(&format!("{name}.toml"))).unwrap()
+}
+
+/// A scenario from TOML text, as if it were a file in `scenarios/`.
+pub fn inline(text: &str) -> Scenario {
+    Scenario::from_toml_str(text, scenario_path("inline-test.toml")).unwrap()
+}
+
+/// Run a scenario with its own controller into memory.
+pub fn simulate(s: &Scenario) -> (Outcome, MemorySink) {
+    let mut c = s.controller.build(&s.model);
+    let mut sink = MemorySink::with_capacity(s.ticks());
+    let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
+    (out, sink)
+}

@@ -1,0 +1,142 @@
+//! Controller steps, the plant's RK4 step, sensors and the whole loop allocate
+//! nothing per tick: a counting global allocator watches them after warm-up.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use hexapod_control::{
+    ComputedTorque, ComputedTorqueGains, ControlInput, Controller, JointPd, JointPdGains, Reference,
+};
+use hexapod_core::dynamics::FrictionMode;
+use hexapod_core::TaskVector;
+use hexapod_sim::integrator::rk4_step;
+use hexapod_sim::plant::PlantState;
+use hexapod_sim::sensor::{PoseEstimate, SensorSpec, Sensors, VelocityEstimate};
+use hexapod_sim::{run, MemorySink};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded unchanged to the system allocator, which
+// upholds the GlobalAlloc contract; the counter has no effect on memory.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same layout the caller gave us, forwarded as is.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: ptr was returned by System.alloc with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: forwarded unchanged; the caller guarantees the contract.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Tests in one binary run on parallel threads and share the counter: each
+/// counting test holds this lock so that it sees only its own allocations.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn count(mut f: impl FnMut()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn controller_steps_sensors_and_integration_allocate_nothing() {
+    let _serial = SERIAL.lock().unwrap();
+    let s = common::shipped("flight-sim-computed-torque-sine");
+    let model = &s.model;
+    let mut data = model.make_data();
+    let (x, xd, xdd) = s.trajectory.evaluate(0.3);
+    let reference = Reference::from_coordinates(model, &mut data, 0.3, &x, &xd, &xdd);
+    let mut sensors = Sensors::new(
+        SensorSpec {
+            resolution_m: 1e-6,
+            noise_m: 1e-6,
+            velocity: VelocityEstimate::Filtered { cutoff_hz: 100.0 },
+            pose: PoseEstimate::ForwardKinematics,
+        },
+        model,
+        5,
+    );
+    let mut plant = s.plant();
+    let state = PlantState {
+        pose: reference.pose,
+        twist: reference.twist,
+        drive_n: TaskVector::repeat(140.0),
+    };
+    let (q, qd) = plant.legs(&state);
+    let measured = sensors
+        .measure(&state.pose, &state.twist, &q, &qd, 1e-3)
+        .unwrap();
+    let input = ControlInput {
+        time_s: 0.3,
+        period_s: 1e-3,
+        measured: &measured,
+        reference: &reference,
+        reference_mid: &reference,
+    };
+    let mut pd = JointPd::new(
+        model,
+        JointPdGains {
+            stiffness_n_m: 2e5,
+            damping_n_s_m: 3e3,
+            gravity_compensation: true,
+        },
+    );
+    let mut ct = ComputedTorque::new(
+        model,
+        ComputedTorqueGains {
+            natural_frequency_hz: 15.0,
+            damping_ratio: 1.0,
+            hold_compensation: true,
+            friction: FrictionMode::Included,
+            friction_smoothing_m_s: 0.01,
+        },
+    );
+    let mut all = || {
+        pd.step(&input);
+        ct.step(&input);
+        let (q, qd) = plant.legs(&state);
+        sensors
+            .measure(&state.pose, &state.twist, &q, &qd, 1e-3)
+            .unwrap();
+        rk4_step(&mut plant, &state, 0.3, 1e-3, &TaskVector::repeat(150.0));
+        Reference::from_coordinates(model, &mut data, 0.3, &x, &xd, &xdd);
+        s.trajectory.evaluate(0.31);
+    };
+    all();
+    assert_eq!(count(&mut all), 0);
+}
+
+/// A run allocates at setup only: twice the ticks cost no extra allocation.
+#[test]
+fn the_loop_allocates_only_at_setup() {
+    let _serial = SERIAL.lock().unwrap();
+    let mut short = common::shipped("flight-sim-computed-torque-sine");
+    short.duration_s = 0.2;
+    let mut long = short.clone();
+    long.duration_s = 0.4;
+    let allocations = |s: &hexapod_sim::Scenario| {
+        let mut c = s.controller.build(&s.model);
+        let mut sink = MemorySink::with_capacity(s.ticks());
+        count(|| {
+            run(s, c.as_mut(), &mut sink, &mut |_, _| {});
+        })
+    };
+    allocations(&short);
+    assert_eq!(allocations(&short), allocations(&long));
+}

@@ -1,0 +1,133 @@
+//! Every bad scenario file gets an error that names the file, the key and
+//! what was expected.
+
+use hexapod_sim::Scenario;
+
+fn data(name: &str) -> String {
+    format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn expect(name: &str, parts: &[&str]) {
+    let err = Scenario::load(data(&format!("bad/{name}.toml")))
+        .expect_err(name)
+        .to_string();
+    assert!(
+        err.contains(&format!("{name}.toml")),
+        "file not named: {err}"
+    );
+    for p in parts {
+        assert!(err.contains(p), "{name}: `{p}` not in: {err}");
+    }
+}
+
+#[test]
+fn the_good_file_is_valid() {
+    let s = Scenario::load(data("good.toml")).unwrap();
+    assert_eq!(s.name, "good");
+    assert_eq!(s.ticks(), 2000);
+}
+
+#[test]
+fn missing_scenario_file_is_named() {
+    let err = Scenario::load("no/such.toml").unwrap_err().to_string();
+    assert!(
+        err.contains("cannot read scenario file 'no/such.toml'"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_keys_and_syntax_errors() {
+    expect("unknown_key", &["unknown field `duraton_s`", "line 4"]);
+    expect("syntax_error", &["line 4, column 8"]);
+}
+
+#[test]
+fn the_model_must_load() {
+    expect(
+        "missing_model_file",
+        &["key `model`", "cannot read model file", "nope.toml"],
+    );
+}
+
+#[test]
+fn times_and_rates_must_be_positive() {
+    expect("negative_duration", &["key `duration_s` = -2", "positive"]);
+    expect(
+        "zero_control_rate",
+        &["key `rates.control_hz` = 0", "positive"],
+    );
+    expect(
+        "zero_substeps",
+        &["key `rates.substeps` = 0", "from 1 to 1000"],
+    );
+    expect(
+        "zero_period",
+        &["key `trajectory.sine[0].period_s` = 0", "positive"],
+    );
+}
+
+#[test]
+fn controllers_are_checked() {
+    expect(
+        "unknown_controller",
+        &[
+            "key `controller.kind` = \"fuzzy\"",
+            "\"joint-pd\" or \"computed-torque\"",
+        ],
+    );
+    expect(
+        "gain_of_another_controller",
+        &[
+            "key `controller.stiffness_n_m`",
+            "no such key for a computed-torque controller",
+        ],
+    );
+    expect(
+        "missing_gain",
+        &[
+            "key `controller.natural_frequency_hz` = missing",
+            "computed-torque controller needs it",
+        ],
+    );
+}
+
+#[test]
+fn trajectories_are_checked() {
+    expect(
+        "trajectory_out_of_stroke",
+        &["key `trajectory`", "inside the stroke"],
+    );
+    expect(
+        "bad_circle_plane",
+        &["key `trajectory.circle[0].plane` = \"xw\""],
+    );
+    expect(
+        "nan_amplitude",
+        &["key `trajectory.sine[0].amplitude[1]` = NaN", "finite"],
+    );
+}
+
+#[test]
+fn plant_changes_are_checked() {
+    expect(
+        "bad_payload_mass",
+        &["key `plant.payload[0]`", "platform.mass_kg"],
+    );
+    expect(
+        "wrench_without_duration",
+        &["missing field `duration_s`", "plant.wrench"],
+    );
+    expect(
+        "drift_too_large",
+        &["key `plant.friction.drift_amplitude` = 1.5", "below 1"],
+    );
+}
+
+#[test]
+fn sensors_are_checked() {
+    expect(
+        "unknown_velocity_estimate",
+        &["key `sensors.velocity` = \"psychic\"", "\"difference\""],
+    );
+}
