@@ -28,6 +28,10 @@ pub enum Command {
     Ik(ModelArg),
     /// Forward kinematics: {"lengths":[…], "guess": pose?} → {"position","quaternion","iterations"}.
     Fk(FkArgs),
+    /// Run one scenario: time series CSV, summary.json and plots in --out.
+    Simulate(SimulateArgs),
+    /// Run every scenario in scenarios/ and write a report (index.md, index.html).
+    Reproduce(ReproduceArgs),
     /// Forward and inverse dynamics.
     Dynamics {
         /// Which direction.
@@ -87,4 +91,28 @@ pub struct DynamicsArgs {
     /// Leave the actuator friction out.
     #[arg(long)]
     pub no_friction: bool,
+}
+
+/// `hexapod simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Folder for the outputs; default `runs/<scenario name>`.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `hexapod reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Folder for the report.
+    #[arg(long, default_value = "report")]
+    pub out: PathBuf,
+    /// Folder of the scenario files to run.
+    #[arg(long, default_value = "scenarios")]
+    pub scenarios: PathBuf,
+    /// How many scenarios run at once; default the number of cores.
+    #[arg(long)]
+    pub jobs: Option<usize>,
 }

@@ -16,7 +16,8 @@ use args::{Cli, Command, DynamicsCommand};
 pub enum Outcome {
     /// Everything went through.
     Success,
-    /// Some batch lines failed (each got its `{"error": …}` line).
+    /// Some batch lines failed (each got its `{"error": …}` line), or a
+    /// simulation stopped early (its outputs are written all the same).
     SomeLinesFailed,
 }
 
@@ -26,6 +27,8 @@ fn main() -> ExitCode {
         Command::Check(a) => commands::check::run(&a),
         Command::Ik(a) => commands::ik::run(&a),
         Command::Fk(a) => commands::fk::run(&a),
+        Command::Simulate(a) => commands::simulate::run(&a),
+        Command::Reproduce(a) => commands::reproduce::run(&a),
         Command::Dynamics { command } => match command {
             DynamicsCommand::Forward(a) => commands::dynamics::forward(&a),
             DynamicsCommand::Inverse(a) => commands::dynamics::inverse(&a),

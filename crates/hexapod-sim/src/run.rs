@@ -209,6 +209,15 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
+/// Seconds since `clock`, which moves to now.
+#[inline]
+fn lap(clock: &mut Instant) -> f64 {
+    let now = Instant::now();
+    let dt = (now - *clock).as_secs_f64();
+    *clock = now;
+    dt
+}
+
 fn finite_state(s: &PlantState) -> bool {
     s.pose.position_m.iter().all(|x| x.is_finite())
         && s.pose.rotation.coords.iter().all(|x| x.is_finite())
@@ -305,6 +314,8 @@ pub fn run(
     let mut done = 0;
     let report_every = (ticks / 100).max(1);
     let loop_start = Instant::now();
+    // true leg lengths and rates of the current state, kept from the stroke check
+    let (mut q, mut qd) = plant.legs(&state);
 
     for k in 0..ticks {
         if stop.is_some() {
@@ -313,9 +324,8 @@ pub fn run(
         let t = k as f64 * period;
         plant.advance_to(t);
 
-        // sensors
-        let clock = Instant::now();
-        let (q, qd) = plant.legs(&state);
+        // sensors (each phase is timed from the previous phase's end)
+        let mut clock = Instant::now();
         let measured = match sensors.measure(&state.pose, &state.twist, &q, &qd, period) {
             Ok(m) => m,
             Err(error) => {
@@ -323,19 +333,17 @@ pub fn run(
                 break;
             }
         };
-        timing.sensors_s += clock.elapsed().as_secs_f64();
+        timing.sensors_s += lap(&mut clock);
 
         // reference now and at the middle of the hold
-        let clock = Instant::now();
         let (x, xd, xdd) = scenario.trajectory.evaluate(t);
         let reference = Reference::from_coordinates(model, &mut ref_data, t, &x, &xd, &xdd);
         let (x, xd, xdd) = scenario.trajectory.evaluate(t + 0.5 * period);
         let reference_mid =
             Reference::from_coordinates(model, &mut ref_data, t + 0.5 * period, &x, &xd, &xdd);
-        timing.reference_s += clock.elapsed().as_secs_f64();
+        timing.reference_s += lap(&mut clock);
 
         // controller (chokepoint 1: its output must be finite)
-        let clock = Instant::now();
         let input = ControlInput {
             time_s: t,
             period_s: period,
@@ -345,7 +353,7 @@ pub fn run(
         };
         let command = controller.step(&input);
         controller.signals(&mut signals);
-        timing.controller_s += clock.elapsed().as_secs_f64();
+        timing.controller_s += lap(&mut clock);
         if !command.iter().all(|f| f.is_finite()) {
             stop = Some(StopReason::NonFinite {
                 quantity: "controller output",
@@ -375,8 +383,7 @@ pub fn run(
             s.add(err[i]);
         }
 
-        // record the tick
-        let clock = Instant::now();
+        // record the tick (the error bookkeeping above counts as recording)
         row[0] = t;
         for i in 0..6 {
             row[1 + i] = reference.coordinates[i];
@@ -393,7 +400,7 @@ pub fn run(
                 time_s: t,
             });
         }
-        timing.recording_s += clock.elapsed().as_secs_f64();
+        timing.recording_s += lap(&mut clock);
         done = k + 1;
 
         // scenario limits
@@ -424,7 +431,6 @@ pub fn run(
         }
 
         // plant: RK4 substeps with the command held (chokepoint 2 after each)
-        let clock = Instant::now();
         for s in 0..scenario.substeps {
             let ts = t + s as f64 * h;
             state = rk4_step(&mut plant, &state, ts, h, &target);
@@ -438,7 +444,7 @@ pub fn run(
                 });
                 break;
             }
-            let (q, _) = plant.legs(&state);
+            (q, qd) = plant.legs(&state);
             if let Some(leg) = (0..6).find(|&i| !plant.model().legs()[i].stroke.contains(q[i])) {
                 stop = Some(StopReason::LegOutOfStroke {
                     leg,
@@ -448,7 +454,7 @@ pub fn run(
                 break;
             }
         }
-        timing.dynamics_s += clock.elapsed().as_secs_f64();
+        timing.dynamics_s += lap(&mut clock);
         if k % report_every == 0 {
             progress(k, ticks);
         }

@@ -85,8 +85,11 @@ impl Component {
                 phase_rad,
             } => {
                 let w = TAU / period_s;
-                let s = phase_rad.map(|p| (w * t + p).sin());
-                let c = phase_rad.map(|p| (w * t + p).cos());
+                let mut s = Vector6::zeros();
+                let mut c = Vector6::zeros();
+                for i in 0..6 {
+                    (s[i], c[i]) = (w * t + phase_rad[i]).sin_cos();
+                }
                 (
                     amplitude.component_mul(&s),
                     amplitude.component_mul(&c) * w,

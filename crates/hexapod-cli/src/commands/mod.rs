@@ -4,6 +4,8 @@ pub mod check;
 pub mod dynamics;
 pub mod fk;
 pub mod ik;
+pub mod reproduce;
+pub mod simulate;
 
 use anyhow::{Context, Result};
 use hexapod_core::Model;

@@ -15,6 +15,8 @@ use crate::pose::{Pose, TaskVector};
 ///
 /// The platform's spatial inertia about its origin, `[mE, −m[r_c]×; m[r_c]×, I_o]`,
 /// plus each leg's effective inertia `Mᵢ` (3×3) through `Jₐᵢ = [E, −[rᵢ]×]`.
+/// The lower-left block is the transpose of the upper-right one (`M` is
+/// symmetric because every `Mᵢ` is).
 pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data) -> &'d Matrix6<f64> {
     debug_assert!(data.belongs_to(model));
     let body = model.platform();
@@ -22,28 +24,26 @@ pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data) -> &'d Matrix6<f64> {
     let m = body.mass_kg;
     let mrc = skew(&(r * body.com_m)) * m;
     let i_o = r * body.inertia_origin_kg_m2() * r.transpose();
-    let mm = &mut data.mass_matrix;
-    mm.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(Matrix3::identity() * m));
-    mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-mrc));
-    mm.fixed_view_mut::<3, 3>(3, 0).copy_from(&mrc);
-    mm.fixed_view_mut::<3, 3>(3, 3).copy_from(&i_o);
 
-    // legs: Jₐᵢᵀ Mᵢ Jₐᵢ
+    // legs: Jₐᵢᵀ Mᵢ Jₐᵢ = [Mᵢ, −Mᵢ[rᵢ]×; [rᵢ]×Mᵢ, −[rᵢ]×Mᵢ[rᵢ]×], summed in 3×3 blocks
+    let mut top_left = Matrix3::identity() * m;
+    let mut top_right = -mrc;
+    let mut bottom_right = i_o;
     for (i, spec) in model.legs().iter().enumerate() {
         let ld = &data.legs[i];
         let mi = leg::effective_inertia(spec, ld);
         let s = skew(&ld.arm_b_m);
         let mis = mi * s;
-        let mut block = mm.fixed_view_mut::<3, 3>(0, 0);
-        block += mi;
-        let mut block = mm.fixed_view_mut::<3, 3>(0, 3);
-        block -= mis;
-        let mut block = mm.fixed_view_mut::<3, 3>(3, 0);
-        block += s * mi;
-        let mut block = mm.fixed_view_mut::<3, 3>(3, 3);
-        block -= s * mis;
+        top_left += mi;
+        top_right -= mis;
+        bottom_right -= s * mis;
     }
+    let mm = &mut data.mass_matrix;
+    mm.fixed_view_mut::<3, 3>(0, 0).copy_from(&top_left);
+    mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&top_right);
+    mm.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&top_right.transpose());
+    mm.fixed_view_mut::<3, 3>(3, 3).copy_from(&bottom_right);
     &data.mass_matrix
 }
 

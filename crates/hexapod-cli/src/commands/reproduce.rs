@@ -1,0 +1,97 @@
+//! `hexapod reproduce [--out DIR]`: every scenario in `scenarios/`, in
+//! parallel, and one report of them all.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use anyhow::{bail, Context, Result};
+use hexapod_report::RunReport;
+use hexapod_sim::Scenario;
+
+use super::simulate::{bar, run_into};
+use crate::args::ReproduceArgs;
+use crate::Outcome;
+
+/// Run the command.
+pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
+    // the scenarios, in name order; a file that does not load is an error
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&args.scenarios)
+        .with_context(|| {
+            format!(
+                "cannot read the scenario folder '{}'",
+                args.scenarios.display()
+            )
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        bail!(
+            "no scenario files (*.toml) in '{}'",
+            args.scenarios.display()
+        );
+    }
+    let scenarios = files
+        .iter()
+        .map(|f| Scenario::load(f).map_err(anyhow::Error::from))
+        .collect::<Result<Vec<_>>>()?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create '{}'", args.out.display()))?;
+
+    // run them on a pool of workers taking the next scenario in turn
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, scenarios.len());
+    let total: u64 = scenarios.iter().map(|s| s.ticks() as u64).sum();
+    let progress = bar(total, "reproduce");
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<RunReport>>>> =
+        Mutex::new((0..scenarios.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(s) = scenarios.get(k) else { break };
+                let dir = args.out.join(&s.name);
+                let bar = progress.clone();
+                let r = run_into(s, &dir, &s.name, &mut |n| bar.inc(n)).map(|(_, report)| report);
+                results
+                    .lock()
+                    .expect("no worker panics while holding the lock")[k] = Some(r);
+            });
+        }
+    });
+    progress.finish_and_clear();
+
+    let mut runs = Vec::new();
+    for (s, r) in scenarios
+        .iter()
+        .zip(results.into_inner().expect("workers are done"))
+    {
+        let r = r.expect("every scenario was taken by a worker");
+        runs.push(r.with_context(|| format!("scenario '{}'", s.name))?);
+    }
+    let notes = vec![format!(
+        "{} scenarios from '{}', run by hexapod {} with {} workers. Errors are reference minus actual, \
+         from the true plant state at every control tick; forces are the commanded ones.",
+        runs.len(),
+        args.scenarios.display(),
+        env!("CARGO_PKG_VERSION"),
+        jobs
+    )];
+    hexapod_report::write_index(&args.out, "hexapod: reproduced experiments", &runs, &notes)?;
+    println!("report: {}", args.out.join("index.html").display());
+    for run in &runs {
+        let s = &run.summary;
+        println!(
+            "  {:<48} RMS position error {:.3e} m  {}",
+            s.scenario,
+            s.tracking.rms_position_error_m,
+            s.stopped.as_deref().unwrap_or("")
+        );
+    }
+    Ok(Outcome::Success)
+}

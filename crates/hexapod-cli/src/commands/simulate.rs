@@ -1,0 +1,98 @@
+//! `hexapod simulate SCENARIO [--out DIR]`: one run, its time series, summary
+//! and plots.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use hexapod_report::RunReport;
+use hexapod_sim::{MemorySink, Outcome, Scenario, Summary};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::args::SimulateArgs;
+use crate::Outcome as CommandOutcome;
+
+/// Run `scenario` into `dir` (created if needed): `timeseries.csv`,
+/// `summary.json` and the plots. `folder` is `dir` as the report links it.
+/// `progress(ticks_done_since_last_call)` follows the run.
+///
+/// The loop records to memory and the CSV is written when the run ends (also
+/// when it stops early): formatting 37 numbers a tick costs more than the
+/// simulation itself and would slow the loop through the caches it evicts.
+pub fn run_into(
+    scenario: &Scenario,
+    dir: &Path,
+    folder: &str,
+    progress: &mut dyn FnMut(u64),
+) -> Result<(Outcome, RunReport)> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create '{}'", dir.display()))?;
+    let mut memory = MemorySink::with_capacity(scenario.ticks());
+    let mut controller = scenario.controller.build(&scenario.model);
+    let mut last = 0;
+    let outcome = hexapod_sim::run(
+        scenario,
+        controller.as_mut(),
+        &mut memory,
+        &mut |done, _| {
+            progress((done - last) as u64);
+            last = done;
+        },
+    );
+    let csv_path = dir.join("timeseries.csv");
+    memory
+        .write_csv(&csv_path)
+        .with_context(|| format!("cannot write '{}'", csv_path.display()))?;
+    let summary = Summary::new(scenario, &outcome);
+    let report = hexapod_report::write_run(dir, folder, &summary, &memory)?;
+    Ok((outcome, report))
+}
+
+/// A progress bar on a terminal; hidden when stderr is not one.
+pub fn bar(len: u64, prefix: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:40}] {percent:>3}% {elapsed_precise}")
+            .expect("a fixed template parses")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(prefix.to_string());
+    bar
+}
+
+/// Run the command.
+pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
+    let scenario = Scenario::load(&args.scenario)?;
+    let dir = match &args.out {
+        Some(d) => d.clone(),
+        None => Path::new("runs").join(&scenario.name),
+    };
+    let progress = bar(scenario.ticks() as u64, &scenario.name);
+    let (outcome, report) = run_into(&scenario, &dir, ".", &mut |n| progress.inc(n))?;
+    progress.finish_and_clear();
+    let s = &report.summary;
+    println!("{} ({}): {}", s.scenario, s.controller, dir.display());
+    println!(
+        "  simulated {:.3} s in {:.4} s ({:.0}× real time)",
+        s.duration_s, s.wall_time_s, s.timing.real_time_factor
+    );
+    println!(
+        "  position error RMS {:.3e} m, max {:.3e} m; orientation error RMS {:.3e} rad, max {:.3e} rad",
+        s.tracking.rms_position_error_m,
+        s.tracking.max_position_error_m,
+        s.tracking.rms_orientation_error_rad,
+        s.tracking.max_orientation_error_rad
+    );
+    println!(
+        "  peak force {:.1} N, saturated {:.3} s",
+        s.peak_force_n, s.saturation_time_s
+    );
+    match &outcome.stop {
+        None => Ok(CommandOutcome::Success),
+        Some(reason) => {
+            eprintln!(
+                "hexapod: the run stopped early: {reason} (outputs so far are in {})",
+                dir.display()
+            );
+            Ok(CommandOutcome::SomeLinesFailed)
+        }
+    }
+}

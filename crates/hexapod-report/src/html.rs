@@ -1,0 +1,65 @@
+//! `index.html`: one self-contained page — the table and every plot inline.
+
+use std::path::Path;
+
+use crate::{table, ReportError, RunReport};
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The HTML report; reads the plots from `dir` to inline them.
+pub fn index(
+    dir: &Path,
+    title: &str,
+    runs: &[RunReport],
+    notes: &[String],
+) -> Result<String, ReportError> {
+    let mut h = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n\
+         <style>body{{font-family:sans-serif;margin:2em;max-width:1400px}}\
+         table{{border-collapse:collapse;font-size:13px}}td,th{{border:1px solid #bbb;padding:3px 6px;text-align:right}}\
+         td:first-child,td:nth-child(2),td:nth-child(4){{text-align:left}}th{{background:#eee}}\
+         svg{{max-width:100%;height:auto;display:block;margin:1em 0}}</style></head><body>\n<h1>{0}</h1>\n",
+        escape(title)
+    );
+    for n in notes {
+        h.push_str(&format!("<p>{}</p>\n", escape(n)));
+    }
+    h.push_str("<table><tr>");
+    for head in table::HEADERS {
+        h.push_str(&format!("<th>{}</th>", escape(head)));
+    }
+    h.push_str("</tr>\n");
+    for run in runs {
+        h.push_str("<tr>");
+        for (i, cell) in table::row(run).iter().enumerate() {
+            if i == 0 {
+                h.push_str(&format!("<td><a href=\"#{0}\">{0}</a></td>", escape(cell)));
+            } else {
+                h.push_str(&format!("<td>{}</td>", escape(cell)));
+            }
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+    for run in runs {
+        let s = &run.summary;
+        h.push_str(&format!(
+            "<h2 id=\"{0}\">{0}</h2>\n<p>{1}</p>\n",
+            escape(&s.scenario),
+            escape(&s.description)
+        ));
+        for (file, _) in &run.plots {
+            let path = dir.join(&run.folder).join(file);
+            let svg = std::fs::read_to_string(&path)
+                .map_err(|source| ReportError::Io { path, source })?;
+            h.push_str(&svg);
+            h.push('\n');
+        }
+    }
+    h.push_str("</body></html>\n");
+    Ok(h)
+}

@@ -1,0 +1,29 @@
+//! `index.md`: the table of key figures and links to every plot.
+
+use crate::{table, RunReport};
+
+/// The Markdown report.
+pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
+    let mut md = format!("# {title}\n\n");
+    for n in notes {
+        md.push_str(n);
+        md.push_str("\n\n");
+    }
+    md.push_str(&format!("| {} |\n", table::HEADERS.join(" | ")));
+    md.push_str(&format!("|{}\n", " --- |".repeat(table::HEADERS.len())));
+    for run in runs {
+        md.push_str(&format!("| {} |\n", table::row(run).join(" | ")));
+    }
+    for run in runs {
+        let s = &run.summary;
+        md.push_str(&format!("\n## {}\n\n{}\n\n", s.scenario, s.description));
+        md.push_str(&format!(
+            "Files: [`summary.json`]({0}/summary.json), [`timeseries.csv`]({0}/timeseries.csv)\n\n",
+            run.folder
+        ));
+        for (file, title) in &run.plots {
+            md.push_str(&format!("![{title}]({}/{file})\n\n", run.folder));
+        }
+    }
+    md
+}

@@ -1,0 +1,267 @@
+//! SVG plots of a run, drawn from the recorded columns. Long series are
+//! reduced to the minimum and maximum of each of at most 1500 buckets, which
+//! keeps every peak (and every chattering band) visible in a small file.
+
+use std::path::Path;
+
+use hexapod_sim::MemorySink;
+use plotters::prelude::*;
+
+use crate::ReportError;
+
+/// A plot drawer: returns whether it drew anything.
+pub type Draw = fn(&MemorySink, &Path, &str) -> Result<bool, ReportError>;
+
+/// Every plot of a run: file name, title, drawer.
+pub const PLOTS: [(&str, &str, Draw); 4] = [
+    ("tracking.svg", "Reference and actual pose", tracking),
+    ("errors.svg", "Tracking errors", errors),
+    ("forces.svg", "Leg forces", forces),
+    ("signals.svg", "Controller signals", signals),
+];
+
+const BUCKETS: usize = 1500;
+const AXES: [(&str, &str); 6] = [
+    ("x_m", "x [m]"),
+    ("y_m", "y [m]"),
+    ("z_m", "z [m]"),
+    ("roll_rad", "roll [rad]"),
+    ("pitch_rad", "pitch [rad]"),
+    ("yaw_rad", "yaw [rad]"),
+];
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Keep the min and max of each bucket, in time order.
+fn reduce(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    let n = t.len().min(y.len());
+    if n <= 2 * BUCKETS {
+        return t.iter().zip(y).map(|(a, b)| (*a, *b)).collect();
+    }
+    let size = n.div_ceil(BUCKETS);
+    let mut out = Vec::with_capacity(2 * BUCKETS);
+    for start in (0..n).step_by(size) {
+        let end = (start + size).min(n);
+        let (mut lo, mut hi) = (start, start);
+        for i in start..end {
+            if y[i] < y[lo] {
+                lo = i;
+            }
+            if y[i] > y[hi] {
+                hi = i;
+            }
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push((t[a], y[a]));
+        if b != a {
+            out.push((t[b], y[b]));
+        }
+    }
+    out
+}
+
+fn range(series: &[&[f64]]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in series {
+        for &v in s.iter().filter(|v| v.is_finite()) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-12 * hi.abs().max(1.0)).max(1e-15);
+    (lo - pad, hi + pad)
+}
+
+fn err(path: &Path, e: impl std::fmt::Display) -> ReportError {
+    ReportError::Plot {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// One panel: a few named series over time.
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+    y_label: &str,
+    t: &[f64],
+    series: &[(&str, &[f64])],
+) -> Result<(), String> {
+    let t_end = t.last().copied().unwrap_or(1.0).max(1e-9);
+    let all: Vec<&[f64]> = series.iter().map(|(_, s)| *s).collect();
+    let (lo, hi) = range(&all);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 15))
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(62)
+        .build_cartesian_2d(0.0..t_end, lo..hi)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("time [s]")
+        .y_desc(y_label)
+        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .label_style(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (k, (name, y)) in series.iter().enumerate() {
+        let color = COLORS[k % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(reduce(t, y), color.stroke_width(1)))
+            .map_err(|e| e.to_string())?
+            .label(*name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+    }
+    if series.len() > 1 {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", 11))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// A panel to draw: caption, y-axis label, named series.
+type Panel = (String, String, Vec<(String, Vec<f64>)>);
+
+fn grid(
+    path: &Path,
+    title: &str,
+    panels: &[Panel],
+    t: &[f64],
+) -> Result<(), ReportError> {
+    let cols = panels.len().clamp(1, 3);
+    let rows = panels.len().div_ceil(cols);
+    // a lone panel gets the room a whole row of three would have
+    let (w, h) = if panels.len() == 1 {
+        (1000, 420)
+    } else {
+        (420, 300)
+    };
+    let size = (w * cols as u32, h * rows as u32 + 30);
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(path, e))?;
+    let root = root
+        .titled(title, ("sans-serif", 18))
+        .map_err(|e| err(path, e))?;
+    let areas = root.split_evenly((rows, cols));
+    for (area, (caption, ylabel, series)) in areas.iter().zip(panels) {
+        let refs: Vec<(&str, &[f64])> = series
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.as_slice()))
+            .collect();
+        panel(area, caption, ylabel, t, &refs).map_err(|e| err(path, e))?;
+    }
+    root.present().map_err(|e| err(path, e))
+}
+
+fn column(sink: &MemorySink, name: &str) -> Vec<f64> {
+    sink.column(name).unwrap_or_default()
+}
+
+/// Reference against actual pose, one panel per coordinate.
+pub fn tracking(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+    let t = column(sink, "time_s");
+    let panels: Vec<_> = AXES
+        .iter()
+        .map(|(c, label)| {
+            (
+                label.to_string(),
+                label.to_string(),
+                vec![
+                    ("reference".to_string(), column(sink, &format!("ref_{c}"))),
+                    ("actual".to_string(), column(sink, c)),
+                ],
+            )
+        })
+        .collect();
+    grid(
+        path,
+        &format!("{scenario}: reference and actual pose"),
+        &panels,
+        &t,
+    )?;
+    Ok(true)
+}
+
+/// Tracking error (reference − actual) per coordinate.
+pub fn errors(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+    let t = column(sink, "time_s");
+    let panels: Vec<_> = AXES
+        .iter()
+        .map(|(c, label)| {
+            (
+                format!("error in {label}"),
+                label.to_string(),
+                vec![("error".to_string(), column(sink, &format!("err_{c}")))],
+            )
+        })
+        .collect();
+    grid(
+        path,
+        &format!("{scenario}: tracking error (reference − actual)"),
+        &panels,
+        &t,
+    )?;
+    Ok(true)
+}
+
+/// Commanded force of every leg.
+pub fn forces(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+    let t = column(sink, "time_s");
+    let series = (1..=6)
+        .map(|i| {
+            (
+                format!("leg {i}"),
+                column(sink, &format!("force_cmd_leg{i}_n")),
+            )
+        })
+        .collect();
+    grid(
+        path,
+        &format!("{scenario}: commanded leg forces"),
+        &[("leg forces".to_string(), "force [N]".to_string(), series)],
+        &t,
+    )?;
+    Ok(true)
+}
+
+/// The controller's own signals, one panel each (at most 12); nothing when it has none.
+pub fn signals(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+    let names: Vec<String> = sink
+        .columns()
+        .iter()
+        .skip(hexapod_sim::run::columns(&[]).len())
+        .cloned()
+        .collect();
+    if names.is_empty() {
+        return Ok(false);
+    }
+    let t = column(sink, "time_s");
+    let panels: Vec<_> = names
+        .iter()
+        .take(12)
+        .map(|n| (n.clone(), n.clone(), vec![(n.clone(), column(sink, n))]))
+        .collect();
+    grid(
+        path,
+        &format!("{scenario}: controller signals"),
+        &panels,
+        &t,
+    )?;
+    Ok(true)
+}
