@@ -138,12 +138,7 @@ fn panel<DB: DrawingBackend>(
 /// A panel to draw: caption, y-axis label, named series.
 type Panel = (String, String, Vec<(String, Vec<f64>)>);
 
-fn grid(
-    path: &Path,
-    title: &str,
-    panels: &[Panel],
-    t: &[f64],
-) -> Result<(), ReportError> {
+fn grid(path: &Path, title: &str, panels: &[Panel], t: &[f64]) -> Result<(), ReportError> {
     let cols = panels.len().clamp(1, 3);
     let rows = panels.len().div_ceil(cols);
     // a lone panel gets the room a whole row of three would have
