@@ -37,7 +37,11 @@ pub fn index(
         h.push_str("<tr>");
         for (i, cell) in table::row(run).iter().enumerate() {
             if i == 0 {
-                h.push_str(&format!("<td><a href=\"#{0}\">{0}</a></td>", escape(cell)));
+                h.push_str(&format!(
+                    "<td><a href=\"#{}\">{}</a></td>",
+                    escape(&run.folder),
+                    escape(cell)
+                ));
             } else {
                 h.push_str(&format!("<td>{}</td>", escape(cell)));
             }
@@ -48,8 +52,10 @@ pub fn index(
     for run in runs {
         let s = &run.summary;
         h.push_str(&format!(
-            "<h2 id=\"{0}\">{0}</h2>\n<p>{1}</p>\n",
+            "<h2 id=\"{}\">{} · {}</h2>\n<p>{}</p>\n",
+            escape(&run.folder),
             escape(&s.scenario),
+            escape(&s.controller),
             escape(&s.description)
         ));
         for (file, _) in &run.plots {

@@ -16,7 +16,10 @@ pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
     }
     for run in runs {
         let s = &run.summary;
-        md.push_str(&format!("\n## {}\n\n{}\n\n", s.scenario, s.description));
+        md.push_str(&format!(
+            "\n## {} · {}\n\n{}\n\n",
+            s.scenario, s.controller, s.description
+        ));
         md.push_str(&format!(
             "Files: [`summary.json`]({0}/summary.json), [`timeseries.csv`]({0}/timeseries.csv)\n\n",
             run.folder

@@ -17,7 +17,7 @@ fn bench(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("computed_torque_sine_10s", |b| {
         b.iter(|| {
-            let mut ctl = s.controller.build(&s.model);
+            let mut ctl = s.controller().build(&s.model);
             let mut sink = MemorySink::with_capacity(s.ticks());
             run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {}).ticks
         })
@@ -25,7 +25,7 @@ fn bench(c: &mut Criterion) {
     group.finish();
 
     // one more run to show where the time goes
-    let mut ctl = s.controller.build(&s.model);
+    let mut ctl = s.controller().build(&s.model);
     let mut sink = MemorySink::with_capacity(s.ticks());
     let out = run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {});
     let steps = (out.ticks * s.substeps) as f64;

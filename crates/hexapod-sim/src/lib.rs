@@ -19,5 +19,5 @@ pub mod trajectory;
 
 pub use record::{CsvSink, MemorySink, Sink, Tee};
 pub use run::{run, Outcome, StopReason};
-pub use scenario::{ControllerSpec, Scenario, ScenarioError};
+pub use scenario::{ControllerEntry, ControllerSpec, Scenario, ScenarioError};
 pub use summary::Summary;

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::run::{ErrorStats, Outcome};
-use crate::scenario::Scenario;
+use crate::scenario::{ControllerEntry, Scenario};
 
 /// Errors of one pose coordinate.
 #[derive(Debug, Clone, Serialize)]
@@ -58,7 +58,7 @@ pub struct Summary {
     pub scenario: String,
     /// Scenario description.
     pub description: String,
-    /// The controller's name.
+    /// The run's label: the controller's name unless the scenario names it.
     pub controller: String,
     /// The scenario's controller kind.
     pub controller_kind: String,
@@ -101,8 +101,8 @@ fn axis(s: &ErrorStats) -> AxisErrors {
 }
 
 impl Summary {
-    /// The summary of `outcome`, a run of `scenario`.
-    pub fn new(scenario: &Scenario, outcome: &Outcome) -> Self {
+    /// The summary of `outcome`, the run of `entry` in `scenario`.
+    pub fn new(scenario: &Scenario, entry: &ControllerEntry, outcome: &Outcome) -> Self {
         let t = &outcome.tracking;
         let per_axis = crate::run::AXES
             .iter()
@@ -114,8 +114,8 @@ impl Summary {
         Self {
             scenario: scenario.name.clone(),
             description: scenario.description.clone(),
-            controller: outcome.controller.clone(),
-            controller_kind: scenario.controller.kind().to_string(),
+            controller: entry.label.clone(),
+            controller_kind: entry.spec.kind().to_string(),
             model: scenario.model.name().to_string(),
             duration_s: outcome.simulated_s,
             requested_duration_s: scenario.duration_s,

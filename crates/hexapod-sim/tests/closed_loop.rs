@@ -28,7 +28,7 @@ fn computed_torque_tracks_the_sine_below_a_micrometre() {
 #[test]
 fn computed_torque_without_hold_compensation_lags_half_a_tick() {
     let mut s = shipped("flight-sim-computed-torque-sine");
-    if let ControllerSpec::ComputedTorque(g) = &mut s.controller {
+    if let ControllerSpec::ComputedTorque(g) = s.controller_mut() {
         g.hold_compensation = false;
     }
     let (out, _) = simulate(&s);

@@ -131,7 +131,7 @@ fn the_loop_allocates_only_at_setup() {
     let mut long = short.clone();
     long.duration_s = 0.4;
     let allocations = |s: &hexapod_sim::Scenario| {
-        let mut c = s.controller.build(&s.model);
+        let mut c = s.controller().build(&s.model);
         let mut sink = MemorySink::with_capacity(s.ticks());
         count(|| {
             run(s, c.as_mut(), &mut sink, &mut |_, _| {});

@@ -87,7 +87,7 @@ fn leaving_the_stroke_stops_the_run_and_leaves_a_partial_csv() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("timeseries.csv");
     let mut sink = CsvSink::create(&path).unwrap();
-    let mut c = s.controller.build(&s.model);
+    let mut c = s.controller().build(&s.model);
     let out = run(&s, c.as_mut(), &mut sink, &mut |_, _| {});
     drop(sink);
     let Some(StopReason::LegOutOfStroke {

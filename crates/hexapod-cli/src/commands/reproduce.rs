@@ -45,10 +45,13 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .clamp(1, scenarios.len());
-    let total: u64 = scenarios.iter().map(|s| s.ticks() as u64).sum();
+    let total: u64 = scenarios
+        .iter()
+        .map(|s| (s.ticks() * s.controllers.len()) as u64)
+        .sum();
     let progress = bar(total, "reproduce");
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<RunReport>>>> =
+    let results: Mutex<Vec<Option<Result<Vec<RunReport>>>>> =
         Mutex::new((0..scenarios.len()).map(|_| None).collect());
     std::thread::scope(|scope| {
         for _ in 0..jobs {
@@ -57,7 +60,8 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
                 let Some(s) = scenarios.get(k) else { break };
                 let dir = args.out.join(&s.name);
                 let bar = progress.clone();
-                let r = run_into(s, &dir, &s.name, &mut |n| bar.inc(n)).map(|(_, report)| report);
+                let r = run_into(s, &dir, &s.name, &mut |n| bar.inc(n))
+                    .map(|runs| runs.into_iter().map(|(_, report)| report).collect());
                 results
                     .lock()
                     .expect("no worker panics while holding the lock")[k] = Some(r);
@@ -72,7 +76,7 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         .zip(results.into_inner().expect("workers are done"))
     {
         let r = r.expect("every scenario was taken by a worker");
-        runs.push(r.with_context(|| format!("scenario '{}'", s.name))?);
+        runs.extend(r.with_context(|| format!("scenario '{}'", s.name))?);
     }
     let notes = vec![format!(
         "{} scenarios from '{}', run by hexapod {} with {} workers. Errors are reference minus actual, \

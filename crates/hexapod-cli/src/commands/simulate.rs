@@ -11,9 +11,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use crate::args::SimulateArgs;
 use crate::Outcome as CommandOutcome;
 
-/// Run `scenario` into `dir` (created if needed): `timeseries.csv`,
-/// `summary.json` and the plots. `folder` is `dir` as the report links it.
-/// `progress(ticks_done_since_last_call)` follows the run.
+/// Run every controller of `scenario` into `dir` (created if needed):
+/// `timeseries.csv`, `summary.json` and the plots, in `dir` itself for a
+/// scenario with one controller and in `dir/<label>` for each of several.
+/// `folder` is `dir` as the report links it. `progress(ticks_done_since_last_call)`
+/// follows the runs.
 ///
 /// The loop records to memory and the CSV is written when the run ends (also
 /// when it stops early): formatting 37 numbers a tick costs more than the
@@ -23,27 +25,38 @@ pub fn run_into(
     dir: &Path,
     folder: &str,
     progress: &mut dyn FnMut(u64),
-) -> Result<(Outcome, RunReport)> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create '{}'", dir.display()))?;
-    let mut memory = MemorySink::with_capacity(scenario.ticks());
-    let mut controller = scenario.controller.build(&scenario.model);
-    let mut last = 0;
-    let outcome = hexapod_sim::run(
-        scenario,
-        controller.as_mut(),
-        &mut memory,
-        &mut |done, _| {
-            progress((done - last) as u64);
-            last = done;
-        },
-    );
-    let csv_path = dir.join("timeseries.csv");
-    memory
-        .write_csv(&csv_path)
-        .with_context(|| format!("cannot write '{}'", csv_path.display()))?;
-    let summary = Summary::new(scenario, &outcome);
-    let report = hexapod_report::write_run(dir, folder, &summary, &memory)?;
-    Ok((outcome, report))
+) -> Result<Vec<(Outcome, RunReport)>> {
+    let mut runs = Vec::new();
+    let several = scenario.controllers.len() > 1;
+    for entry in &scenario.controllers {
+        let (dir, folder) = if several {
+            (dir.join(entry.slug()), format!("{folder}/{}", entry.slug()))
+        } else {
+            (dir.to_path_buf(), folder.to_string())
+        };
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create '{}'", dir.display()))?;
+        let mut memory = MemorySink::with_capacity(scenario.ticks());
+        let mut controller = entry.spec.build(&scenario.model);
+        let mut last = 0;
+        let outcome = hexapod_sim::run(
+            scenario,
+            controller.as_mut(),
+            &mut memory,
+            &mut |done, _| {
+                progress((done - last) as u64);
+                last = done;
+            },
+        );
+        let csv_path = dir.join("timeseries.csv");
+        memory
+            .write_csv(&csv_path)
+            .with_context(|| format!("cannot write '{}'", csv_path.display()))?;
+        let summary = Summary::new(scenario, entry, &outcome);
+        let report = hexapod_report::write_run(&dir, &folder, &summary, &memory)?;
+        runs.push((outcome, report));
+    }
+    Ok(runs)
 }
 
 /// A progress bar on a terminal; hidden when stderr is not one.
@@ -65,34 +78,42 @@ pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
         Some(d) => d.clone(),
         None => Path::new("runs").join(&scenario.name),
     };
-    let progress = bar(scenario.ticks() as u64, &scenario.name);
-    let (outcome, report) = run_into(&scenario, &dir, ".", &mut |n| progress.inc(n))?;
+    let total = (scenario.ticks() * scenario.controllers.len()) as u64;
+    let progress = bar(total, &scenario.name);
+    let runs = run_into(&scenario, &dir, ".", &mut |n| progress.inc(n))?;
     progress.finish_and_clear();
-    let s = &report.summary;
-    println!("{} ({}): {}", s.scenario, s.controller, dir.display());
-    println!(
-        "  simulated {:.3} s in {:.4} s ({:.0}× real time)",
-        s.duration_s, s.wall_time_s, s.timing.real_time_factor
-    );
-    println!(
-        "  position error RMS {:.3e} m, max {:.3e} m; orientation error RMS {:.3e} rad, max {:.3e} rad",
-        s.tracking.rms_position_error_m,
-        s.tracking.max_position_error_m,
-        s.tracking.rms_orientation_error_rad,
-        s.tracking.max_orientation_error_rad
-    );
-    println!(
-        "  peak force {:.1} N, saturated {:.3} s",
-        s.peak_force_n, s.saturation_time_s
-    );
-    match &outcome.stop {
-        None => Ok(CommandOutcome::Success),
-        Some(reason) => {
+    let mut result = CommandOutcome::Success;
+    for (outcome, report) in &runs {
+        let s = &report.summary;
+        println!(
+            "{} ({}): {}",
+            s.scenario,
+            s.controller,
+            dir.join(&report.folder).display()
+        );
+        println!(
+            "  simulated {:.3} s in {:.4} s ({:.0}× real time)",
+            s.duration_s, s.wall_time_s, s.timing.real_time_factor
+        );
+        println!(
+            "  position error RMS {:.3e} m, max {:.3e} m; orientation error RMS {:.3e} rad, max {:.3e} rad",
+            s.tracking.rms_position_error_m,
+            s.tracking.max_position_error_m,
+            s.tracking.rms_orientation_error_rad,
+            s.tracking.max_orientation_error_rad
+        );
+        println!(
+            "  peak force {:.1} N, saturated {:.3} s",
+            s.peak_force_n, s.saturation_time_s
+        );
+        if let Some(reason) = &outcome.stop {
             eprintln!(
-                "hexapod: the run stopped early: {reason} (outputs so far are in {})",
-                dir.display()
+                "hexapod: the run of {} stopped early: {reason} (outputs so far are in {})",
+                s.controller,
+                dir.join(&report.folder).display()
             );
-            Ok(CommandOutcome::SomeLinesFailed)
+            result = CommandOutcome::SomeLinesFailed;
         }
     }
+    Ok(result)
 }

@@ -24,8 +24,10 @@ pub struct ScenarioFile {
     pub rates: RatesFile,
     /// The reference motion.
     pub trajectory: TrajectoryFile,
-    /// The controller and its gains.
-    pub controller: ControllerFile,
+    /// The controller and its gains (or give `[[controllers]]`).
+    pub controller: Option<ControllerFile>,
+    /// Several controllers, each run on the same plant and reference.
+    pub controllers: Option<Vec<ControllerFile>>,
     /// What the controller does not know.
     #[serde(default)]
     pub plant: PlantFile,
@@ -124,6 +126,8 @@ pub struct ConstantFile {
 pub struct ControllerFile {
     /// `"joint-pd"` or `"computed-torque"`.
     pub kind: String,
+    /// Name of this run in outputs; default the controller's own name.
+    pub label: Option<String>,
     /// joint-pd: stiffness [N/m].
     pub stiffness_n_m: Option<f64>,
     /// joint-pd: damping [N·s/m].

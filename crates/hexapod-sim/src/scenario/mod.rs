@@ -47,6 +47,33 @@ impl ControllerSpec {
     }
 }
 
+/// One controller of a scenario, with the name its run goes by.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerEntry {
+    /// Name of the run in outputs (the `label` key, else the controller's name).
+    pub label: String,
+    /// Whether the label was given in the file.
+    pub labelled: bool,
+    /// The controller and its gains.
+    pub spec: ControllerSpec,
+}
+
+impl ControllerEntry {
+    /// A folder name for this run: the label in lowercase with every run of
+    /// other characters than letters and digits turned into one `-`.
+    pub fn slug(&self) -> String {
+        let mut out = String::new();
+        for c in self.label.chars() {
+            if c.is_ascii_alphanumeric() {
+                out.push(c.to_ascii_lowercase());
+            } else if !out.ends_with('-') {
+                out.push('-');
+            }
+        }
+        out.trim_matches('-').to_string()
+    }
+}
+
 /// Limits that stop a run when passed; `None` means no limit.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Limits {
@@ -79,8 +106,8 @@ pub struct Scenario {
     pub substeps: usize,
     /// The reference.
     pub trajectory: Trajectory,
-    /// The controller.
-    pub controller: ControllerSpec,
+    /// The controllers to run, each on its own copy of the plant.
+    pub controllers: Vec<ControllerEntry>,
     /// The plant's true model from each time on [s], the first from 0.
     pub plant_phases: Vec<(f64, Model)>,
     /// Plant friction.
@@ -115,6 +142,16 @@ impl Scenario {
         let path = path.as_ref();
         let file = validate::parse(text, path)?;
         validate::validate(&file, path)
+    }
+
+    /// The first (often the only) controller.
+    pub fn controller(&self) -> &ControllerSpec {
+        &self.controllers[0].spec
+    }
+
+    /// The first controller, to change its gains.
+    pub fn controller_mut(&mut self) -> &mut ControllerSpec {
+        &mut self.controllers[0].spec
     }
 
     /// Control period [s].

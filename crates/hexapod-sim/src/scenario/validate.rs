@@ -140,7 +140,49 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
 
     let trajectory = trajectory(&ck, &file.trajectory, &model)?;
     check_reference_in_stroke(&ck, &model, &trajectory, duration_s)?;
-    let mut controller = controller(&ck, &file.controller)?;
+    let raw_controllers: Vec<(String, &ControllerFile)> =
+        match (&file.controller, &file.controllers) {
+            (Some(c), None) => vec![("controller".to_string(), c)],
+            (None, Some(list)) if !list.is_empty() => list
+                .iter()
+                .enumerate()
+                .map(|(k, c)| (format!("controllers[{k}]"), c))
+                .collect(),
+            _ => {
+                return Err(ck.invalid(
+                    "controller",
+                    "missing or doubled",
+                    "one `[controller]` table or a non-empty `[[controllers]]` list",
+                ))
+            }
+        };
+    let mut controllers = Vec::new();
+    for (key, c) in raw_controllers {
+        let spec = controller(&ck, &key, c)?;
+        let labelled = c.label.is_some();
+        let label = match &c.label {
+            Some(l) if !l.trim().is_empty() => l.clone(),
+            Some(_) => {
+                return Err(ck.invalid(&format!("{key}.label"), "\"\"", "a non-empty label"))
+            }
+            None => spec.build(&model).name().to_string(),
+        };
+        if controllers
+            .iter()
+            .any(|e: &super::ControllerEntry| e.label == label)
+        {
+            return Err(ck.invalid(
+                &format!("{key}.label"),
+                format!("\"{label}\""),
+                "a label no other controller has",
+            ));
+        }
+        controllers.push(super::ControllerEntry {
+            label,
+            labelled,
+            spec,
+        });
+    }
     let plant_phases = payloads(&ck, file, &model)?;
 
     // friction
@@ -217,8 +259,10 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
     }
 
     // computed torque knows the plant's friction law exactly, regularization included
-    if let ControllerSpec::ComputedTorque(g) = &mut controller {
-        g.friction_smoothing_m_s = friction.smoothing_m_s;
+    for entry in &mut controllers {
+        if let ControllerSpec::ComputedTorque(g) = &mut entry.spec {
+            g.friction_smoothing_m_s = friction.smoothing_m_s;
+        }
     }
     let sensors = sensors(&ck, file)?;
     let initial_offset = ck.vec6("initial.offset", file.initial.offset.unwrap_or([0.0; 6]))?;
@@ -250,7 +294,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
         control_hz,
         substeps: substeps as usize,
         trajectory,
-        controller,
+        controllers,
         plant_phases,
         friction,
         actuator,
@@ -358,29 +402,22 @@ fn check_reference_in_stroke(
     Ok(())
 }
 
-fn controller(ck: &Ck, c: &ControllerFile) -> Result<ControllerSpec, ScenarioError> {
+fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, ScenarioError> {
+    let k = |name: &str| format!("{key}.{name}");
     match c.kind.as_str() {
         "joint-pd" => {
             let kind = "joint-pd";
-            ck.unused(
-                "controller.natural_frequency_hz",
-                &c.natural_frequency_hz,
-                kind,
-            )?;
-            ck.unused("controller.damping_ratio", &c.damping_ratio, kind)?;
-            ck.unused("controller.hold_compensation", &c.hold_compensation, kind)?;
-            ck.unused(
-                "controller.friction_compensation",
-                &c.friction_compensation,
-                kind,
-            )?;
+            ck.unused(&k("natural_frequency_hz"), &c.natural_frequency_hz, kind)?;
+            ck.unused(&k("damping_ratio"), &c.damping_ratio, kind)?;
+            ck.unused(&k("hold_compensation"), &c.hold_compensation, kind)?;
+            ck.unused(&k("friction_compensation"), &c.friction_compensation, kind)?;
             Ok(ControllerSpec::JointPd(JointPdGains {
-                stiffness_n_m: ck.required("controller.stiffness_n_m", c.stiffness_n_m, kind)?,
+                stiffness_n_m: ck.required(&k("stiffness_n_m"), c.stiffness_n_m, kind)?,
                 damping_n_s_m: ck.non_negative(
-                    "controller.damping_n_s_m",
+                    &k("damping_n_s_m"),
                     c.damping_n_s_m.ok_or_else(|| {
                         ck.invalid(
-                            "controller.damping_n_s_m",
+                            &k("damping_n_s_m"),
                             "missing",
                             "a value: a joint-pd controller needs it",
                         )
@@ -391,21 +428,16 @@ fn controller(ck: &Ck, c: &ControllerFile) -> Result<ControllerSpec, ScenarioErr
         }
         "computed-torque" => {
             let kind = "computed-torque";
-            ck.unused("controller.stiffness_n_m", &c.stiffness_n_m, kind)?;
-            ck.unused("controller.damping_n_s_m", &c.damping_n_s_m, kind)?;
-            ck.unused(
-                "controller.gravity_compensation",
-                &c.gravity_compensation,
-                kind,
-            )?;
+            ck.unused(&k("stiffness_n_m"), &c.stiffness_n_m, kind)?;
+            ck.unused(&k("damping_n_s_m"), &c.damping_n_s_m, kind)?;
+            ck.unused(&k("gravity_compensation"), &c.gravity_compensation, kind)?;
             Ok(ControllerSpec::ComputedTorque(ComputedTorqueGains {
                 natural_frequency_hz: ck.required(
-                    "controller.natural_frequency_hz",
+                    &k("natural_frequency_hz"),
                     c.natural_frequency_hz,
                     kind,
                 )?,
-                damping_ratio: ck
-                    .positive("controller.damping_ratio", c.damping_ratio.unwrap_or(1.0))?,
+                damping_ratio: ck.positive(&k("damping_ratio"), c.damping_ratio.unwrap_or(1.0))?,
                 hold_compensation: c.hold_compensation.unwrap_or(true),
                 friction: if c.friction_compensation.unwrap_or(true) {
                     FrictionMode::Included
@@ -416,7 +448,7 @@ fn controller(ck: &Ck, c: &ControllerFile) -> Result<ControllerSpec, ScenarioErr
             }))
         }
         other => Err(ck.invalid(
-            "controller.kind",
+            &k("kind"),
             format!("\"{other}\""),
             "\"joint-pd\" or \"computed-torque\"",
         )),

@@ -20,7 +20,7 @@ pub fn inline(text: &str) -> Scenario {
 
 /// Run a scenario with its own controller into memory.
 pub fn simulate(s: &Scenario) -> (Outcome, MemorySink) {
-    let mut c = s.controller.build(&s.model);
+    let mut c = s.controller().build(&s.model);
     let mut sink = MemorySink::with_capacity(s.ticks());
     let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
     (out, sink)
