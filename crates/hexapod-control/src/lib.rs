@@ -6,13 +6,20 @@
 //!   compensation (the usual flight-simulator motion controller).
 //! - [`computed_torque`]: task-space computed torque with the model, the
 //!   reference for what perfect knowledge gives.
-//! - [`laws`]: pieces shared by controllers (friction compensation over a hold).
+//! - [`adaptive_sliding`]: Wu & Gu's task-space adaptive sliding control.
+//! - [`direct_sliding_mode`]: Iqbal & Bhatti's direct sliding-mode regulator and
+//!   tracker, with sign or boundary layer.
+//! - [`laws`]: pieces shared by controllers (friction over a hold, sat).
 
+pub mod adaptive_sliding;
 pub mod computed_torque;
 pub mod controller;
+pub mod direct_sliding_mode;
 pub mod laws;
 pub mod pd;
 
+pub use adaptive_sliding::{AdaptiveSliding, AdaptiveSlidingGains};
 pub use computed_torque::{ComputedTorque, ComputedTorqueGains};
 pub use controller::{ControlInput, Controller, Measurement, Reference};
+pub use direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
 pub use pd::{JointPd, JointPdGains};

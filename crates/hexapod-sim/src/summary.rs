@@ -5,6 +5,9 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use hexapod_control::adaptive_sliding::{payload_parameters, PAPER_TABLE_1, PAYLOAD_NAMES};
+
+use crate::record::MemorySink;
 use crate::run::{ErrorStats, Outcome};
 use crate::scenario::{ControllerEntry, Scenario};
 
@@ -93,6 +96,28 @@ pub struct Summary {
     pub extra: BTreeMap<String, serde_json::Value>,
 }
 
+/// One identified parameter beside its true value and the paper's.
+#[derive(Debug, Clone, Serialize)]
+pub struct ParameterReport {
+    /// Name (`m`, `Ixx`, `Iyy`, `Izz`, `m_rz`, `m_rz2` for Wu & Gu's payload).
+    pub name: String,
+    /// The plant's value at the end of the run.
+    #[serde(rename = "true")]
+    pub truth: f64,
+    /// The controller's estimate at the end of the run.
+    pub estimate: f64,
+    /// The paper's identified value, where it gives one.
+    pub paper: Option<f64>,
+}
+
+fn rms_max(v: &[f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0);
+    }
+    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    (rms, v.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
+}
+
 fn axis(s: &ErrorStats) -> AxisErrors {
     AxisErrors {
         rms_error: s.rms(),
@@ -101,6 +126,104 @@ fn axis(s: &ErrorStats) -> AxisErrors {
 }
 
 impl Summary {
+    /// Add the keys that depend on the scenario and the controller, from the
+    /// recorded run in `sink`: `"parameters"` for adaptive controllers,
+    /// `"regulation"` (settling time, final errors) for runs that start
+    /// displaced, `"after_disturbance"` for scenarios with external wrenches.
+    pub fn add_extras(&mut self, scenario: &Scenario, entry: &ControllerEntry, sink: &MemorySink) {
+        let col = |name: &str| sink.column(name).unwrap_or_default();
+        let t = col("time_s");
+        let position: Vec<f64> = {
+            let (x, y, z) = (col("err_x_m"), col("err_y_m"), col("err_z_m"));
+            (0..t.len())
+                .map(|k| (x[k] * x[k] + y[k] * y[k] + z[k] * z[k]).sqrt())
+                .collect()
+        };
+
+        if let crate::scenario::ControllerSpec::AdaptiveSliding(..) = entry.spec {
+            let truth = payload_parameters(
+                scenario
+                    .plant_phases
+                    .last()
+                    .expect("a plant has a phase")
+                    .1
+                    .platform(),
+            );
+            let names = [
+                "m_hat_kg",
+                "ixx_hat_kg_m2",
+                "iyy_hat_kg_m2",
+                "izz_hat_kg_m2",
+                "m_rz_hat_kg_m",
+                "m_rz2_hat_kg_m2",
+            ];
+            let list: Vec<ParameterReport> = PAYLOAD_NAMES
+                .iter()
+                .zip(names)
+                .enumerate()
+                .map(|(k, (name, column))| ParameterReport {
+                    name: name.to_string(),
+                    truth: truth[k],
+                    estimate: col(column).last().copied().unwrap_or(f64::NAN),
+                    paper: PAPER_TABLE_1[k],
+                })
+                .collect();
+            self.extra.insert(
+                "parameters".into(),
+                serde_json::to_value(list).expect("plain numbers serialize"),
+            );
+        }
+
+        if scenario.initial_offset.amax() > 0.0 && !position.is_empty() {
+            // settled: position and orientation errors below 2 % of where they started
+            let orientation: Vec<f64> = {
+                let (a, b, c) = (
+                    col("err_roll_rad"),
+                    col("err_pitch_rad"),
+                    col("err_yaw_rad"),
+                );
+                (0..t.len())
+                    .map(|k| (a[k] * a[k] + b[k] * b[k] + c[k] * c[k]).sqrt())
+                    .collect()
+            };
+            let (p0, o0) = (position[0], orientation[0]);
+            let unsettled = (0..t.len())
+                .rev()
+                .find(|&k| position[k] > 0.02 * p0 || orientation[k] > 0.02 * o0);
+            let settling = match unsettled {
+                None => Some(0.0),
+                Some(k) if k + 1 < t.len() => Some(t[k + 1]),
+                Some(_) => None,
+            };
+            self.extra.insert(
+                "regulation".into(),
+                serde_json::json!({
+                    "settling_time_s": settling,
+                    "settling_band": "2 % of the initial position and orientation errors",
+                    "final_position_error_m": position.last(),
+                    "final_orientation_error_rad": orientation.last(),
+                }),
+            );
+        }
+
+        if let Some(start) = scenario.wrenches.iter().map(|w| w.start_s).reduce(f64::min) {
+            let from = t.iter().position(|&x| x >= start).unwrap_or(t.len());
+            let ex = col("err_x_m");
+            let (rms_x, max_x) = rms_max(&ex[from.min(ex.len())..]);
+            let (rms_p, max_p) = rms_max(&position[from..]);
+            self.extra.insert(
+                "after_disturbance".into(),
+                serde_json::json!({
+                    "start_s": start,
+                    "rms_x_error_m": rms_x,
+                    "max_x_error_m": max_x,
+                    "rms_position_error_m": rms_p,
+                    "max_position_error_m": max_p,
+                }),
+            );
+        }
+    }
+
     /// The summary of `outcome`, the run of `entry` in `scenario`.
     pub fn new(scenario: &Scenario, entry: &ControllerEntry, outcome: &Outcome) -> Self {
         let t = &outcome.tracking;

@@ -73,7 +73,7 @@ fn controllers_are_checked() {
         "unknown_controller",
         &[
             "key `controller.kind` = \"fuzzy\"",
-            "\"joint-pd\" or \"computed-torque\"",
+            "\"computed-torque\", \"direct-sliding-mode\" or \"adaptive-sliding\"",
         ],
     );
     expect(

@@ -52,7 +52,8 @@ pub fn run_into(
         memory
             .write_csv(&csv_path)
             .with_context(|| format!("cannot write '{}'", csv_path.display()))?;
-        let summary = Summary::new(scenario, entry, &outcome);
+        let mut summary = Summary::new(scenario, entry, &outcome);
+        summary.add_extras(scenario, entry, &memory);
         let report = hexapod_report::write_run(&dir, &folder, &summary, &memory)?;
         runs.push((outcome, report));
     }
@@ -85,12 +86,13 @@ pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
     let mut result = CommandOutcome::Success;
     for (outcome, report) in &runs {
         let s = &report.summary;
-        println!(
-            "{} ({}): {}",
-            s.scenario,
-            s.controller,
-            dir.join(&report.folder).display()
+        let folder = dir.join(
+            report
+                .folder
+                .trim_start_matches('.')
+                .trim_start_matches('/'),
         );
+        println!("{} ({}): {}", s.scenario, s.controller, folder.display());
         println!(
             "  simulated {:.3} s in {:.4} s ({:.0}× real time)",
             s.duration_s, s.wall_time_s, s.timing.real_time_factor
@@ -110,7 +112,7 @@ pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
             eprintln!(
                 "hexapod: the run of {} stopped early: {reason} (outputs so far are in {})",
                 s.controller,
-                dir.join(&report.folder).display()
+                folder.display()
             );
             result = CommandOutcome::SomeLinesFailed;
         }

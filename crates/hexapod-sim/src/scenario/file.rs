@@ -142,6 +142,34 @@ pub struct ControllerFile {
     pub hold_compensation: Option<bool>,
     /// computed-torque: compensate the model's friction; default true.
     pub friction_compensation: Option<bool>,
+    /// direct-sliding-mode, adaptive-sliding: `Λ = λ·E₆` [1/s].
+    pub lambda_per_s: Option<f64>,
+    /// direct-sliding-mode: `K_d` [m/s², rad/s²].
+    pub switching_gain: Option<f64>,
+    /// direct-sliding-mode: `"sign"` or `"sat"`.
+    pub switching: Option<String>,
+    /// direct-sliding-mode (with sat), adaptive-sliding: the layer `δ` or `Φ`.
+    pub boundary_layer: Option<f64>,
+    /// adaptive-sliding: bound on the friction error `p̃_r` [N].
+    pub friction_bound_n: Option<f64>,
+    /// adaptive-sliding: bound on the disturbance `D̃`.
+    pub disturbance_bound: Option<f64>,
+    /// adaptive-sliding: reaching speed `η`.
+    pub reaching: Option<f64>,
+    /// adaptive-sliding: `K_D`.
+    pub damping: Option<f64>,
+    /// adaptive-sliding: `Γ`.
+    pub adaptation_gain: Option<f64>,
+    /// adaptive-sliding: σ-modification.
+    pub sigma: Option<f64>,
+    /// adaptive-sliding: include the sliding term `F_s`; default true.
+    pub robust: Option<bool>,
+    /// adaptive-sliding: `K_D` during the initial identification.
+    pub identification_damping: Option<f64>,
+    /// adaptive-sliding: how long the initial identification lasts [s].
+    pub identification_duration_s: Option<f64>,
+    /// adaptive-sliding: `p̂_a0 = [m, Ixx, Iyy, Izz, m·r_z, m·r_z²]`; default zero.
+    pub initial_estimates: Option<[f64; 6]>,
 }
 
 /// `[plant]`.

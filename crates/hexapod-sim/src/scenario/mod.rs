@@ -8,7 +8,10 @@ mod validate;
 
 use std::path::{Path, PathBuf};
 
-use hexapod_control::{ComputedTorque, ComputedTorqueGains, Controller, JointPd, JointPdGains};
+use hexapod_control::{
+    AdaptiveSliding, AdaptiveSlidingGains, ComputedTorque, ComputedTorqueGains, Controller,
+    DirectSlidingMode, DirectSlidingModeGains, JointPd, JointPdGains,
+};
 use hexapod_core::Model;
 use nalgebra::Vector6;
 
@@ -27,6 +30,10 @@ pub enum ControllerSpec {
     JointPd(JointPdGains),
     /// `kind = "computed-torque"`.
     ComputedTorque(ComputedTorqueGains),
+    /// `kind = "direct-sliding-mode"` (Iqbal & Bhatti).
+    DirectSlidingMode(DirectSlidingModeGains),
+    /// `kind = "adaptive-sliding"` (Wu & Gu), with the initial estimates.
+    AdaptiveSliding(AdaptiveSlidingGains, Vector6<f64>),
 }
 
 impl ControllerSpec {
@@ -35,6 +42,10 @@ impl ControllerSpec {
         match self {
             ControllerSpec::JointPd(g) => Box::new(JointPd::new(model, *g)),
             ControllerSpec::ComputedTorque(g) => Box::new(ComputedTorque::new(model, *g)),
+            ControllerSpec::DirectSlidingMode(g) => Box::new(DirectSlidingMode::new(model, *g)),
+            ControllerSpec::AdaptiveSliding(g, p0) => {
+                Box::new(AdaptiveSliding::new(model, *g, *p0))
+            }
         }
     }
 
@@ -43,6 +54,8 @@ impl ControllerSpec {
         match self {
             ControllerSpec::JointPd(_) => "joint-pd",
             ControllerSpec::ComputedTorque(_) => "computed-torque",
+            ControllerSpec::DirectSlidingMode(_) => "direct-sliding-mode",
+            ControllerSpec::AdaptiveSliding(..) => "adaptive-sliding",
         }
     }
 }

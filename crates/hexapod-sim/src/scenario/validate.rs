@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use hexapod_control::{ComputedTorqueGains, JointPdGains};
+use hexapod_control::{
+    AdaptiveSlidingGains, ComputedTorqueGains, DirectSlidingModeGains, JointPdGains, Switching,
+};
 use hexapod_core::dynamics::FrictionMode;
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::model::RigidInertia;
@@ -87,16 +89,6 @@ impl Ck<'_> {
     }
     fn vec6(&self, key: &str, v: [f64; 6]) -> Result<Vector6<f64>, ScenarioError> {
         Ok(Vector6::from(self.array(key, v)?))
-    }
-    fn unused<T>(&self, key: &str, v: &Option<T>, kind: &str) -> Result<(), ScenarioError> {
-        match v {
-            Some(_) => Err(self.invalid(
-                key,
-                "given",
-                &format!("no such key for a {kind} controller"),
-            )),
-            None => Ok(()),
-        }
     }
     fn required(&self, key: &str, v: Option<f64>, kind: &str) -> Result<f64, ScenarioError> {
         let x = v.ok_or_else(|| {
@@ -402,57 +394,192 @@ fn check_reference_in_stroke(
     Ok(())
 }
 
+/// The keys a controller table may hold beside `kind` and `label`, and
+/// whether each is set.
+fn given_keys(c: &ControllerFile) -> [(&'static str, bool); 21] {
+    [
+        ("stiffness_n_m", c.stiffness_n_m.is_some()),
+        ("damping_n_s_m", c.damping_n_s_m.is_some()),
+        ("gravity_compensation", c.gravity_compensation.is_some()),
+        ("natural_frequency_hz", c.natural_frequency_hz.is_some()),
+        ("damping_ratio", c.damping_ratio.is_some()),
+        ("hold_compensation", c.hold_compensation.is_some()),
+        ("friction_compensation", c.friction_compensation.is_some()),
+        ("lambda_per_s", c.lambda_per_s.is_some()),
+        ("switching_gain", c.switching_gain.is_some()),
+        ("switching", c.switching.is_some()),
+        ("boundary_layer", c.boundary_layer.is_some()),
+        ("friction_bound_n", c.friction_bound_n.is_some()),
+        ("disturbance_bound", c.disturbance_bound.is_some()),
+        ("reaching", c.reaching.is_some()),
+        ("damping", c.damping.is_some()),
+        ("adaptation_gain", c.adaptation_gain.is_some()),
+        ("sigma", c.sigma.is_some()),
+        ("robust", c.robust.is_some()),
+        ("identification_damping", c.identification_damping.is_some()),
+        (
+            "identification_duration_s",
+            c.identification_duration_s.is_some(),
+        ),
+        ("initial_estimates", c.initial_estimates.is_some()),
+    ]
+}
+
 fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, ScenarioError> {
     let k = |name: &str| format!("{key}.{name}");
-    match c.kind.as_str() {
-        "joint-pd" => {
-            let kind = "joint-pd";
-            ck.unused(&k("natural_frequency_hz"), &c.natural_frequency_hz, kind)?;
-            ck.unused(&k("damping_ratio"), &c.damping_ratio, kind)?;
-            ck.unused(&k("hold_compensation"), &c.hold_compensation, kind)?;
-            ck.unused(&k("friction_compensation"), &c.friction_compensation, kind)?;
-            Ok(ControllerSpec::JointPd(JointPdGains {
-                stiffness_n_m: ck.required(&k("stiffness_n_m"), c.stiffness_n_m, kind)?,
-                damping_n_s_m: ck.non_negative(
-                    &k("damping_n_s_m"),
-                    c.damping_n_s_m.ok_or_else(|| {
-                        ck.invalid(
-                            &k("damping_n_s_m"),
-                            "missing",
-                            "a value: a joint-pd controller needs it",
-                        )
-                    })?,
-                )?,
-                gravity_compensation: c.gravity_compensation.unwrap_or(true),
-            }))
-        }
-        "computed-torque" => {
-            let kind = "computed-torque";
-            ck.unused(&k("stiffness_n_m"), &c.stiffness_n_m, kind)?;
-            ck.unused(&k("damping_n_s_m"), &c.damping_n_s_m, kind)?;
-            ck.unused(&k("gravity_compensation"), &c.gravity_compensation, kind)?;
-            Ok(ControllerSpec::ComputedTorque(ComputedTorqueGains {
-                natural_frequency_hz: ck.required(
-                    &k("natural_frequency_hz"),
-                    c.natural_frequency_hz,
-                    kind,
-                )?,
-                damping_ratio: ck.positive(&k("damping_ratio"), c.damping_ratio.unwrap_or(1.0))?,
-                hold_compensation: c.hold_compensation.unwrap_or(true),
-                friction: if c.friction_compensation.unwrap_or(true) {
-                    FrictionMode::Included
-                } else {
-                    FrictionMode::Excluded
-                },
-                friction_smoothing_m_s: 0.0, // set from the plant's friction below
-            }))
-        }
-        other => Err(ck.invalid(
+    let allowed: &[&str] = match c.kind.as_str() {
+        "joint-pd" => &["stiffness_n_m", "damping_n_s_m", "gravity_compensation"],
+        "computed-torque" => &[
+            "natural_frequency_hz",
+            "damping_ratio",
+            "hold_compensation",
+            "friction_compensation",
+        ],
+        "direct-sliding-mode" => &[
+            "lambda_per_s",
+            "switching_gain",
+            "switching",
+            "boundary_layer",
+        ],
+        "adaptive-sliding" => &[
+            "lambda_per_s",
+            "boundary_layer",
+            "friction_bound_n",
+            "disturbance_bound",
+            "reaching",
+            "damping",
+            "adaptation_gain",
+            "sigma",
+            "robust",
+            "identification_damping",
+            "identification_duration_s",
+            "initial_estimates",
+        ],
+        other => return Err(ck.invalid(
             &k("kind"),
             format!("\"{other}\""),
-            "\"joint-pd\" or \"computed-torque\"",
+            "\"joint-pd\", \"computed-torque\", \"direct-sliding-mode\" or \"adaptive-sliding\"",
         )),
+    };
+    let kind = c.kind.as_str();
+    for (name, set) in given_keys(c) {
+        if set && !allowed.contains(&name) {
+            return Err(ck.invalid(
+                &k(name),
+                "given",
+                &format!("no such key for a {kind} controller"),
+            ));
+        }
     }
+    let opt =
+        |name: &str, v: Option<f64>, default: f64| ck.positive(&k(name), v.unwrap_or(default));
+    let spec = match kind {
+        "joint-pd" => ControllerSpec::JointPd(JointPdGains {
+            stiffness_n_m: ck.required(&k("stiffness_n_m"), c.stiffness_n_m, kind)?,
+            damping_n_s_m: ck.non_negative(
+                &k("damping_n_s_m"),
+                c.damping_n_s_m.ok_or_else(|| {
+                    ck.invalid(
+                        &k("damping_n_s_m"),
+                        "missing",
+                        "a value: a joint-pd controller needs it",
+                    )
+                })?,
+            )?,
+            gravity_compensation: c.gravity_compensation.unwrap_or(true),
+        }),
+        "computed-torque" => ControllerSpec::ComputedTorque(ComputedTorqueGains {
+            natural_frequency_hz: ck.required(
+                &k("natural_frequency_hz"),
+                c.natural_frequency_hz,
+                kind,
+            )?,
+            damping_ratio: opt("damping_ratio", c.damping_ratio, 1.0)?,
+            hold_compensation: c.hold_compensation.unwrap_or(true),
+            friction: if c.friction_compensation.unwrap_or(true) {
+                FrictionMode::Included
+            } else {
+                FrictionMode::Excluded
+            },
+            friction_smoothing_m_s: 0.0, // set from the plant's friction by the caller
+        }),
+        "direct-sliding-mode" => {
+            let switching = match c.switching.as_deref().unwrap_or("sat") {
+                "sign" => {
+                    if c.boundary_layer.is_some() {
+                        return Err(ck.invalid(
+                            &k("boundary_layer"),
+                            "given",
+                            "no boundary layer with switching = \"sign\"",
+                        ));
+                    }
+                    Switching::Sign
+                }
+                "sat" => Switching::Saturation {
+                    boundary_layer: opt("boundary_layer", c.boundary_layer, 0.01)?,
+                },
+                other => {
+                    return Err(ck.invalid(
+                        &k("switching"),
+                        format!("\"{other}\""),
+                        "\"sign\" or \"sat\"",
+                    ))
+                }
+            };
+            ControllerSpec::DirectSlidingMode(DirectSlidingModeGains {
+                lambda: ck.required(&k("lambda_per_s"), c.lambda_per_s, kind)?,
+                switching_gain: ck.required(&k("switching_gain"), c.switching_gain, kind)?,
+                switching,
+            })
+        }
+        _ => {
+            let paper = AdaptiveSlidingGains::paper();
+            let identification = match (c.identification_damping, c.identification_duration_s) {
+                (Some(d), Some(t)) => Some((
+                    ck.positive(&k("identification_damping"), d)?,
+                    ck.positive(&k("identification_duration_s"), t)?,
+                )),
+                (None, None) => None,
+                _ => {
+                    return Err(ck.invalid(
+                        &k("identification_damping"),
+                        "one of the pair",
+                        "both identification_damping and identification_duration_s, or neither",
+                    ))
+                }
+            };
+            let p0 = ck.vec6(
+                &k("initial_estimates"),
+                c.initial_estimates.unwrap_or([0.0; 6]),
+            )?;
+            ControllerSpec::AdaptiveSliding(
+                AdaptiveSlidingGains {
+                    lambda: opt("lambda_per_s", c.lambda_per_s, paper.lambda)?,
+                    boundary_layer: opt("boundary_layer", c.boundary_layer, paper.boundary_layer)?,
+                    friction_bound_n: ck.non_negative(
+                        &k("friction_bound_n"),
+                        c.friction_bound_n.unwrap_or(paper.friction_bound_n),
+                    )?,
+                    disturbance_bound: ck.non_negative(
+                        &k("disturbance_bound"),
+                        c.disturbance_bound.unwrap_or(paper.disturbance_bound),
+                    )?,
+                    reaching: ck
+                        .non_negative(&k("reaching"), c.reaching.unwrap_or(paper.reaching))?,
+                    damping: opt("damping", c.damping, paper.damping)?,
+                    adaptation_gain: ck.non_negative(
+                        &k("adaptation_gain"),
+                        c.adaptation_gain.unwrap_or(paper.adaptation_gain),
+                    )?,
+                    sigma: ck.non_negative(&k("sigma"), c.sigma.unwrap_or(paper.sigma))?,
+                    robust: c.robust.unwrap_or(true),
+                    identification,
+                },
+                p0,
+            )
+        }
+    };
+    Ok(spec)
 }
 
 fn payloads(
