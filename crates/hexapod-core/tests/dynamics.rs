@@ -171,3 +171,31 @@ fn heavier_payload_raises_static_forces_by_its_weight() {
         .to_string()
         .contains("platform.mass_kg"));
 }
+
+proptest! {
+    #![proptest_config(config(128))]
+
+    /// `d/dt Π + Ñ` along a motion equals the Newton-Euler generalized force:
+    /// central differences of `Π` along x(t) = x ⊕ (tẋ + ½t²ẍ), whose twist is
+    /// ẋ + tẍ, with h = 1e-5 (truncation ~h², round-off ~1e-16/h ≈ 1e-11 of Π).
+    #[test]
+    fn momentum_form_matches_newton_euler(x in pose(), xd in task_vector(1.0, 2.0), xdd in task_vector(10.0, 20.0)) {
+        use hexapod_core::dynamics::momentum;
+        let model = flight_sim();
+        let mut data = model.make_data();
+        let h = 1e-5;
+        let mut pi_at = |t: f64| {
+            inverse_position(&model, &mut data, &x.perturbed(&(xd * t + xdd * (0.5 * t * t))));
+            momentum::momentum(&model, &mut data, &(xd + xdd * t)).momentum
+        };
+        let dpi = (pi_at(h) - pi_at(-h)) / (2.0 * h);
+        inverse_position(&model, &mut data, &x);
+        let rest = momentum::momentum(&model, &mut data, &xd).rest;
+        let q = *newton_euler::generalized_force(&model, &mut data, &xd, &xdd);
+        prop_assert!(rel_err(&(dpi + rest), &q) < 1e-6, "{} vs {q}", dpi + rest);
+        // and Π is M·ẋ
+        hexapod_core::dynamics::mass_matrix(&model, &mut data);
+        let pi = momentum::momentum(&model, &mut data, &xd).momentum;
+        prop_assert!(rel_err(&pi, &(data.mass_matrix * xd)) < 1e-12);
+    }
+}

@@ -15,6 +15,7 @@ mod energy;
 mod forward;
 mod inverse;
 pub mod lagrange;
+pub mod momentum;
 pub mod newton_euler;
 pub mod regressor;
 

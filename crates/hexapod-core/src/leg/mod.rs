@@ -11,7 +11,9 @@
 //!    the leg's own inverse dynamics as a 3-DOF system in the coordinates `aᵢ`,
 //!    derived twice (Newton-Euler and Lagrange) and in linear-in-parameters form;
 //! 3. its effective inertia `∂fᵢ/∂äᵢ` (3×3), for the task-space mass matrix;
-//! 4. its kinetic and potential energy, for the power balance.
+//! 4. its kinetic and potential energy, for the power balance;
+//! 5. the same dynamics in momentum form, `f = d/dt(∂T/∂ȧ) + (∂V/∂a − ∂T/∂a)`,
+//!    which needs no acceleration.
 //!
 //! The actuator force `Fᵢ` acts on the platform as `Fᵢ·gᵢ`, so that
 //! `Σ Jₐᵢᵀ (gᵢ Fᵢ − fᵢ)` is what the legs give the platform. This module
@@ -77,6 +79,21 @@ pub fn joint_force_lagrange(
 ) -> Vector3<f64> {
     match &leg.kind {
         LegKind::Ups(ups) => ups::joint_force_lagrange(leg, ups, ld, qd, qdd, gravity),
+    }
+}
+
+/// The leg's Lagrangian in momentum form: `(∂T/∂ȧ, ∂V/∂a − ∂T/∂a)` [N·s, N],
+/// so that the joint force is `f = d/dt(∂T/∂ȧ) + (∂V/∂a − ∂T/∂a)` with no
+/// acceleration in either term (for identification from measured motion).
+#[inline]
+pub fn momentum_terms(
+    leg: &Leg,
+    ld: &LegData,
+    qd: f64,
+    gravity: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    match &leg.kind {
+        LegKind::Ups(ups) => ups::momentum_terms(leg, ups, ld, qd, gravity),
     }
 }
 

@@ -207,3 +207,35 @@ pub fn potential_energy(ups: &UpsLeg, ld: &LegData, gravity: &Vector3<f64>) -> f
     let com2 = b + u * (l - ups.upper.com_from_joint_m);
     -gravity.dot(&(com1 * ups.lower.mass_kg + com2 * ups.upper.mass_kg))
 }
+
+/// The leg's Lagrangian in momentum form, eqs. (4)–(6) regrouped:
+/// `f = d/dt(∂T/∂ȧ) + (∂V/∂a − ∂T/∂a)` with
+///
+/// ```text
+/// (7) ∂T/∂ȧ = M_l ȧ = β ȧ + (α − β) l̇ u
+/// (8) ∂V/∂a − ∂T/∂a = −(α − β) l̇ u̇ + ½ β' (l̇² − |ȧ|²) u − γ g − γ' (g·L) u
+/// ```
+///
+/// Returns `(momentum, rest)` [N·s, N]; needs position and velocity kinematics only.
+pub fn momentum_terms(
+    leg: &Leg,
+    ups: &UpsLeg,
+    ld: &LegData,
+    qd: f64,
+    gravity: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let ad = ld.joint_velocity_b_m_s;
+    let [m2, h2, j2, j1, h1, mr] = parameters(leg, ups);
+    let alpha = m2 + mr;
+    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
+    let beta_prime = 2.0 * h2 / (l * l) - 2.0 * (j1 + j2) / (l * l * l);
+    let gamma = m2 + (h1 - h2) / l;
+    let gamma_prime = -(h1 - h2) / (l * l);
+    let momentum = ad * beta + u * ((alpha - beta) * qd);
+    let rest = ld.axis_rate_b * (-(alpha - beta) * qd)
+        + u * (0.5 * beta_prime * (qd * qd - ad.norm_squared())
+            - gamma_prime * gravity.dot(&ld.link_b_m))
+        - gravity * gamma;
+    (momentum, rest)
+}
