@@ -33,6 +33,7 @@ use hexapod_core::{Data, Model, TaskVector};
 use nalgebra::{SMatrix, SVector, Vector6};
 
 use crate::controller::{pose_error, ControlInput, Controller};
+use crate::identification::{wu_gu_form, LeastSquaresSettings, MomentumLeastSquares};
 use crate::laws::sat;
 
 /// Gains of Wu & Gu's controller; the paper's values are in [`AdaptiveSlidingGains::paper`].
@@ -58,6 +59,18 @@ pub struct AdaptiveSlidingGains {
     pub robust: bool,
     /// `K_D` during the initial identification, and how long it lasts [s].
     pub identification: Option<(f64, f64)>,
+    /// How the payload estimates are learned.
+    pub adaptation: Adaptation,
+}
+
+/// How the payload estimates of the adaptive sliding controller are learned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Adaptation {
+    /// The paper's (11): gradient on the sliding variable, σ-modification, dead zone.
+    Paper,
+    /// Ours: the five identifiable combinations by recursive least squares on
+    /// the filtered momentum balance (`identification.rs`), no acceleration needed.
+    LeastSquares(LeastSquaresSettings),
 }
 
 impl AdaptiveSlidingGains {
@@ -75,6 +88,7 @@ impl AdaptiveSlidingGains {
             sigma: 0.01,
             robust: true,
             identification: None,
+            adaptation: Adaptation::Paper,
         }
     }
 }
@@ -116,6 +130,7 @@ pub struct AdaptiveSliding {
     p_hat0: Vector6<f64>,
     p_hat: Vector6<f64>,
     s: Vector6<f64>,
+    identifier: Option<MomentumLeastSquares>,
 }
 
 impl AdaptiveSliding {
@@ -150,6 +165,18 @@ impl AdaptiveSliding {
             p_hat0: initial_estimates,
             p_hat: initial_estimates,
             s: Vector6::zeros(),
+            identifier: match gains.adaptation {
+                Adaptation::Paper => None,
+                Adaptation::LeastSquares(settings) => {
+                    // θ = [m, m·c_z, Ixx_o, Iyy_o, Izz_o] from the initial p̂_a
+                    let p = initial_estimates;
+                    Some(MomentumLeastSquares::new(
+                        model,
+                        settings,
+                        [p[0], p[4], p[1] + p[5], p[2] + p[5], p[3]],
+                    ))
+                }
+            },
         }
     }
 
@@ -161,16 +188,20 @@ impl AdaptiveSliding {
 
 impl Controller for AdaptiveSliding {
     fn name(&self) -> &str {
-        if self.gains.robust {
-            "Wu & Gu F_a + F_s"
-        } else {
-            "Wu & Gu F_a"
+        match (self.gains.robust, self.identifier.is_some()) {
+            (true, false) => "Wu & Gu F_a + F_s",
+            (false, false) => "Wu & Gu F_a",
+            (true, true) => "Wu & Gu F_a + F_s, least-squares payload",
+            (false, true) => "Wu & Gu F_a, least-squares payload",
         }
     }
 
     fn reset(&mut self) {
         self.p_hat = self.p_hat0;
         self.s = Vector6::zeros();
+        if let Some(id) = &mut self.identifier {
+            id.reset();
+        }
     }
 
     fn step(&mut self, input: &ControlInput) -> TaskVector {
@@ -212,11 +243,20 @@ impl Controller for AdaptiveSliding {
             .solve(&wrench)
             .unwrap_or(TaskVector::repeat(f64::NAN));
 
-        // (11), stopped inside the boundary layer
-        if self.s.amax() > g.boundary_layer {
-            let rate = -(y_a.transpose() * self.s + (self.p_hat - self.p_hat0) * g.sigma)
-                * g.adaptation_gain;
-            self.p_hat += rate * input.period_s;
+        match &mut self.identifier {
+            // (11), stopped inside the boundary layer
+            None => {
+                if self.s.amax() > g.boundary_layer {
+                    let rate = -(y_a.transpose() * self.s + (self.p_hat - self.p_hat0) * g.sigma)
+                        * g.adaptation_gain;
+                    self.p_hat += rate * input.period_s;
+                }
+            }
+            // ours: least squares on the measured motion and the forces sent
+            Some(id) => {
+                id.update(&m.pose, &forces, input.period_s);
+                self.p_hat = wu_gu_form(&id.payload());
+            }
         }
         forces
     }

@@ -9,12 +9,15 @@
 //! - [`adaptive_sliding`]: Wu & Gu's task-space adaptive sliding control.
 //! - [`direct_sliding_mode`]: Iqbal & Bhatti's direct sliding-mode regulator and
 //!   tracker, with sign or boundary layer.
+//! - [`identification`]: payload identification by least squares on the
+//!   momentum balance (no measured acceleration).
 //! - [`laws`]: pieces shared by controllers (friction over a hold, sat).
 
 pub mod adaptive_sliding;
 pub mod computed_torque;
 pub mod controller;
 pub mod direct_sliding_mode;
+pub mod identification;
 pub mod laws;
 pub mod pd;
 

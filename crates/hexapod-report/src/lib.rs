@@ -58,7 +58,7 @@ pub fn write_run(
     let mut plots = Vec::new();
     for (file, title, draw) in plot::PLOTS {
         let path = dir.join(file);
-        if draw(sink, &path, &summary.scenario)? {
+        if draw(sink, &path, summary)? {
             plots.push((file.to_string(), title.to_string()));
         }
     }

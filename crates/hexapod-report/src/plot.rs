@@ -4,20 +4,21 @@
 
 use std::path::Path;
 
-use hexapod_sim::MemorySink;
+use hexapod_sim::{MemorySink, Summary};
 use plotters::prelude::*;
 
 use crate::ReportError;
 
 /// A plot drawer: returns whether it drew anything.
-pub type Draw = fn(&MemorySink, &Path, &str) -> Result<bool, ReportError>;
+pub type Draw = fn(&MemorySink, &Path, &Summary) -> Result<bool, ReportError>;
 
 /// Every plot of a run: file name, title, drawer.
-pub const PLOTS: [(&str, &str, Draw); 4] = [
+pub const PLOTS: [(&str, &str, Draw); 5] = [
     ("tracking.svg", "Reference and actual pose", tracking),
     ("errors.svg", "Tracking errors", errors),
     ("forces.svg", "Leg forces", forces),
     ("signals.svg", "Controller signals", signals),
+    ("parameters.svg", "Parameter estimates", parameters),
 ];
 
 const BUCKETS: usize = 1500;
@@ -169,7 +170,8 @@ fn column(sink: &MemorySink, name: &str) -> Vec<f64> {
 }
 
 /// Reference against actual pose, one panel per coordinate.
-pub fn tracking(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+pub fn tracking(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let scenario = &summary.scenario;
     let t = column(sink, "time_s");
     let panels: Vec<_> = AXES
         .iter()
@@ -194,7 +196,8 @@ pub fn tracking(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, 
 }
 
 /// Tracking error (reference − actual) per coordinate.
-pub fn errors(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+pub fn errors(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let scenario = &summary.scenario;
     let t = column(sink, "time_s");
     let panels: Vec<_> = AXES
         .iter()
@@ -216,7 +219,8 @@ pub fn errors(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, Re
 }
 
 /// Commanded force of every leg.
-pub fn forces(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+pub fn forces(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let scenario = &summary.scenario;
     let t = column(sink, "time_s");
     let series = (1..=6)
         .map(|i| {
@@ -236,7 +240,8 @@ pub fn forces(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, Re
 }
 
 /// The controller's own signals, one panel each (at most 12); nothing when it has none.
-pub fn signals(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, ReportError> {
+pub fn signals(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let scenario = &summary.scenario;
     let names: Vec<String> = sink
         .columns()
         .iter()
@@ -255,6 +260,47 @@ pub fn signals(sink: &MemorySink, path: &Path, scenario: &str) -> Result<bool, R
     grid(
         path,
         &format!("{scenario}: controller signals"),
+        &panels,
+        &t,
+    )?;
+    Ok(true)
+}
+
+/// Estimates of an adaptive controller against the true values, one panel per
+/// parameter (like Wu & Gu's Fig. 2); nothing for other controllers.
+pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let Some(list) = summary.extra.get("parameters").and_then(|v| v.as_array()) else {
+        return Ok(false);
+    };
+    let columns = [
+        "m_hat_kg",
+        "ixx_hat_kg_m2",
+        "iyy_hat_kg_m2",
+        "izz_hat_kg_m2",
+        "m_rz_hat_kg_m",
+        "m_rz2_hat_kg_m2",
+    ];
+    let units = ["kg", "kg·m²", "kg·m²", "kg·m²", "kg·m", "kg·m²"];
+    let t = column(sink, "time_s");
+    let mut panels = Vec::new();
+    for ((p, c), unit) in list.iter().zip(columns).zip(units) {
+        let name = p["name"].as_str().unwrap_or("?").to_string();
+        let truth = p["true"].as_f64().unwrap_or(f64::NAN);
+        let mut series = vec![
+            ("estimate".to_string(), column(sink, c)),
+            ("true".to_string(), vec![truth; t.len()]),
+        ];
+        if let Some(paper) = p["paper"].as_f64() {
+            series.push(("paper's Table 1".to_string(), vec![paper; t.len()]));
+        }
+        panels.push((name.clone(), format!("{name} [{unit}]"), series));
+    }
+    grid(
+        path,
+        &format!(
+            "{}: {} — parameter estimates",
+            summary.scenario, summary.controller
+        ),
         &panels,
         &t,
     )?;

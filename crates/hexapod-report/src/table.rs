@@ -3,7 +3,7 @@
 use crate::RunReport;
 
 /// Column headers.
-pub const HEADERS: [&str; 11] = [
+pub const HEADERS: [&str; 13] = [
     "scenario",
     "controller",
     "simulated [s]",
@@ -14,11 +14,13 @@ pub const HEADERS: [&str; 11] = [
     "max orientation error [rad]",
     "peak force [N]",
     "saturation [s]",
+    "chattering [N/s]",
+    "controller [µs/step]",
     "wall time [s]",
 ];
 
 /// The cells of one run's row, formatted.
-pub fn row(run: &RunReport) -> [String; 11] {
+pub fn row(run: &RunReport) -> [String; 13] {
     let s = &run.summary;
     let t = &s.tracking;
     [
@@ -32,6 +34,11 @@ pub fn row(run: &RunReport) -> [String; 11] {
         format!("{:.3e}", t.max_orientation_error_rad),
         format!("{:.1}", s.peak_force_n),
         format!("{:.3}", s.saturation_time_s),
+        format!("{:.3e}", s.chattering_per_s),
+        format!(
+            "{:.2}",
+            1e6 * s.timing.controller_s / (s.duration_s * s.control_hz).max(1.0)
+        ),
         format!("{:.4}", s.wall_time_s),
     ]
 }

@@ -172,6 +172,23 @@ impl Summary {
                 "parameters".into(),
                 serde_json::to_value(list).expect("plain numbers serialize"),
             );
+
+            // how fast: when every parameter of Table 1 is first within 1 % of
+            // the truth, and from when on it stays there to the end of the run
+            let series: Vec<Vec<f64>> = names[..5].iter().map(|c| col(c)).collect();
+            let n = t.len().min(series[0].len());
+            let inside =
+                |k: usize| (0..5).all(|p| (series[p][k] - truth[p]).abs() <= 0.01 * truth[p].abs());
+            let first = (0..n).find(|&k| inside(k)).map(|k| t[k]);
+            let stays = match (0..n).rev().find(|&k| !inside(k)) {
+                None if n > 0 => Some(t[0]),
+                Some(k) if k + 1 < n => Some(t[k + 1]),
+                _ => None,
+            };
+            self.extra.insert(
+                "parameters_within_1_percent".into(),
+                serde_json::json!({ "first_s": first, "from_s_to_the_end": stays }),
+            );
         }
 
         if scenario.initial_offset.amax() > 0.0 && !position.is_empty() {

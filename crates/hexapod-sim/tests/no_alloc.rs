@@ -140,3 +140,41 @@ fn the_loop_allocates_only_at_setup() {
     allocations(&short);
     assert_eq!(allocations(&short), allocations(&long));
 }
+
+/// Every controller of the comparison scenarios, and ours, steps without
+/// allocating (after the first steps, which fill the identifier's history).
+#[test]
+fn every_controller_steps_without_allocating() {
+    let _serial = SERIAL.lock().unwrap();
+    let s = common::shipped("comparison-sine");
+    let mut entries = s.controllers.clone();
+    entries.extend(common::shipped("wu-gu-identification").controllers);
+    let model = &s.model;
+    let mut data = model.make_data();
+    for entry in &entries {
+        let mut c = entry.spec.build(model);
+        let mut step = |k: usize| {
+            let t = 0.3 + k as f64 * 1e-3;
+            let (x, xd, xdd) = s.trajectory.evaluate(t);
+            let r = Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd);
+            let measured = hexapod_control::Measurement {
+                lengths_m: r.lengths_m,
+                rates_m_s: r.rates_m_s,
+                pose: r.pose,
+                twist: r.twist,
+            };
+            let input = ControlInput {
+                time_s: t,
+                period_s: 1e-3,
+                measured: &measured,
+                reference: &r,
+                reference_mid: &r,
+            };
+            c.step(&input);
+        };
+        for k in 0..8 {
+            step(k);
+        }
+        assert_eq!(count(|| step(8)), 0, "{}", entry.label);
+    }
+}

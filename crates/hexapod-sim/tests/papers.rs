@@ -197,3 +197,39 @@ fn wu_gu_layer_gain_sits_at_the_sampling_limit() {
         "(K_D + k/Φ)·T/μ_min = {product}"
     );
 }
+
+/// Ours — the five identifiable combinations by least squares on the filtered
+/// momentum balance, inside the same sliding controller with the same gains —
+/// ends with every Table 1 parameter within 1 % of the truth on the paper's
+/// trajectory (with drifting friction, a push and real sensors), and gets
+/// there within a few seconds. The paper's law, run beside it, does not.
+#[test]
+fn least_squares_identifies_the_payload_within_one_percent() {
+    let s = shipped("wu-gu-identification");
+    let runs = run_all(&s);
+    let (_, ours, sink) = runs.iter().find(|(l, _, _)| l.starts_with("ours")).unwrap();
+    assert!(ours.stop.is_none(), "{:?}", ours.stop);
+    let truth = [45.2, 11.9, 12.6, 11.3, 11.3];
+    let columns = [
+        "m_hat_kg",
+        "ixx_hat_kg_m2",
+        "iyy_hat_kg_m2",
+        "izz_hat_kg_m2",
+        "m_rz_hat_kg_m",
+    ];
+    let series: Vec<Vec<f64>> = columns.iter().map(|c| sink.column(c).unwrap()).collect();
+    let last = sink.rows() - 1;
+    for (k, c) in columns.iter().enumerate() {
+        let rel = (series[k][last] - truth[k]) / truth[k];
+        println!("{c}: {:.4} ({:+.3} %)", series[k][last], 100.0 * rel);
+        assert!(rel.abs() < 0.01, "{c}: {} vs {}", series[k][last], truth[k]);
+    }
+    let first = (0..sink.rows())
+        .find(|&i| (0..5).all(|k| (series[k][i] - truth[k]).abs() < 0.01 * truth[k]))
+        .map(|i| i as f64 * 1e-3);
+    println!("first within 1 % at {first:?} s");
+    assert!(first.is_some_and(|t| t < 5.0), "{first:?}");
+    let (_, _, paper) = &runs[0];
+    let m_paper = *paper.column("m_hat_kg").unwrap().last().unwrap();
+    assert!((m_paper - 45.2).abs() > 0.1 * 45.2);
+}

@@ -170,6 +170,12 @@ pub struct ControllerFile {
     pub identification_duration_s: Option<f64>,
     /// adaptive-sliding: `p̂_a0 = [m, Ixx, Iyy, Izz, m·r_z, m·r_z²]`; default zero.
     pub initial_estimates: Option<[f64; 6]>,
+    /// adaptive-sliding: `"paper"` (11) or `"least-squares"` (ours); default paper.
+    pub adaptation: Option<String>,
+    /// adaptive-sliding with least squares: filter cut-off [Hz]; default 2.
+    pub identification_filter_hz: Option<f64>,
+    /// adaptive-sliding with least squares: initial covariance; default 1e4.
+    pub initial_covariance: Option<f64>,
 }
 
 /// `[plant]`.

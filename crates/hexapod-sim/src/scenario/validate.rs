@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use hexapod_control::adaptive_sliding::Adaptation;
+use hexapod_control::identification::LeastSquaresSettings;
 use hexapod_control::{
     AdaptiveSlidingGains, ComputedTorqueGains, DirectSlidingModeGains, JointPdGains, Switching,
 };
@@ -252,8 +254,14 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
 
     // computed torque knows the plant's friction law exactly, regularization included
     for entry in &mut controllers {
-        if let ControllerSpec::ComputedTorque(g) = &mut entry.spec {
-            g.friction_smoothing_m_s = friction.smoothing_m_s;
+        match &mut entry.spec {
+            ControllerSpec::ComputedTorque(g) => g.friction_smoothing_m_s = friction.smoothing_m_s,
+            ControllerSpec::AdaptiveSliding(g, _) => {
+                if let Adaptation::LeastSquares(ls) = &mut g.adaptation {
+                    ls.friction_smoothing_m_s = friction.smoothing_m_s;
+                }
+            }
+            _ => {}
         }
     }
     let sensors = sensors(&ck, file)?;
@@ -396,7 +404,7 @@ fn check_reference_in_stroke(
 
 /// The keys a controller table may hold beside `kind` and `label`, and
 /// whether each is set.
-fn given_keys(c: &ControllerFile) -> [(&'static str, bool); 21] {
+fn given_keys(c: &ControllerFile) -> [(&'static str, bool); 24] {
     [
         ("stiffness_n_m", c.stiffness_n_m.is_some()),
         ("damping_n_s_m", c.damping_n_s_m.is_some()),
@@ -422,6 +430,12 @@ fn given_keys(c: &ControllerFile) -> [(&'static str, bool); 21] {
             c.identification_duration_s.is_some(),
         ),
         ("initial_estimates", c.initial_estimates.is_some()),
+        ("adaptation", c.adaptation.is_some()),
+        (
+            "identification_filter_hz",
+            c.identification_filter_hz.is_some(),
+        ),
+        ("initial_covariance", c.initial_covariance.is_some()),
     ]
 }
 
@@ -454,6 +468,9 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
             "identification_damping",
             "identification_duration_s",
             "initial_estimates",
+            "adaptation",
+            "identification_filter_hz",
+            "initial_covariance",
         ],
         other => return Err(ck.invalid(
             &k("kind"),
@@ -552,6 +569,38 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
                 &k("initial_estimates"),
                 c.initial_estimates.unwrap_or([0.0; 6]),
             )?;
+            let adaptation = match c.adaptation.as_deref().unwrap_or("paper") {
+                "paper" => {
+                    for (name, set) in [
+                        (
+                            "identification_filter_hz",
+                            c.identification_filter_hz.is_some(),
+                        ),
+                        ("initial_covariance", c.initial_covariance.is_some()),
+                    ] {
+                        if set {
+                            return Err(ck.invalid(
+                                &k(name),
+                                "given",
+                                "only with adaptation = \"least-squares\"",
+                            ));
+                        }
+                    }
+                    Adaptation::Paper
+                }
+                "least-squares" => Adaptation::LeastSquares(LeastSquaresSettings {
+                    filter_hz: opt("identification_filter_hz", c.identification_filter_hz, 2.0)?,
+                    initial_covariance: opt("initial_covariance", c.initial_covariance, 1e4)?,
+                    friction_smoothing_m_s: 0.0, // set from the plant's friction by the caller
+                }),
+                other => {
+                    return Err(ck.invalid(
+                        &k("adaptation"),
+                        format!("\"{other}\""),
+                        "\"paper\" or \"least-squares\"",
+                    ))
+                }
+            };
             ControllerSpec::AdaptiveSliding(
                 AdaptiveSlidingGains {
                     lambda: opt("lambda_per_s", c.lambda_per_s, paper.lambda)?,
@@ -574,6 +623,7 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
                     sigma: ck.non_negative(&k("sigma"), c.sigma.unwrap_or(paper.sigma))?,
                     robust: c.robust.unwrap_or(true),
                     identification,
+                    adaptation,
                 },
                 p0,
             )
