@@ -117,6 +117,29 @@ pub fn payload_parameters(platform: &hexapod_core::model::RigidInertia) -> Vecto
     Vector6::new(m, i[(0, 0)], i[(1, 1)], i[(2, 2)], m * c, m * c * c)
 }
 
+/// The product `(K_D + k/Φ)·T/μ_min` at `model`'s home pose: inside the
+/// boundary layer the law (7) is a velocity loop of gain `K_D + k/Φ` on `s`,
+/// and sampled with period `period_s` it is stable only while this product
+/// stays below 2 (`μ_min` is the smallest eigenvalue of the task-space mass
+/// matrix; `k` the largest switching gain (8) with every leg moving).
+pub fn layer_gain_product(model: &Model, gains: &AdaptiveSlidingGains, period_s: f64) -> f64 {
+    let mut data = model.make_data();
+    // a slow upward motion, so that every leg has a definite sign(q̇)
+    let twist = TaskVector::new(0.0, 0.0, 0.1, 0.0, 0.0, 0.0);
+    inverse_position(model, &mut data, model.home());
+    let y = *regressor::regressor(model, &mut data, &twist, &TaskVector::zeros());
+    let k_max = (0..6)
+        .map(|i| {
+            (0..LEGS).map(|j| y[(i, coulomb(j))].abs()).sum::<f64>() * gains.friction_bound_n
+                + gains.disturbance_bound
+                + gains.reaching
+        })
+        .fold(0.0_f64, f64::max);
+    hexapod_core::dynamics::mass_matrix(model, &mut data);
+    let mu_min = data.mass_matrix.symmetric_eigenvalues().min();
+    (gains.damping + k_max / gains.boundary_layer) * period_s / mu_min
+}
+
 /// Wu & Gu's adaptive sliding controller.
 #[derive(Debug, Clone)]
 pub struct AdaptiveSliding {

@@ -58,6 +58,12 @@ pub fn index(
             escape(&s.controller),
             escape(&s.description)
         ));
+        let extras = table::extras(run);
+        if !extras.is_empty() {
+            h.push_str("<pre>");
+            h.push_str(&escape(&extras.join("\n")));
+            h.push_str("</pre>\n");
+        }
         for (file, _) in &run.plots {
             let path = dir.join(&run.folder).join(file);
             let svg = std::fs::read_to_string(&path)

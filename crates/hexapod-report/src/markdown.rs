@@ -20,6 +20,11 @@ pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
             "\n## {} · {}\n\n{}\n\n",
             s.scenario, s.controller, s.description
         ));
+        let extras = table::extras(run);
+        if !extras.is_empty() {
+            md.push_str(&extras.join("\n"));
+            md.push_str("\n\n");
+        }
         md.push_str(&format!(
             "Files: [`summary.json`]({0}/summary.json), [`timeseries.csv`]({0}/timeseries.csv)\n\n",
             run.folder

@@ -1,5 +1,5 @@
 //! SVG plots of a run, drawn from the recorded columns. Long series are
-//! reduced to the minimum and maximum of each of at most 1500 buckets, which
+//! reduced to the minimum and maximum of each of at most 600 buckets, which
 //! keeps every peak (and every chattering band) visible in a small file.
 
 use std::path::Path;
@@ -13,15 +13,16 @@ use crate::ReportError;
 pub type Draw = fn(&MemorySink, &Path, &Summary) -> Result<bool, ReportError>;
 
 /// Every plot of a run: file name, title, drawer.
-pub const PLOTS: [(&str, &str, Draw); 5] = [
+pub const PLOTS: [(&str, &str, Draw); 6] = [
     ("tracking.svg", "Reference and actual pose", tracking),
+    ("path.svg", "Path in the x–y plane", path),
     ("errors.svg", "Tracking errors", errors),
     ("forces.svg", "Leg forces", forces),
     ("signals.svg", "Controller signals", signals),
     ("parameters.svg", "Parameter estimates", parameters),
 ];
 
-const BUCKETS: usize = 1500;
+const BUCKETS: usize = 600;
 const AXES: [(&str, &str); 6] = [
     ("x_m", "x [m]"),
     ("y_m", "y [m]"),
@@ -112,6 +113,7 @@ fn panel<DB: DrawingBackend>(
         .x_desc("time [s]")
         .y_desc(y_label)
         .y_label_formatter(&|v| format!("{v:.3e}"))
+        .max_light_lines(2)
         .label_style(("sans-serif", 11))
         .draw()
         .map_err(|e| e.to_string())?;
@@ -304,5 +306,70 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
         &panels,
         &t,
     )?;
+    Ok(true)
+}
+
+/// The path of the {P} origin in the x–y plane, reference against actual
+/// (like Wu & Gu's Fig. 3).
+pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let (rx, ry, x, y) = (
+        column(sink, "ref_x_m"),
+        column(sink, "ref_y_m"),
+        column(sink, "x_m"),
+        column(sink, "y_m"),
+    );
+    let (xl, xh) = range(&[&rx, &x]);
+    let (yl, yh) = range(&[&ry, &y]);
+    // equal scales on both axes, so that a circle looks like one
+    let half = 0.5 * (xh - xl).max(yh - yl);
+    let (cx, cy) = (0.5 * (xl + xh), 0.5 * (yl + yh));
+    let root = SVGBackend::new(path, (620, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(path, e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "{}: {} — path in the x–y plane",
+                summary.scenario, summary.controller
+            ),
+            ("sans-serif", 15),
+        )
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(70)
+        .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)
+        .map_err(|e| err(path, e))?;
+    chart
+        .configure_mesh()
+        .x_desc("x [m]")
+        .y_desc("y [m]")
+        .x_label_formatter(&|v| format!("{v:.3}"))
+        .y_label_formatter(&|v| format!("{v:.3}"))
+        .max_light_lines(2)
+        .draw()
+        .map_err(|e| err(path, e))?;
+    for (name, xs, ys, color) in [
+        ("reference", &rx, &ry, COLORS[0]),
+        ("actual", &x, &y, COLORS[1]),
+    ] {
+        let step = (xs.len() / 2000).max(1);
+        let points: Vec<(f64, f64)> = xs
+            .iter()
+            .zip(ys.iter())
+            .step_by(step)
+            .map(|(a, b)| (*a, *b))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(points, color.stroke_width(1)))
+            .map_err(|e| err(path, e))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .draw()
+        .map_err(|e| err(path, e))?;
+    root.present().map_err(|e| err(path, e))?;
     Ok(true)
 }

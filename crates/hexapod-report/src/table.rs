@@ -42,3 +42,48 @@ pub fn row(run: &RunReport) -> [String; 13] {
         format!("{:.4}", s.wall_time_s),
     ]
 }
+
+/// The figures particular to a run (identified parameters, settling,
+/// disturbance rejection, identification obstacles) as Markdown lines.
+pub fn extras(run: &RunReport) -> Vec<String> {
+    let x = &run.summary.extra;
+    let mut out = Vec::new();
+    if let Some(list) = x.get("parameters").and_then(|v| v.as_array()) {
+        out.push(
+            "| parameter | true | estimate | error | paper (Table 1) | paper's error |".to_string(),
+        );
+        out.push("| --- | --- | --- | --- | --- | --- |".to_string());
+        for p in list {
+            let t = p["true"].as_f64().unwrap_or(f64::NAN);
+            let e = p["estimate"].as_f64().unwrap_or(f64::NAN);
+            let (paper, paper_err) = match p["paper"].as_f64() {
+                Some(v) => (format!("{v}"), format!("{:+.1} %", 100.0 * (v - t) / t)),
+                None => ("–".to_string(), "–".to_string()),
+            };
+            out.push(format!(
+                "| {} | {t:.4} | {e:.4} | {:+.3} % | {paper} | {paper_err} |",
+                p["name"].as_str().unwrap_or("?"),
+                100.0 * (e - t) / t
+            ));
+        }
+        out.push(String::new());
+    }
+    for key in [
+        "parameters_within_1_percent",
+        "identification_obstacles",
+        "regulation",
+        "after_disturbance",
+    ] {
+        if let Some(obj) = x.get(key).and_then(|v| v.as_object()) {
+            let items: Vec<String> = obj
+                .iter()
+                .map(|(k, v)| match v.as_f64() {
+                    Some(f) => format!("{k} = {f:.4e}"),
+                    None => format!("{k} = {v}"),
+                })
+                .collect();
+            out.push(format!("- **{key}**: {}", items.join(", ")));
+        }
+    }
+    out
+}

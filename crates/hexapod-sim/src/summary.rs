@@ -110,6 +110,29 @@ pub struct ParameterReport {
     pub paper: Option<f64>,
 }
 
+/// Eigenvalues, ascending, of the information matrix `∫Y_aᵀY_a dt` of Wu &
+/// Gu's payload regressor along the scenario's reference, at 1 ms.
+fn information_eigenvalues(scenario: &Scenario) -> [f64; 6] {
+    use hexapod_core::dynamics::regressor;
+    let model = &scenario.model;
+    let mut data = model.make_data();
+    let mut info = nalgebra::Matrix6::<f64>::zeros();
+    let dt = 1e-3;
+    let steps = (scenario.duration_s / dt).round() as usize;
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let (x, xd, xdd) = scenario.trajectory.evaluate(t);
+        let r = hexapod_control::Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd);
+        hexapod_core::kinematics::inverse_position(model, &mut data, &r.pose);
+        regressor::regressor(model, &mut data, &r.twist, &r.accel);
+        let ya = regressor::wu_gu_payload_regressor(&data);
+        info += ya.transpose() * ya * dt;
+    }
+    let mut e: Vec<f64> = info.symmetric_eigenvalues().iter().copied().collect();
+    e.sort_by(f64::total_cmp);
+    [e[0], e[1], e[2], e[3], e[4], e[5]]
+}
+
 fn rms_max(v: &[f64]) -> (f64, f64) {
     if v.is_empty() {
         return (0.0, 0.0);
@@ -189,6 +212,35 @@ impl Summary {
                 "parameters_within_1_percent".into(),
                 serde_json::json!({ "first_s": first, "from_s_to_the_end": stays }),
             );
+
+            // the two obstacles of the paper's identification, measured on this run
+            if let crate::scenario::ControllerSpec::AdaptiveSliding(gains, _) = &entry.spec {
+                let eig = information_eigenvalues(scenario);
+                let s_cols: Vec<Vec<f64>> = [
+                    "s_x_m_s",
+                    "s_y_m_s",
+                    "s_z_m_s",
+                    "s_wx_rad_s",
+                    "s_wy_rad_s",
+                    "s_wz_rad_s",
+                ]
+                .iter()
+                .map(|c| col(c))
+                .collect();
+                let inside = (0..n)
+                    .filter(|&k| s_cols.iter().all(|c| c[k].abs() <= gains.boundary_layer))
+                    .count();
+                self.extra.insert(
+                    "identification_obstacles".into(),
+                    serde_json::json!({
+                        "information_eigenvalues": eig,
+                        "information_eigenvalue_ratio": eig[0] / eig[5],
+                        "ticks_inside_boundary_layer": inside as f64 / n.max(1) as f64,
+                        "layer_gain_times_period_over_mass": hexapod_control::adaptive_sliding::layer_gain_product(
+                            &scenario.model, gains, scenario.period_s()),
+                    }),
+                );
+            }
         }
 
         if scenario.initial_offset.amax() > 0.0 && !position.is_empty() {

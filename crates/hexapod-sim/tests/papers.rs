@@ -7,7 +7,7 @@ mod common;
 
 use common::shipped;
 use hexapod_control::{AdaptiveSlidingGains, Reference};
-use hexapod_core::dynamics::regressor::{self, coulomb};
+use hexapod_core::dynamics::regressor;
 use hexapod_core::kinematics::inverse_position;
 use hexapod_sim::{run, MemorySink, Outcome, Scenario};
 use nalgebra::{Matrix6, SymmetricEigen, Vector6};
@@ -170,32 +170,20 @@ fn wu_gu_dead_zone_stops_the_learning() {
 
 /// Inside the layer the paper's law is a velocity loop of gain K_D + k/Φ on
 /// s; sampled at T it is stable only while (K_D + k/Φ)·T/μ < 2 for every
-/// effective mass μ of M. At home that product reaches about the limit.
+/// effective mass μ of M. With the paper's gains at 1 kHz the product is
+/// about 2.4: at (past) the limit, hence the chattering of every run.
 #[test]
 fn wu_gu_layer_gain_sits_at_the_sampling_limit() {
     let s = shipped("wu-gu-identification");
-    let model = &s.model;
-    let mut data = model.make_data();
-    let g = AdaptiveSlidingGains::paper();
-    // a slow upward motion so that every leg has a definite sign(q̇)
-    let twist = hexapod_core::TaskVector::new(0.0, 0.0, 0.1, 0.0, 0.0, 0.0);
-    inverse_position(model, &mut data, model.home());
-    let y = *regressor::regressor(model, &mut data, &twist, &hexapod_core::TaskVector::zeros());
-    let k_max = (0..6)
-        .map(|i| {
-            (0..6).map(|j| y[(i, coulomb(j))].abs()).sum::<f64>() * g.friction_bound_n
-                + g.disturbance_bound
-                + g.reaching
-        })
-        .fold(0.0_f64, f64::max);
-    hexapod_core::dynamics::mass_matrix(model, &mut data);
-    let mu_min = SymmetricEigen::new(data.mass_matrix).eigenvalues.min();
-    let product = (g.damping + k_max / g.boundary_layer) * 1e-3 / mu_min;
-    println!("(K_D + k/Φ)·T/μ_min = {product:.3} (k_max {k_max:.1}, μ_min {mu_min:.3})");
-    assert!(
-        product > 1.0 && product < 4.0,
-        "(K_D + k/Φ)·T/μ_min = {product}"
+    let product = hexapod_control::adaptive_sliding::layer_gain_product(
+        &s.model,
+        &AdaptiveSlidingGains::paper(),
+        1e-3,
     );
+    println!("(K_D + k/Φ)·T/μ_min = {product:.3}");
+    assert!(product > 1.5 && product < 4.0, "{product}");
+    let (_, out, _) = &run_all(&s)[0];
+    assert!(out.chattering_per_s > 1e5, "{}", out.chattering_per_s);
 }
 
 /// Ours — the five identifiable combinations by least squares on the filtered

@@ -91,8 +91,9 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
     for run in &runs {
         let s = &run.summary;
         println!(
-            "  {:<48} RMS position error {:.3e} m  {}",
+            "  {:<46} {:<40} RMS position error {:.3e} m  {}",
             s.scenario,
+            s.controller,
             s.tracking.rms_position_error_m,
             s.stopped.as_deref().unwrap_or("")
         );
