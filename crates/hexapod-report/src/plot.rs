@@ -13,11 +13,12 @@ use crate::ReportError;
 pub type Draw = fn(&MemorySink, &Path, &Summary) -> Result<bool, ReportError>;
 
 /// Every plot of a run: file name, title, drawer.
-pub const PLOTS: [(&str, &str, Draw); 6] = [
+pub const PLOTS: [(&str, &str, Draw); 7] = [
     ("tracking.svg", "Reference and actual pose", tracking),
     ("path.svg", "Path in the x–y plane", path),
     ("errors.svg", "Tracking errors", errors),
     ("forces.svg", "Leg forces", forces),
+    ("control.svg", "Control action per axis", control),
     ("signals.svg", "Controller signals", signals),
     ("parameters.svg", "Parameter estimates", parameters),
 ];
@@ -371,5 +372,42 @@ pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, R
         .draw()
         .map_err(|e| err(path, e))?;
     root.present().map_err(|e| err(path, e))?;
+    Ok(true)
+}
+
+/// The commanded wrench `Jᵀ·F` per axis of {B} (like Iqbal & Bhatti's Figs. 5 and 8).
+pub fn control(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let t = column(sink, "time_s");
+    let labels = [
+        "force x [N]",
+        "force y [N]",
+        "force z [N]",
+        "moment x [N·m]",
+        "moment y [N·m]",
+        "moment z [N·m]",
+    ];
+    let panels: Vec<_> = hexapod_sim::run::WRENCH
+        .iter()
+        .zip(labels)
+        .map(|(w, label)| {
+            (
+                label.to_string(),
+                label.to_string(),
+                vec![(
+                    "command".to_string(),
+                    column(sink, &format!("wrench_cmd_{w}")),
+                )],
+            )
+        })
+        .collect();
+    grid(
+        path,
+        &format!(
+            "{}: {} — control action per axis (Jᵀ·F)",
+            summary.scenario, summary.controller
+        ),
+        &panels,
+        &t,
+    )?;
     Ok(true)
 }

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use hexapod_control::{ControlInput, Controller, Reference};
 use hexapod_core::dynamics::{self, FrictionMode};
-use hexapod_core::kinematics::FkError;
+use hexapod_core::kinematics::{inverse_position, FkError};
 use hexapod_core::{Pose, TaskVector};
 use nalgebra::{Vector3, Vector6};
 
@@ -191,6 +191,10 @@ pub struct Outcome {
     pub columns: Vec<String>,
 }
 
+/// The commanded wrench `Jᵀ·F` on the platform, per axis of {B}, as columns
+/// name it (force about the {P} origin) — the "control action per axis".
+pub const WRENCH: [&str; 6] = ["fx_n", "fy_n", "fz_n", "mx_n_m", "my_n_m", "mz_n_m"];
+
 /// Names of the pose coordinates, with units, as they appear in columns.
 pub const AXES: [&str; 6] = ["x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"];
 
@@ -234,6 +238,7 @@ pub fn columns(signals: &[String]) -> Vec<String> {
     c.extend((1..=6).map(|i| format!("length_leg{i}_m")));
     c.extend((1..=6).map(|i| format!("force_cmd_leg{i}_n")));
     c.extend((1..=6).map(|i| format!("force_leg{i}_n")));
+    c.extend(WRENCH.iter().map(|w| format!("wrench_cmd_{w}")));
     c.extend(signals.iter().cloned());
     c
 }
@@ -252,6 +257,7 @@ pub fn run(
     let model = &scenario.model;
     let mut plant = scenario.plant();
     let mut ref_data = model.make_data();
+    let mut wrench_data = model.make_data();
     let mut sensors = Sensors::new(scenario.sensors, model, scenario.seed);
     let lag = plant.actuator.lag_s > 0.0;
     controller.reset();
@@ -393,7 +399,10 @@ pub fn run(
             row[25 + i] = command[i];
             row[31 + i] = if lag { state.drive_n[i] } else { target[i] };
         }
-        row[37..].copy_from_slice(&signals);
+        inverse_position(model, &mut wrench_data, &state.pose);
+        let wrench = wrench_data.jacobian.transpose() * command;
+        row[37..43].copy_from_slice(wrench.as_slice());
+        row[43..].copy_from_slice(&signals);
         if let Err(e) = sink.record(&row) {
             stop = Some(StopReason::RecordingFailed {
                 message: e.to_string(),
