@@ -49,6 +49,16 @@ pub fn index(
         h.push_str("</tr>\n");
     }
     h.push_str("</table>\n");
+    let comparison = table::comparison(runs);
+    if !comparison.is_empty() {
+        h.push_str("<h2>Comparison of the controllers</h2>\n");
+        h.push_str(&table::html_table(&comparison, escape));
+    }
+    let disturbance = table::disturbance(runs);
+    if !disturbance.is_empty() {
+        h.push_str("<h2>Disturbance rejection</h2>\n");
+        h.push_str(&table::html_table(&disturbance, escape));
+    }
     for run in runs {
         let s = &run.summary;
         h.push_str(&format!(

@@ -14,6 +14,18 @@ pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
     for run in runs {
         md.push_str(&format!("| {} |\n", table::row(run).join(" | ")));
     }
+    let comparison = table::comparison(runs);
+    if !comparison.is_empty() {
+        md.push_str("\n## Comparison of the controllers\n\n");
+        md.push_str(&comparison.join("\n"));
+        md.push('\n');
+    }
+    let disturbance = table::disturbance(runs);
+    if !disturbance.is_empty() {
+        md.push_str("\n## Disturbance rejection\n\n");
+        md.push_str(&disturbance.join("\n"));
+        md.push('\n');
+    }
     for run in runs {
         let s = &run.summary;
         md.push_str(&format!(

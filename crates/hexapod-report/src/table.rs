@@ -87,3 +87,133 @@ pub fn extras(run: &RunReport) -> Vec<String> {
     }
     out
 }
+
+/// One Markdown table comparing the controllers of the `comparison-*`
+/// scenarios side by side (rows: controllers; per scenario: RMS and maximum
+/// position error, peak force, chattering, controller time per step), or
+/// nothing when there are no such runs.
+pub fn comparison(runs: &[RunReport]) -> Vec<String> {
+    let mut scenarios: Vec<&str> = Vec::new();
+    let mut controllers: Vec<&str> = Vec::new();
+    for r in runs
+        .iter()
+        .filter(|r| r.summary.scenario.starts_with("comparison-"))
+    {
+        if !scenarios.contains(&r.summary.scenario.as_str()) {
+            scenarios.push(&r.summary.scenario);
+        }
+        if !controllers.contains(&r.summary.controller.as_str()) {
+            controllers.push(&r.summary.controller);
+        }
+    }
+    if scenarios.is_empty() {
+        return Vec::new();
+    }
+    let mut head = vec!["controller".to_string()];
+    for s in &scenarios {
+        for c in [
+            "RMS error [m]",
+            "max error [m]",
+            "peak force [N]",
+            "chattering [N/s]",
+            "µs/step",
+        ] {
+            head.push(format!("{s}: {c}"));
+        }
+    }
+    let mut out = vec![
+        format!("| {} |", head.join(" | ")),
+        format!("|{}", " --- |".repeat(head.len())),
+    ];
+    for c in &controllers {
+        let mut cells = vec![c.to_string()];
+        for s in &scenarios {
+            match runs
+                .iter()
+                .find(|r| r.summary.scenario == *s && r.summary.controller == *c)
+            {
+                Some(r) => {
+                    let m = &r.summary;
+                    cells.push(format!("{:.3e}", m.tracking.rms_position_error_m));
+                    cells.push(format!("{:.3e}", m.tracking.max_position_error_m));
+                    cells.push(format!("{:.1}", m.peak_force_n));
+                    cells.push(format!("{:.3e}", m.chattering_per_s));
+                    cells.push(format!(
+                        "{:.2}",
+                        1e6 * m.timing.controller_s / (m.duration_s * m.control_hz).max(1.0)
+                    ));
+                }
+                None => cells.extend(std::iter::repeat_n("–".to_string(), 5)),
+            }
+        }
+        out.push(format!("| {} |", cells.join(" | ")));
+    }
+    out
+}
+
+/// A Markdown table of disturbance rejection: for every scenario with an
+/// external wrench and several controllers, the RMS and maximum x error from
+/// the wrench's start, and each run's ratio to the best of its scenario.
+pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
+    let mut out = Vec::new();
+    let x = |r: &RunReport, k: &str| {
+        r.summary
+            .extra
+            .get("after_disturbance")
+            .and_then(|v| v[k].as_f64())
+    };
+    let mut names: Vec<&str> = runs.iter().map(|r| r.summary.scenario.as_str()).collect();
+    names.dedup();
+    for name in names {
+        let group: Vec<&RunReport> = runs
+            .iter()
+            .filter(|r| r.summary.scenario == name && x(r, "rms_x_error_m").is_some())
+            .collect();
+        if group.len() < 2 {
+            continue;
+        }
+        if out.is_empty() {
+            out.push("| scenario | controller | RMS x error after [m] | max x error after [m] | RMS ratio to best | max ratio to best |".to_string());
+            out.push("| --- | --- | --- | --- | --- | --- |".to_string());
+        }
+        let best_rms = group
+            .iter()
+            .filter_map(|r| x(r, "rms_x_error_m"))
+            .fold(f64::INFINITY, f64::min);
+        let best_max = group
+            .iter()
+            .filter_map(|r| x(r, "max_x_error_m"))
+            .fold(f64::INFINITY, f64::min);
+        for r in group {
+            let (rms, max) = (
+                x(r, "rms_x_error_m").unwrap_or(f64::NAN),
+                x(r, "max_x_error_m").unwrap_or(f64::NAN),
+            );
+            out.push(format!(
+                "| {name} | {} | {rms:.3e} | {max:.3e} | {:.2} | {:.2} |",
+                r.summary.controller,
+                rms / best_rms,
+                max / best_max
+            ));
+        }
+    }
+    out
+}
+
+/// A Markdown table (lines of `| a | b |`) as an HTML table.
+pub fn html_table(lines: &[String], escape: impl Fn(&str) -> String) -> String {
+    let mut h = String::from("<table>");
+    for (i, line) in lines.iter().enumerate() {
+        if i == 1 {
+            continue; // the |---| rule
+        }
+        let tag = if i == 0 { "th" } else { "td" };
+        h.push_str("<tr>");
+        for cell in line.trim().trim_matches('|').split('|') {
+            h.push_str(&format!("<{tag}>{}</{tag}>", escape(cell.trim())));
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+    h
+}
