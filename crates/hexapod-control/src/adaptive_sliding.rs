@@ -93,6 +93,26 @@ impl AdaptiveSlidingGains {
     }
 }
 
+/// Names of the recorded sliding variable `s` (twist units), in order.
+pub const SLIDING_SIGNALS: [&str; 6] = [
+    "s_x_m_s",
+    "s_y_m_s",
+    "s_z_m_s",
+    "s_wx_rad_s",
+    "s_wy_rad_s",
+    "s_wz_rad_s",
+];
+
+/// Names of the recorded estimates of `p_a`, with units, in the order of `p_a`.
+pub const ESTIMATE_SIGNALS: [&str; 6] = [
+    "m_hat_kg",
+    "ixx_hat_kg_m2",
+    "iyy_hat_kg_m2",
+    "izz_hat_kg_m2",
+    "m_rz_hat_kg_m",
+    "m_rz2_hat_kg_m2",
+];
+
 /// Names of Wu & Gu's payload parameters, in the order of `p_a`.
 pub const PAYLOAD_NAMES: [&str; 6] = ["m", "Ixx", "Iyy", "Izz", "m_rz", "m_rz2"];
 
@@ -285,30 +305,11 @@ impl Controller for AdaptiveSliding {
     }
 
     fn signal_names(&self) -> Vec<String> {
-        let mut names: Vec<String> = [
-            "s_x_m_s",
-            "s_y_m_s",
-            "s_z_m_s",
-            "s_wx_rad_s",
-            "s_wy_rad_s",
-            "s_wz_rad_s",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        names.extend(
-            [
-                "m_hat_kg",
-                "ixx_hat_kg_m2",
-                "iyy_hat_kg_m2",
-                "izz_hat_kg_m2",
-                "m_rz_hat_kg_m",
-                "m_rz2_hat_kg_m2",
-            ]
+        SLIDING_SIGNALS
             .iter()
-            .map(|s| s.to_string()),
-        );
-        names
+            .chain(ESTIMATE_SIGNALS.iter())
+            .map(|s| s.to_string())
+            .collect()
     }
 
     fn signals(&self, out: &mut [f64]) {

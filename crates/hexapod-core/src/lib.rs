@@ -21,9 +21,11 @@
 //!   and inverse dynamics, energy.
 //! - [`leg`]: what each kind of leg contributes (UPS now).
 //! - [`math`]: rotations and the Euler-rate map.
+//! - [`input`]: TOML parsing and range checks shared by the file readers.
 
 pub mod data;
 pub mod dynamics;
+pub mod input;
 pub mod kinematics;
 pub mod leg;
 pub mod math;

@@ -275,14 +275,7 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
     let Some(list) = summary.extra.get("parameters").and_then(|v| v.as_array()) else {
         return Ok(false);
     };
-    let columns = [
-        "m_hat_kg",
-        "ixx_hat_kg_m2",
-        "iyy_hat_kg_m2",
-        "izz_hat_kg_m2",
-        "m_rz_hat_kg_m",
-        "m_rz2_hat_kg_m2",
-    ];
+    let columns = hexapod_control::adaptive_sliding::ESTIMATE_SIGNALS;
     let units = ["kg", "kg·m²", "kg·m²", "kg·m²", "kg·m", "kg·m²"];
     let t = column(sink, "time_s");
     let mut panels = Vec::new();

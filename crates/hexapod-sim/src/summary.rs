@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use hexapod_control::adaptive_sliding::{payload_parameters, PAPER_TABLE_1, PAYLOAD_NAMES};
+use hexapod_control::adaptive_sliding::{
+    payload_parameters, ESTIMATE_SIGNALS, PAPER_TABLE_1, PAYLOAD_NAMES, SLIDING_SIGNALS,
+};
 
 use crate::record::MemorySink;
 use crate::run::{ErrorStats, Outcome};
@@ -172,14 +174,7 @@ impl Summary {
                     .1
                     .platform(),
             );
-            let names = [
-                "m_hat_kg",
-                "ixx_hat_kg_m2",
-                "iyy_hat_kg_m2",
-                "izz_hat_kg_m2",
-                "m_rz_hat_kg_m",
-                "m_rz2_hat_kg_m2",
-            ];
+            let names = ESTIMATE_SIGNALS;
             let list: Vec<ParameterReport> = PAYLOAD_NAMES
                 .iter()
                 .zip(names)
@@ -216,17 +211,7 @@ impl Summary {
             // the two obstacles of the paper's identification, measured on this run
             if let crate::scenario::ControllerSpec::AdaptiveSliding(gains, _) = &entry.spec {
                 let eig = information_eigenvalues(scenario);
-                let s_cols: Vec<Vec<f64>> = [
-                    "s_x_m_s",
-                    "s_y_m_s",
-                    "s_z_m_s",
-                    "s_wx_rad_s",
-                    "s_wy_rad_s",
-                    "s_wz_rad_s",
-                ]
-                .iter()
-                .map(|c| col(c))
-                .collect();
+                let s_cols: Vec<Vec<f64>> = SLIDING_SIGNALS.iter().map(|c| col(c)).collect();
                 let inside = (0..n)
                     .filter(|&k| s_cols.iter().all(|c| c[k].abs() <= gains.boundary_layer))
                     .count();

@@ -143,14 +143,7 @@ fn wu_gu_dead_zone_stops_the_learning() {
     let (_, out, sink) = &runs[0];
     assert!(out.stop.is_none(), "{:?}", out.stop);
     let phi = AdaptiveSlidingGains::paper().boundary_layer;
-    let names = [
-        "s_x_m_s",
-        "s_y_m_s",
-        "s_z_m_s",
-        "s_wx_rad_s",
-        "s_wy_rad_s",
-        "s_wz_rad_s",
-    ];
+    let names = hexapod_control::adaptive_sliding::SLIDING_SIGNALS;
     let cols: Vec<Vec<f64>> = names.iter().map(|n| sink.column(n).unwrap()).collect();
     let outside = (0..sink.rows())
         .filter(|&k| cols.iter().any(|c| c[k].abs() > phi))
@@ -198,13 +191,7 @@ fn least_squares_identifies_the_payload_within_one_percent() {
     let (_, ours, sink) = runs.iter().find(|(l, _, _)| l.starts_with("ours")).unwrap();
     assert!(ours.stop.is_none(), "{:?}", ours.stop);
     let truth = [45.2, 11.9, 12.6, 11.3, 11.3];
-    let columns = [
-        "m_hat_kg",
-        "ixx_hat_kg_m2",
-        "iyy_hat_kg_m2",
-        "izz_hat_kg_m2",
-        "m_rz_hat_kg_m",
-    ];
+    let columns = &hexapod_control::adaptive_sliding::ESTIMATE_SIGNALS[..5];
     let series: Vec<Vec<f64>> = columns.iter().map(|c| sink.column(c).unwrap()).collect();
     let last = sink.rows() - 1;
     for (k, c) in columns.iter().enumerate() {

@@ -5,6 +5,8 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::input::{parse_toml, InvalidInput};
+
 use super::file::{LegBodyFile, LegsFile, ModelFile, RigidBodyFile};
 use super::inertia::{check_physical, InertiaDefect, RigidInertia};
 use super::leg::{Actuator, JointFriction, Leg, LegBody, LegKind, Stroke, UpsLeg};
@@ -19,87 +21,37 @@ const SINGULAR_CONDITION: f64 = 1e8;
 
 /// Parse TOML text into the raw structs, with the key path of any error.
 pub(super) fn parse(text: &str, path: &Path) -> Result<ModelFile, ModelError> {
-    let de = toml::Deserializer::parse(text).map_err(|e| ModelError::Parse {
-        path: path.to_path_buf(),
-        key: String::new(),
-        message: one_line(&e.to_string()),
-    })?;
-    serde_path_to_error::deserialize(de).map_err(|e| ModelError::Parse {
-        path: path.to_path_buf(),
-        key: e.path().to_string(),
-        message: one_line(&e.inner().to_string()),
-    })
+    parse_toml(text, path)
 }
 
-/// TOML errors draw the offending line under the message; keep them on one line
-/// of the form "TOML parse error at line L, column C: message".
-fn one_line(message: &str) -> String {
-    let mut lines = message.lines().map(str::trim).filter(|l| !l.is_empty());
-    let mut out = lines.next().unwrap_or("").to_string();
-    for line in lines {
-        // skip the source excerpt ("3 | mass = x", "  |      ^") and keep the words
-        if line.contains('|') {
-            continue;
-        }
-        out.push_str(": ");
-        out.push_str(line);
-    }
-    out
-}
+type Checker<'a> = crate::input::Checker<'a, ModelError>;
 
-struct Checker<'a> {
-    path: &'a Path,
-}
-
-impl Checker<'_> {
-    fn invalid(&self, key: &str, value: impl ToString, expected: &str) -> ModelError {
+impl InvalidInput for ModelError {
+    fn invalid(path: &Path, key: &str, value: String, expected: &str) -> Self {
         ModelError::Invalid {
-            path: self.path.to_path_buf(),
+            path: path.to_path_buf(),
             key: key.to_string(),
-            value: value.to_string(),
+            value,
             expected: expected.to_string(),
         }
     }
 
-    fn finite(&self, key: &str, x: f64) -> Result<f64, ModelError> {
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a finite number"))
+    fn parse(path: &Path, key: String, message: String) -> Self {
+        ModelError::Parse {
+            path: path.to_path_buf(),
+            key,
+            message,
         }
-    }
-
-    fn positive(&self, key: &str, x: f64) -> Result<f64, ModelError> {
-        if x.is_finite() && x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a positive number"))
-        }
-    }
-
-    fn non_negative(&self, key: &str, x: f64) -> Result<f64, ModelError> {
-        if x.is_finite() && x >= 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a number >= 0"))
-        }
-    }
-
-    fn vector(&self, key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {
-        for (i, x) in v.iter().enumerate() {
-            self.finite(&format!("{key}[{i}]"), *x)?;
-        }
-        Ok(Vector3::from(v))
     }
 }
 
 /// Raw file → validated model.
 pub(super) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelError> {
-    let ck = Checker { path };
+    let ck = Checker::new(path);
     if file.name.trim().is_empty() {
         return Err(ck.invalid("name", "\"\"", "a non-empty name"));
     }
-    let gravity = ck.vector(
+    let gravity = ck.vector3(
         "gravity_m_s2",
         file.gravity_m_s2.unwrap_or([0.0, 0.0, -9.81]),
     )?;
@@ -107,8 +59,8 @@ pub(super) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelErro
     let legs = legs(&ck, &file.legs)?;
 
     // home pose
-    let position = ck.vector("home.position_m", file.home.position_m)?;
-    let rpy_deg = ck.vector("home.rpy_deg", file.home.rpy_deg.unwrap_or([0.0; 3]))?;
+    let position = ck.vector3("home.position_m", file.home.position_m)?;
+    let rpy_deg = ck.vector3("home.rpy_deg", file.home.rpy_deg.unwrap_or([0.0; 3]))?;
     let home = Pose::from_rpy(position, rpy_deg.map(f64::to_radians));
 
     let characteristic_length_m = legs
@@ -170,9 +122,9 @@ fn check_home(ck: &Checker, model: &Model) -> Result<(), ModelError> {
 /// Platform inertia: positive mass, finite centre of mass, physical tensor.
 fn platform(ck: &Checker, raw: &RigidBodyFile) -> Result<RigidInertia, ModelError> {
     let mass_kg = ck.positive("platform.mass_kg", raw.mass_kg)?;
-    let com_m = ck.vector("platform.com_m", raw.com_m)?;
-    let d = ck.vector("platform.inertia_kg_m2", raw.inertia_kg_m2)?;
-    let p = ck.vector(
+    let com_m = ck.vector3("platform.com_m", raw.com_m)?;
+    let d = ck.vector3("platform.inertia_kg_m2", raw.inertia_kg_m2)?;
+    let p = ck.vector3(
         "platform.products_of_inertia_kg_m2",
         raw.products_of_inertia_kg_m2.unwrap_or([0.0; 3]),
     )?;
@@ -182,13 +134,13 @@ fn platform(ck: &Checker, raw: &RigidBodyFile) -> Result<RigidInertia, ModelErro
         com_m,
         inertia_com_kg_m2: inertia,
     };
-    check_platform(&body, ck.path)?;
+    check_platform(&body, ck.path())?;
     Ok(body)
 }
 
 /// The checks on a platform inertia, shared with [`Model::with_platform`].
 pub(super) fn check_platform(body: &RigidInertia, path: &Path) -> Result<(), ModelError> {
-    let ck = Checker { path };
+    let ck = Checker::new(path);
     ck.positive("platform.mass_kg", body.mass_kg)?;
     match check_physical(&body.inertia_com_kg_m2) {
         Ok(()) => Ok(()),
@@ -232,7 +184,7 @@ fn joints(
                 return Err(ck.invalid(&key_list, format!("{} points", points.len()), "6 points"));
             }
             for (i, p) in points.iter().enumerate() {
-                out[i] = ck.vector(&format!("{key_list}[{i}]"), *p)?;
+                out[i] = ck.vector3(&format!("{key_list}[{i}]"), *p)?;
             }
         }
         (None, Some(r), Some(angles)) => {

@@ -9,6 +9,7 @@ use hexapod_control::{
     AdaptiveSlidingGains, ComputedTorqueGains, DirectSlidingModeGains, JointPdGains, Switching,
 };
 use hexapod_core::dynamics::FrictionMode;
+use hexapod_core::input::{parse_toml, Checker, InvalidInput};
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::model::RigidInertia;
 use hexapod_core::Model;
@@ -26,86 +27,44 @@ use crate::trajectory::{Component, Plane, Trajectory};
 const STROKE_CHECK_STEP_S: f64 = 1e-3;
 
 pub(super) fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioError> {
-    let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {
-        path: path.to_path_buf(),
-        key: String::new(),
-        message: one_line(&e.to_string()),
-    })?;
-    serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Parse {
-        path: path.to_path_buf(),
-        key: e.path().to_string(),
-        message: one_line(&e.inner().to_string()),
-    })
+    parse_toml(text, path)
 }
 
-/// Keep a TOML error on one line: the position and the words, not the excerpt.
-fn one_line(message: &str) -> String {
-    let mut lines = message.lines().map(str::trim).filter(|l| !l.is_empty());
-    let mut out = lines.next().unwrap_or("").to_string();
-    for line in lines.filter(|l| !l.contains('|')) {
-        out.push_str(": ");
-        out.push_str(line);
-    }
-    out
-}
+type Ck<'a> = Checker<'a, ScenarioError>;
 
-struct Ck<'a> {
-    path: &'a Path,
-}
-
-impl Ck<'_> {
-    fn invalid(&self, key: &str, value: impl ToString, expected: &str) -> ScenarioError {
+impl InvalidInput for ScenarioError {
+    fn invalid(path: &Path, key: &str, value: String, expected: &str) -> Self {
         ScenarioError::Invalid {
-            path: self.path.to_path_buf(),
+            path: path.to_path_buf(),
             key: key.to_string(),
-            value: value.to_string(),
+            value,
             expected: expected.to_string(),
         }
     }
-    fn finite(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a finite number"))
+
+    fn parse(path: &Path, key: String, message: String) -> Self {
+        ScenarioError::Parse {
+            path: path.to_path_buf(),
+            key,
+            message,
         }
-    }
-    fn positive(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
-        if x.is_finite() && x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a positive number"))
-        }
-    }
-    fn non_negative(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
-        if x.is_finite() && x >= 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a number >= 0"))
-        }
-    }
-    fn array<const N: usize>(&self, key: &str, v: [f64; N]) -> Result<[f64; N], ScenarioError> {
-        for (i, x) in v.iter().enumerate() {
-            self.finite(&format!("{key}[{i}]"), *x)?;
-        }
-        Ok(v)
-    }
-    fn vec6(&self, key: &str, v: [f64; 6]) -> Result<Vector6<f64>, ScenarioError> {
-        Ok(Vector6::from(self.array(key, v)?))
-    }
-    fn required(&self, key: &str, v: Option<f64>, kind: &str) -> Result<f64, ScenarioError> {
-        let x = v.ok_or_else(|| {
-            self.invalid(
-                key,
-                "missing",
-                &format!("a value: a {kind} controller needs it"),
-            )
-        })?;
-        self.positive(key, x)
     }
 }
 
+/// A gain a controller kind cannot do without.
+fn required(ck: &Ck, key: &str, v: Option<f64>, kind: &str) -> Result<f64, ScenarioError> {
+    let x = v.ok_or_else(|| {
+        ck.invalid(
+            key,
+            "missing",
+            &format!("a value: a {kind} controller needs it"),
+        )
+    })?;
+    ck.positive(key, x)
+}
+
 pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, ScenarioError> {
-    let ck = Ck { path };
+    let ck = Ck::new(path);
     let name = match &file.name {
         Some(n) if !n.trim().is_empty() => n.clone(),
         Some(_) => return Err(ck.invalid("name", "\"\"", "a non-empty name")),
@@ -265,7 +224,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
         }
     }
     let sensors = sensors(&ck, file)?;
-    let initial_offset = ck.vec6("initial.offset", file.initial.offset.unwrap_or([0.0; 6]))?;
+    let initial_offset = ck.vector6("initial.offset", file.initial.offset.unwrap_or([0.0; 6]))?;
     let limits = Limits {
         max_position_error_m: file
             .limits
@@ -320,10 +279,10 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
     for (k, s) in t.sine.iter().enumerate() {
         let key = format!("trajectory.sine[{k}]");
         components.push(Component::Sine {
-            amplitude: ck.vec6(&format!("{key}.amplitude"), s.amplitude)?,
+            amplitude: ck.vector6(&format!("{key}.amplitude"), s.amplitude)?,
             period_s: ck.positive(&format!("{key}.period_s"), s.period_s)?,
             phase_rad: ck
-                .vec6(&format!("{key}.phase_deg"), s.phase_deg.unwrap_or([0.0; 6]))?
+                .vector6(&format!("{key}.phase_deg"), s.phase_deg.unwrap_or([0.0; 6]))?
                 .map(f64::to_radians),
         });
     }
@@ -353,14 +312,14 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
     for (k, s) in t.step.iter().enumerate() {
         let key = format!("trajectory.step[{k}]");
         components.push(Component::Step {
-            offset: ck.vec6(&format!("{key}.offset"), s.offset)?,
+            offset: ck.vector6(&format!("{key}.offset"), s.offset)?,
             start_s: ck.non_negative(&format!("{key}.start_s"), s.start_s)?,
             duration_s: ck.positive(&format!("{key}.duration_s"), s.duration_s)?,
         });
     }
     for (k, c) in t.constant.iter().enumerate() {
         components.push(Component::Constant {
-            offset: ck.vec6(&format!("trajectory.constant[{k}].offset"), c.offset)?,
+            offset: ck.vector6(&format!("trajectory.constant[{k}].offset"), c.offset)?,
         });
     }
     Ok(Trajectory {
@@ -492,7 +451,7 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
         |name: &str, v: Option<f64>, default: f64| ck.positive(&k(name), v.unwrap_or(default));
     let spec = match kind {
         "joint-pd" => ControllerSpec::JointPd(JointPdGains {
-            stiffness_n_m: ck.required(&k("stiffness_n_m"), c.stiffness_n_m, kind)?,
+            stiffness_n_m: required(ck, &k("stiffness_n_m"), c.stiffness_n_m, kind)?,
             damping_n_s_m: ck.non_negative(
                 &k("damping_n_s_m"),
                 c.damping_n_s_m.ok_or_else(|| {
@@ -506,7 +465,8 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
             gravity_compensation: c.gravity_compensation.unwrap_or(true),
         }),
         "computed-torque" => ControllerSpec::ComputedTorque(ComputedTorqueGains {
-            natural_frequency_hz: ck.required(
+            natural_frequency_hz: required(
+                ck,
                 &k("natural_frequency_hz"),
                 c.natural_frequency_hz,
                 kind,
@@ -544,8 +504,8 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
                 }
             };
             ControllerSpec::DirectSlidingMode(DirectSlidingModeGains {
-                lambda: ck.required(&k("lambda_per_s"), c.lambda_per_s, kind)?,
-                switching_gain: ck.required(&k("switching_gain"), c.switching_gain, kind)?,
+                lambda: required(ck, &k("lambda_per_s"), c.lambda_per_s, kind)?,
+                switching_gain: required(ck, &k("switching_gain"), c.switching_gain, kind)?,
                 switching,
             })
         }
@@ -565,7 +525,7 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
                     ))
                 }
             };
-            let p0 = ck.vec6(
+            let p0 = ck.vector6(
                 &k("initial_estimates"),
                 c.initial_estimates.unwrap_or([0.0; 6]),
             )?;

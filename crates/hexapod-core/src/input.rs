@@ -1,0 +1,110 @@
+//! What the readers of hexapod's input files share (model files here,
+//! scenario files in hexapod-sim): TOML parsing that reports the key path and
+//! the line, and range checks whose errors name the file, the key, the value
+//! found and what was expected.
+
+use std::marker::PhantomData;
+use std::path::Path;
+
+use nalgebra::{Vector3, Vector6};
+use serde::de::DeserializeOwned;
+
+/// An error type that can say which input was wrong and how.
+pub trait InvalidInput: Sized {
+    /// A value out of its range: `key` = `value`, expected `expected`.
+    fn invalid(path: &Path, key: &str, value: String, expected: &str) -> Self;
+    /// Not valid TOML, or a key unknown, missing or of the wrong type.
+    fn parse(path: &Path, key: String, message: String) -> Self;
+}
+
+/// Parse TOML text into the raw structs `T`, with the key path of any error.
+pub fn parse_toml<T: DeserializeOwned, E: InvalidInput>(text: &str, path: &Path) -> Result<T, E> {
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| E::parse(path, String::new(), one_line(&e.to_string())))?;
+    serde_path_to_error::deserialize(de)
+        .map_err(|e| E::parse(path, e.path().to_string(), one_line(&e.inner().to_string())))
+}
+
+/// TOML errors draw the offending line under the message; keep them on one
+/// line of the form "TOML parse error at line L, column C: message".
+fn one_line(message: &str) -> String {
+    let mut lines = message.lines().map(str::trim).filter(|l| !l.is_empty());
+    let mut out = lines.next().unwrap_or("").to_string();
+    // skip the source excerpt ("3 | mass = x", "  |      ^") and keep the words
+    for line in lines.filter(|l| !l.contains('|')) {
+        out.push_str(": ");
+        out.push_str(line);
+    }
+    out
+}
+
+/// Range checks on the values of one file, with errors of type `E`.
+pub struct Checker<'a, E> {
+    path: &'a Path,
+    error: PhantomData<fn() -> E>,
+}
+
+impl<'a, E: InvalidInput> Checker<'a, E> {
+    /// Checks on values read from `path`.
+    pub fn new(path: &'a Path) -> Self {
+        Self {
+            path,
+            error: PhantomData,
+        }
+    }
+
+    /// The file checked.
+    pub fn path(&self) -> &'a Path {
+        self.path
+    }
+
+    /// The error for `key` = `value`, expected `expected`.
+    pub fn invalid(&self, key: &str, value: impl ToString, expected: &str) -> E {
+        E::invalid(self.path, key, value.to_string(), expected)
+    }
+
+    /// `x` if it is finite.
+    pub fn finite(&self, key: &str, x: f64) -> Result<f64, E> {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a finite number"))
+        }
+    }
+
+    /// `x` if it is finite and above zero.
+    pub fn positive(&self, key: &str, x: f64) -> Result<f64, E> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a positive number"))
+        }
+    }
+
+    /// `x` if it is finite and not negative.
+    pub fn non_negative(&self, key: &str, x: f64) -> Result<f64, E> {
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a number >= 0"))
+        }
+    }
+
+    /// `v` if every entry is finite; an error names the entry as `key[i]`.
+    pub fn array<const N: usize>(&self, key: &str, v: [f64; N]) -> Result<[f64; N], E> {
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{key}[{i}]"), *x)?;
+        }
+        Ok(v)
+    }
+
+    /// A finite 3-vector.
+    pub fn vector3(&self, key: &str, v: [f64; 3]) -> Result<Vector3<f64>, E> {
+        Ok(Vector3::from(self.array(key, v)?))
+    }
+
+    /// A finite 6-vector.
+    pub fn vector6(&self, key: &str, v: [f64; 6]) -> Result<Vector6<f64>, E> {
+        Ok(Vector6::from(self.array(key, v)?))
+    }
+}
