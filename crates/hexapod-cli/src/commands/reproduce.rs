@@ -79,9 +79,11 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         runs.extend(r.with_context(|| format!("scenario '{}'", s.name))?);
     }
     let notes = vec![format!(
-        "{} scenarios from '{}', run by hexapod {} with {} workers. Errors are reference minus actual, \
-         from the true plant state at every control tick; forces are the commanded ones.",
+        "{} runs of {} scenarios from '{}', run by hexapod {} with {} workers. Errors are reference \
+         minus actual, from the true plant state at every control tick; forces are the commanded ones; \
+         wall and controller times were measured with the scenarios running side by side.",
         runs.len(),
+        scenarios.len(),
         args.scenarios.display(),
         env!("CARGO_PKG_VERSION"),
         jobs
