@@ -3,10 +3,6 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-
 use hexapod_control::{
     ComputedTorque, ComputedTorqueGains, ControlInput, Controller, JointPd, JointPdGains, Reference,
 };
@@ -17,42 +13,10 @@ use hexapod_sim::plant::PlantState;
 use hexapod_sim::sensor::{PoseEstimate, SensorSpec, Sensors, VelocityEstimate};
 use hexapod_sim::{run, MemorySink};
 
-struct Counting;
+#[path = "../../hexapod-core/tests/support/counting_allocator.rs"]
+mod counting_allocator;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: every call is forwarded unchanged to the system allocator, which
-// upholds the GlobalAlloc contract; the counter has no effect on memory.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same layout the caller gave us, forwarded as is.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: ptr was returned by System.alloc with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: forwarded unchanged; the caller guarantees the contract.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Tests in one binary run on parallel threads and share the counter: each
-/// counting test holds this lock so that it sees only its own allocations.
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn count(mut f: impl FnMut()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
+use counting_allocator::{count, SERIAL};
 
 #[test]
 fn controller_steps_sensors_and_integration_allocate_nothing() {

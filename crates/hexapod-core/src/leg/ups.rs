@@ -40,6 +40,29 @@ fn across(u: &Vector3<f64>, x: &Vector3<f64>) -> Vector3<f64> {
     x - u * u.dot(x)
 }
 
+/// The coefficients of eqs. (4)–(6) at leg length `l`.
+struct Coefficients {
+    alpha: f64,
+    beta: f64,
+    beta_prime: f64,
+    gamma: f64,
+    gamma_prime: f64,
+}
+
+impl Coefficients {
+    #[inline]
+    fn new(leg: &Leg, ups: &UpsLeg, l: f64) -> Self {
+        let [m2, h2, j2, j1, h1, mr] = parameters(leg, ups);
+        Self {
+            alpha: m2 + mr,
+            beta: m2 - 2.0 * h2 / l + (j1 + j2) / (l * l),
+            beta_prime: 2.0 * h2 / (l * l) - 2.0 * (j1 + j2) / (l * l * l),
+            gamma: m2 + (h1 - h2) / l,
+            gamma_prime: -(h1 - h2) / (l * l),
+        }
+    }
+}
+
 /// Leg vector, length, unit vector and gradient from the platform joint.
 #[inline]
 pub fn position(ups: &UpsLeg, ld: &mut LegData) -> f64 {
@@ -125,14 +148,14 @@ pub fn joint_force_lagrange(
 ) -> Vector3<f64> {
     let (u, l) = (ld.axis_b, ld.link_length_m);
     let (ad, add) = (ld.joint_velocity_b_m_s, ld.joint_acceleration_b_m_s2);
-    let [m2, h2, j2, j1, h1, mr] = parameters(leg, ups);
-
     // coefficients of eqs. (4)–(6)
-    let alpha = m2 + mr;
-    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
-    let beta_prime = 2.0 * h2 / (l * l) - 2.0 * (j1 + j2) / (l * l * l);
-    let gamma = m2 + (h1 - h2) / l;
-    let gamma_prime = -(h1 - h2) / (l * l);
+    let Coefficients {
+        alpha,
+        beta,
+        beta_prime,
+        gamma,
+        gamma_prime,
+    } = Coefficients::new(leg, ups, l);
 
     // eq. (6)
     u * ((alpha - beta) * qdd
@@ -185,9 +208,7 @@ pub fn parameters(leg: &Leg, ups: &UpsLeg) -> [f64; LEG_PARAMETERS] {
 #[inline]
 pub fn effective_inertia(leg: &Leg, ups: &UpsLeg, ld: &LegData) -> Matrix3<f64> {
     let (u, l) = (ld.axis_b, ld.link_length_m);
-    let [m2, h2, j2, j1, _, mr] = parameters(leg, ups);
-    let alpha = m2 + mr;
-    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
+    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ups, l);
     let uut = u * u.transpose();
     uut * alpha + (Matrix3::identity() - uut) * beta
 }
@@ -195,9 +216,8 @@ pub fn effective_inertia(leg: &Leg, ups: &UpsLeg, ld: &LegData) -> Matrix3<f64> 
 /// Kinetic energy [J], eq. (4).
 pub fn kinetic_energy(leg: &Leg, ups: &UpsLeg, ld: &LegData, qd: f64) -> f64 {
     let (u, l) = (ld.axis_b, ld.link_length_m);
-    let [m2, h2, j2, j1, _, mr] = parameters(leg, ups);
-    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
-    0.5 * (m2 + mr) * qd * qd + 0.5 * beta * across(&u, &ld.joint_velocity_b_m_s).norm_squared()
+    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ups, l);
+    0.5 * alpha * qd * qd + 0.5 * beta * across(&u, &ld.joint_velocity_b_m_s).norm_squared()
 }
 
 /// Potential energy [J], eq. (5) written per body.
@@ -226,12 +246,13 @@ pub fn momentum_terms(
 ) -> (Vector3<f64>, Vector3<f64>) {
     let (u, l) = (ld.axis_b, ld.link_length_m);
     let ad = ld.joint_velocity_b_m_s;
-    let [m2, h2, j2, j1, h1, mr] = parameters(leg, ups);
-    let alpha = m2 + mr;
-    let beta = m2 - 2.0 * h2 / l + (j1 + j2) / (l * l);
-    let beta_prime = 2.0 * h2 / (l * l) - 2.0 * (j1 + j2) / (l * l * l);
-    let gamma = m2 + (h1 - h2) / l;
-    let gamma_prime = -(h1 - h2) / (l * l);
+    let Coefficients {
+        alpha,
+        beta,
+        beta_prime,
+        gamma,
+        gamma_prime,
+    } = Coefficients::new(leg, ups, l);
     let momentum = ad * beta + u * ((alpha - beta) * qd);
     let rest = ld.axis_rate_b * (-(alpha - beta) * qd)
         + u * (0.5 * beta_prime * (qd * qd - ad.norm_squared())
