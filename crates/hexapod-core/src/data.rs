@@ -26,6 +26,8 @@ pub struct LegData {
     pub link_b_m: Vector3<f64>,
     /// Length of the link vector [m].
     pub link_length_m: f64,
+    /// Its reciprocal [1/m], so that the hot paths multiply instead of divide.
+    pub inverse_link_length_1_m: f64,
     /// Unit vector along the link, towards the platform [-].
     pub axis_b: Vector3<f64>,
     /// Time derivative of the unit vector [1/s].

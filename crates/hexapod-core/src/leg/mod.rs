@@ -78,7 +78,7 @@ pub fn joint_force_lagrange(
     gravity: &Vector3<f64>,
 ) -> Vector3<f64> {
     match &leg.kind {
-        LegKind::Ups(ups) => ups::joint_force_lagrange(leg, ups, ld, qd, qdd, gravity),
+        LegKind::Ups(_) => ups::joint_force_lagrange(leg, ld, qd, qdd, gravity),
     }
 }
 
@@ -93,7 +93,7 @@ pub fn momentum_terms(
     gravity: &Vector3<f64>,
 ) -> (Vector3<f64>, Vector3<f64>) {
     match &leg.kind {
-        LegKind::Ups(ups) => ups::momentum_terms(leg, ups, ld, qd, gravity),
+        LegKind::Ups(_) => ups::momentum_terms(leg, ld, qd, gravity),
     }
 }
 
@@ -113,7 +113,7 @@ pub fn joint_regressor(
 /// The leg's six inertial parameters, in the order of [`joint_regressor`].
 pub fn parameters(leg: &Leg) -> [f64; LEG_PARAMETERS] {
     match &leg.kind {
-        LegKind::Ups(ups) => ups::parameters(leg, ups),
+        LegKind::Ups(_) => *leg.parameters(),
     }
 }
 
@@ -128,7 +128,7 @@ pub fn parameter_names(leg: &Leg) -> [&'static str; LEG_PARAMETERS] {
 #[inline]
 pub fn effective_inertia(leg: &Leg, ld: &LegData) -> Matrix3<f64> {
     match &leg.kind {
-        LegKind::Ups(ups) => ups::effective_inertia(leg, ups, ld),
+        LegKind::Ups(_) => ups::effective_inertia(leg, ld),
     }
 }
 
@@ -136,7 +136,7 @@ pub fn effective_inertia(leg: &Leg, ld: &LegData) -> Matrix3<f64> {
 #[inline]
 pub fn kinetic_energy(leg: &Leg, ld: &LegData, qd: f64) -> f64 {
     match &leg.kind {
-        LegKind::Ups(ups) => ups::kinetic_energy(leg, ups, ld, qd),
+        LegKind::Ups(_) => ups::kinetic_energy(leg, ld, qd),
     }
 }
 

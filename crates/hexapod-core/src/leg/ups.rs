@@ -50,15 +50,18 @@ struct Coefficients {
 }
 
 impl Coefficients {
+    /// The coefficients for the leg state `ld` (its `1/l` from the position kinematics).
     #[inline]
-    fn new(leg: &Leg, ups: &UpsLeg, l: f64) -> Self {
-        let [m2, h2, j2, j1, h1, mr] = parameters(leg, ups);
+    fn new(leg: &Leg, ld: &LegData) -> Self {
+        let [m2, h2, j2, j1, h1, mr] = *leg.parameters();
+        let inv = ld.inverse_link_length_1_m;
+        let inv2 = inv * inv;
         Self {
             alpha: m2 + mr,
-            beta: m2 - 2.0 * h2 / l + (j1 + j2) / (l * l),
-            beta_prime: 2.0 * h2 / (l * l) - 2.0 * (j1 + j2) / (l * l * l),
-            gamma: m2 + (h1 - h2) / l,
-            gamma_prime: -(h1 - h2) / (l * l),
+            beta: m2 - 2.0 * h2 * inv + (j1 + j2) * inv2,
+            beta_prime: 2.0 * h2 * inv2 - 2.0 * (j1 + j2) * inv2 * inv,
+            gamma: m2 + (h1 - h2) * inv,
+            gamma_prime: -(h1 - h2) * inv2,
         }
     }
 }
@@ -68,7 +71,8 @@ impl Coefficients {
 pub fn position(ups: &UpsLeg, ld: &mut LegData) -> f64 {
     ld.link_b_m = ld.joint_b_m - ups.base_joint_b_m;
     ld.link_length_m = ld.link_b_m.norm();
-    ld.axis_b = ld.link_b_m / ld.link_length_m;
+    ld.inverse_link_length_1_m = 1.0 / ld.link_length_m;
+    ld.axis_b = ld.link_b_m * ld.inverse_link_length_1_m;
     ld.gradient_b = ld.axis_b;
     ld.link_length_m
 }
@@ -79,18 +83,18 @@ pub fn velocity(ld: &mut LegData) -> f64 {
     let u = ld.axis_b;
     let ad = ld.joint_velocity_b_m_s;
     let ld_rate = u.dot(&ad);
-    ld.axis_rate_b = (ad - u * ld_rate) / ld.link_length_m;
+    ld.axis_rate_b = (ad - u * ld_rate) * ld.inverse_link_length_1_m;
     ld_rate
 }
 
 /// Leg acceleration and the second derivative of the unit vector, eq. (2).
 #[inline]
 pub fn acceleration(ld: &mut LegData, qd: f64) -> f64 {
-    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let (u, inv) = (ld.axis_b, ld.inverse_link_length_1_m);
     let ad = ld.joint_velocity_b_m_s;
     let add = ld.joint_acceleration_b_m_s2;
-    let qdd = u.dot(&add) + (ad.norm_squared() - qd * qd) / l;
-    ld.axis_acceleration_b = (add - u * qdd - ld.axis_rate_b * (2.0 * qd)) / l;
+    let qdd = u.dot(&add) + (ad.norm_squared() - qd * qd) * inv;
+    ld.axis_acceleration_b = (add - u * qdd - ld.axis_rate_b * (2.0 * qd)) * inv;
     qdd
 }
 
@@ -108,7 +112,7 @@ pub fn joint_force_newton_euler(
     qdd: f64,
     gravity: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let (u, l, inv) = (ld.axis_b, ld.link_length_m, ld.inverse_link_length_1_m);
     let (ud, udd) = (ld.axis_rate_b, ld.axis_acceleration_b);
     let lower = &ups.lower;
     let upper = &ups.upper;
@@ -117,17 +121,17 @@ pub fn joint_force_newton_euler(
     let c1 = lower.com_from_joint_m;
     let newton1 = (udd * c1 - gravity) * lower.mass_kg;
     let euler1 = u.cross(&udd) * lower.transverse_inertia_kg_m2;
-    let f1 = across(&u, &newton1) * (c1 / l) + euler1.cross(&u) / l;
+    let f1 = across(&u, &newton1) * (c1 * inv) + euler1.cross(&u) * inv;
 
     // upper body: centre of mass b + (l − c₂)u
     let c2 = upper.com_from_joint_m;
     let acc2 = u * qdd + ud * (2.0 * qd) + udd * (l - c2);
     let newton2 = (acc2 - gravity) * upper.mass_kg;
     let euler2 = u.cross(&udd) * upper.transverse_inertia_kg_m2;
-    let f2 = u * u.dot(&newton2) + across(&u, &newton2) * ((l - c2) / l) + euler2.cross(&u) / l;
+    let f2 = u * u.dot(&newton2) + across(&u, &newton2) * ((l - c2) * inv) + euler2.cross(&u) * inv;
 
     // rotor: reflected mass along the leg
-    let fr = u * (leg.actuator.reflected_mass_kg() * qdd);
+    let fr = u * (leg.parameters()[5] * qdd);
     f1 + f2 + fr
 }
 
@@ -140,13 +144,12 @@ pub fn joint_force_newton_euler(
 /// ```
 pub fn joint_force_lagrange(
     leg: &Leg,
-    ups: &UpsLeg,
     ld: &LegData,
     qd: f64,
     qdd: f64,
     gravity: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let u = ld.axis_b;
     let (ad, add) = (ld.joint_velocity_b_m_s, ld.joint_acceleration_b_m_s2);
     // coefficients of eqs. (4)–(6)
     let Coefficients {
@@ -155,7 +158,7 @@ pub fn joint_force_lagrange(
         beta_prime,
         gamma,
         gamma_prime,
-    } = Coefficients::new(leg, ups, l);
+    } = Coefficients::new(leg, ld);
 
     // eq. (6)
     u * ((alpha - beta) * qdd
@@ -177,22 +180,22 @@ pub fn joint_regressor(
     qdd: f64,
     gravity: &Vector3<f64>,
 ) -> SMatrix<f64, 3, LEG_PARAMETERS> {
-    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let (u, inv) = (ld.axis_b, ld.inverse_link_length_1_m);
     let udd = ld.axis_acceleration_b;
     let rel = ld.joint_acceleration_b_m_s2 - gravity;
-    let turn = across(&u, &udd) / l;
+    let turn = across(&u, &udd) * inv;
     let mut y = SMatrix::<f64, 3, LEG_PARAMETERS>::zeros();
     y.set_column(0, &rel);
-    y.set_column(1, &-(udd + across(&u, &rel) / l));
+    y.set_column(1, &-(udd + across(&u, &rel) * inv));
     y.set_column(2, &turn);
     y.set_column(3, &turn);
-    y.set_column(4, &(-across(&u, gravity) / l));
+    y.set_column(4, &(-across(&u, gravity) * inv));
     y.set_column(5, &(u * qdd));
     y
 }
 
 /// The six parameters θ = [m₂, m₂c₂, m₂c₂² + I₂, m₁c₁² + I₁, m₁c₁, m_r].
-pub fn parameters(leg: &Leg, ups: &UpsLeg) -> [f64; LEG_PARAMETERS] {
+pub fn parameters(ups: &UpsLeg, actuator: &crate::model::Actuator) -> [f64; LEG_PARAMETERS] {
     let (lo, up) = (&ups.lower, &ups.upper);
     [
         up.mass_kg,
@@ -200,23 +203,23 @@ pub fn parameters(leg: &Leg, ups: &UpsLeg) -> [f64; LEG_PARAMETERS] {
         up.mass_kg * up.com_from_joint_m.powi(2) + up.transverse_inertia_kg_m2,
         lo.mass_kg * lo.com_from_joint_m.powi(2) + lo.transverse_inertia_kg_m2,
         lo.mass_kg * lo.com_from_joint_m,
-        leg.actuator.reflected_mass_kg(),
+        actuator.reflected_mass_kg(),
     ]
 }
 
 /// Effective inertia `α u uᵀ + β P⊥` [kg], eq. (4).
 #[inline]
-pub fn effective_inertia(leg: &Leg, ups: &UpsLeg, ld: &LegData) -> Matrix3<f64> {
-    let (u, l) = (ld.axis_b, ld.link_length_m);
-    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ups, l);
+pub fn effective_inertia(leg: &Leg, ld: &LegData) -> Matrix3<f64> {
+    let u = ld.axis_b;
+    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ld);
     let uut = u * u.transpose();
     uut * alpha + (Matrix3::identity() - uut) * beta
 }
 
 /// Kinetic energy [J], eq. (4).
-pub fn kinetic_energy(leg: &Leg, ups: &UpsLeg, ld: &LegData, qd: f64) -> f64 {
-    let (u, l) = (ld.axis_b, ld.link_length_m);
-    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ups, l);
+pub fn kinetic_energy(leg: &Leg, ld: &LegData, qd: f64) -> f64 {
+    let u = ld.axis_b;
+    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ld);
     0.5 * alpha * qd * qd + 0.5 * beta * across(&u, &ld.joint_velocity_b_m_s).norm_squared()
 }
 
@@ -239,12 +242,11 @@ pub fn potential_energy(ups: &UpsLeg, ld: &LegData, gravity: &Vector3<f64>) -> f
 /// Returns `(momentum, rest)` [N·s, N]; needs position and velocity kinematics only.
 pub fn momentum_terms(
     leg: &Leg,
-    ups: &UpsLeg,
     ld: &LegData,
     qd: f64,
     gravity: &Vector3<f64>,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let (u, l) = (ld.axis_b, ld.link_length_m);
+    let u = ld.axis_b;
     let ad = ld.joint_velocity_b_m_s;
     let Coefficients {
         alpha,
@@ -252,7 +254,7 @@ pub fn momentum_terms(
         beta_prime,
         gamma,
         gamma_prime,
-    } = Coefficients::new(leg, ups, l);
+    } = Coefficients::new(leg, ld);
     let momentum = ad * beta + u * ((alpha - beta) * qd);
     let rest = ld.axis_rate_b * (-(alpha - beta) * qd)
         + u * (0.5 * beta_prime * (qd * qd - ad.norm_squared())

@@ -19,6 +19,38 @@ pub struct Leg {
     pub actuator: Actuator,
     /// Friction along the actuator.
     pub friction: JointFriction,
+    /// The six inertial parameters of the regressor, derived once from the
+    /// bodies and the actuator (the hot paths read them many times per call).
+    parameters: [f64; crate::leg::LEG_PARAMETERS],
+}
+
+impl Leg {
+    /// A leg, with its inertial parameters derived from the bodies and actuator.
+    pub fn new(
+        kind: LegKind,
+        platform_joint_p_m: Vector3<f64>,
+        stroke: Stroke,
+        actuator: Actuator,
+        friction: JointFriction,
+    ) -> Self {
+        let parameters = match &kind {
+            LegKind::Ups(ups) => crate::leg::ups::parameters(ups, &actuator),
+        };
+        Self {
+            kind,
+            platform_joint_p_m,
+            stroke,
+            actuator,
+            friction,
+            parameters,
+        }
+    }
+
+    /// The leg's six inertial parameters (meaning by kind, `crate::leg`).
+    #[inline]
+    pub fn parameters(&self) -> &[f64; crate::leg::LEG_PARAMETERS] {
+        &self.parameters
+    }
 }
 
 /// The kinds of leg. Each carries what only it has.

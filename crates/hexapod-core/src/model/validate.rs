@@ -288,15 +288,17 @@ fn legs(ck: &Checker, raw: &LegsFile) -> Result<[Leg; LEGS], ModelError> {
         viscous_n_s_m: ck
             .non_negative("legs.friction.viscous_n_s_m", raw.friction.viscous_n_s_m)?,
     };
-    Ok(std::array::from_fn(|i| Leg {
-        kind: LegKind::Ups(UpsLeg {
-            base_joint_b_m: base[i],
-            lower,
-            upper,
-        }),
-        platform_joint_p_m: platform[i],
-        stroke: Stroke { min_m, max_m },
-        actuator,
-        friction,
+    Ok(std::array::from_fn(|i| {
+        Leg::new(
+            LegKind::Ups(UpsLeg {
+                base_joint_b_m: base[i],
+                lower,
+                upper,
+            }),
+            platform[i],
+            Stroke { min_m, max_m },
+            actuator,
+            friction,
+        )
     }))
 }
