@@ -4,7 +4,7 @@
 #![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hexapod_core::dynamics::{self, lagrange, regressor, FrictionMode};
+use hexapod_core::dynamics::{self, lagrange, newton_euler, regressor, FrictionMode};
 use hexapod_core::kinematics;
 use hexapod_core::{Model, Pose, TaskVector};
 use nalgebra::Vector3;
@@ -60,6 +60,12 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             kinematics::inverse_position(&model, &mut data, black_box(&pose));
             regressor::regressor(&model, &mut data, black_box(&xd), black_box(&xdd))[(0, 0)]
+        })
+    });
+    c.bench_function("newton_euler_generalized_force", |b| {
+        b.iter(|| {
+            kinematics::inverse_position(&model, &mut data, black_box(&pose));
+            *newton_euler::generalized_force(&model, &mut data, black_box(&xd), black_box(&xdd))
         })
     });
     c.bench_function("lagrange_cross_check", |b| {
