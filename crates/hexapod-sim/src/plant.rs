@@ -104,11 +104,19 @@ impl Plant {
         &self.phases[self.current].1
     }
 
-    /// Move to the payload phase in force at `t_s` [s].
-    pub fn advance_to(&mut self, t_s: f64) {
+    /// Move to the payload phase in force at `t_s` [s]; returns whether the
+    /// phase changed (its kinematics must then be computed afresh).
+    pub fn advance_to(&mut self, t_s: f64) -> bool {
+        let before = self.current;
         while self.current + 1 < self.phases.len() && self.phases[self.current + 1].0 <= t_s {
             self.current += 1;
         }
+        self.current != before
+    }
+
+    /// The Jacobian of the state last given to [`Plant::legs`].
+    pub fn jacobian(&self) -> &nalgebra::Matrix6<f64> {
+        &self.phases[self.current].2.jacobian
     }
 
     /// Restart from the first phase.

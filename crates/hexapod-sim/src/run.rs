@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use hexapod_control::{ControlInput, Controller, Reference};
 use hexapod_core::dynamics::{self, FrictionMode};
-use hexapod_core::kinematics::{inverse_position, FkError};
+use hexapod_core::kinematics::FkError;
 use hexapod_core::{Pose, TaskVector};
 use nalgebra::{Vector3, Vector6};
 
@@ -257,7 +257,6 @@ pub fn run(
     let model = &scenario.model;
     let mut plant = scenario.plant();
     let mut ref_data = model.make_data();
-    let mut wrench_data = model.make_data();
     let mut sensors = Sensors::new(scenario.sensors, model, scenario.seed);
     let lag = plant.actuator.lag_s > 0.0;
     controller.reset();
@@ -328,7 +327,9 @@ pub fn run(
             break;
         }
         let t = k as f64 * period;
-        plant.advance_to(t);
+        if plant.advance_to(t) {
+            (q, qd) = plant.legs(&state);
+        }
 
         // sensors (each phase is timed from the previous phase's end)
         let mut clock = Instant::now();
@@ -399,8 +400,8 @@ pub fn run(
             row[25 + i] = command[i];
             row[31 + i] = if lag { state.drive_n[i] } else { target[i] };
         }
-        inverse_position(model, &mut wrench_data, &state.pose);
-        let wrench = wrench_data.jacobian.transpose() * command;
+        // the plant's kinematics are those of `state` (from `legs` above)
+        let wrench = plant.jacobian().transpose() * command;
         row[37..43].copy_from_slice(wrench.as_slice());
         row[43..].copy_from_slice(&signals);
         if let Err(e) = sink.record(&row) {

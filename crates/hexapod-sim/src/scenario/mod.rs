@@ -65,8 +65,6 @@ impl ControllerSpec {
 pub struct ControllerEntry {
     /// Name of the run in outputs (the `label` key, else the controller's name).
     pub label: String,
-    /// Whether the label was given in the file.
-    pub labelled: bool,
     /// The controller and its gains.
     pub spec: ControllerSpec,
 }

@@ -112,7 +112,6 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
     let mut controllers = Vec::new();
     for (key, c) in raw_controllers {
         let spec = controller(&ck, &key, c)?;
-        let labelled = c.label.is_some();
         let label = match &c.label {
             Some(l) if !l.trim().is_empty() => l.clone(),
             Some(_) => {
@@ -130,11 +129,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
                 "a label no other controller has",
             ));
         }
-        controllers.push(super::ControllerEntry {
-            label,
-            labelled,
-            spec,
-        });
+        controllers.push(super::ControllerEntry { label, spec });
     }
     let plant_phases = payloads(&ck, file, &model)?;
 
