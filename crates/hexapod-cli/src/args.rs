@@ -24,9 +24,9 @@ pub struct Cli {
 pub enum Command {
     /// Validate a model file and print its key figures.
     Check(CheckArgs),
-    /// Inverse kinematics: {"position":[x,y,z],"quaternion":[w,x,y,z]} (or "rpy":[roll,pitch,yaw] rad) → {"lengths":[…]}.
+    /// Inverse kinematics: {"position":[x,y,z],"quaternion":[w,x,y,z]} (or "rpy":[roll,pitch,yaw] rad) → {"joints":[…],"in_range"}.
     Ik(ModelArg),
-    /// Forward kinematics: {"lengths":[…], "guess": pose?} → {"position","quaternion","iterations"}.
+    /// Forward kinematics: {"joints":[…], "guess": pose?} → {"position","quaternion","iterations"}.
     Fk(FkArgs),
     /// Run one scenario: time series CSV, summary.json and plots in --out.
     Simulate(SimulateArgs),
@@ -66,7 +66,7 @@ pub struct FkArgs {
     /// starts from the previous line's solution (home for the first line).
     #[arg(long)]
     pub cold: bool,
-    /// Stop when every length is within this of its target [m].
+    /// Stop when every actuated coordinate is within this of its target [m].
     #[arg(long, default_value_t = 1e-12)]
     pub tolerance: f64,
     /// Give up after this many Newton iterations.
@@ -88,7 +88,7 @@ pub enum DynamicsCommand {
 pub struct DynamicsArgs {
     /// The model file (TOML).
     pub model: PathBuf,
-    /// Leave the actuator friction out.
+    /// Leave the joints' friction out.
     #[arg(long)]
     pub no_friction: bool,
 }

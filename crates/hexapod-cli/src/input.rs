@@ -1,7 +1,7 @@
 //! JSON input and output shapes shared by the batch commands, and their checks.
 
 use anyhow::{bail, Result};
-use hexapod_core::kinematics::inverse_position;
+use hexapod_core::kinematics::{inverse_position, out_of_range};
 use hexapod_core::{Data, Model, Pose, TaskVector};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -92,19 +92,18 @@ pub fn task(linear: &[f64; 3], angular: &[f64; 3]) -> TaskVector {
     )
 }
 
-/// Run the position kinematics at `pose` and fail if a leg is out of its stroke.
-pub fn pose_in_stroke(model: &Model, data: &mut Data, pose: &Pose) -> Result<()> {
-    let q = *inverse_position(model, data, pose);
-    for (i, leg) in model.legs().iter().enumerate() {
-        if !leg.stroke.contains(q[i]) {
-            bail!(
-                "leg {} length {:.6} m is outside its stroke [{}, {}] m at this pose",
-                i + 1,
-                q[i],
-                leg.stroke.min_m,
-                leg.stroke.max_m
-            );
-        }
+/// Run the position kinematics at `pose` and fail if a leg cannot reach it
+/// or a joint is out of its range.
+pub fn pose_in_range(model: &Model, data: &mut Data, pose: &Pose) -> Result<()> {
+    inverse_position(model, data, pose)?;
+    if let Some((i, q)) = out_of_range(model, data) {
+        let range = model.legs()[i].range;
+        bail!(
+            "leg {} joint at {q:.6} m is outside its range [{}, {}] m at this pose",
+            i + 1,
+            range.min_m,
+            range.max_m
+        );
     }
     Ok(())
 }

@@ -116,19 +116,20 @@ fn batch_lines_fail_one_at_a_time() {
     );
     let v = lines(&out);
     assert_eq!(v.len(), 5, "one output line per input line");
-    assert!(v[0]["lengths"].is_array());
+    assert!(v[0]["joints"].is_array());
     assert!(v[1]["error"].as_str().unwrap().contains("line 2"));
     assert!(v[2]["error"].as_str().unwrap().contains("not both"));
     assert!(v[3]["error"].as_str().unwrap().contains("unit quaternion"));
-    assert!(v[4]["lengths"].is_array());
+    assert!(v[4]["joints"].is_array());
 }
 
 #[test]
 fn fk_inverts_ik_through_the_command_line() {
     let pose = "{\"position\":[0.04,-0.03,1.06],\"rpy\":[0.05,-0.08,0.12]}\n";
     let ik = lines(&hexapod(&["ik", MODEL], pose));
-    let q = ik[0]["lengths"].to_string();
-    let fk = lines(&hexapod(&["fk", MODEL], &format!("{{\"lengths\":{q}}}\n")));
+    let q = ik[0]["joints"].to_string();
+    assert_eq!(ik[0]["in_range"], true);
+    let fk = lines(&hexapod(&["fk", MODEL], &format!("{{\"joints\":{q}}}\n")));
     let p = numbers(&fk[0]["position"]);
     let rpy = numbers(&fk[0]["rpy"]);
     for (a, b) in p.iter().zip([0.04, -0.03, 1.06]) {
@@ -141,13 +142,13 @@ fn fk_inverts_ik_through_the_command_line() {
 }
 
 #[test]
-fn fk_out_of_stroke_is_an_error_line() {
-    let out = hexapod(&["fk", MODEL], "{\"lengths\":[1,1,1,1,1,2]}\n");
+fn fk_out_of_range_is_an_error_line() {
+    let out = hexapod(&["fk", MODEL], "{\"joints\":[1,1,1,1,1,2]}\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(lines(&out)[0]["error"]
         .as_str()
         .unwrap()
-        .contains("leg 6 length 2 m is outside its stroke"));
+        .contains("leg 6 joint at 2 m is outside its range [0.95, 1.6] m"));
 }
 
 #[test]
@@ -183,7 +184,7 @@ fn dynamics_round_trip_and_statics() {
 }
 
 #[test]
-fn dynamics_rejects_poses_outside_the_stroke() {
+fn dynamics_rejects_poses_outside_the_range() {
     let out = hexapod(
         &["dynamics", "forward", MODEL],
         "{\"position\":[0,0,1.5],\"quaternion\":[1,0,0,0],\"forces\":[0,0,0,0,0,0]}\n",
@@ -192,5 +193,83 @@ fn dynamics_rejects_poses_outside_the_stroke() {
     assert!(lines(&out)[0]["error"]
         .as_str()
         .unwrap()
-        .contains("outside its stroke"));
+        .contains("outside its range"));
+}
+
+const HEXASLIDE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hexaslide.toml");
+const HEXAGLIDE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hexaglide.toml");
+
+/// `check` of a PUS machine gives the facts of its kind: sliders and their
+/// margins to the rail ends, the links' distance from the serial
+/// singularity, the reflected mass of the screw and the conditioning.
+#[test]
+fn check_reports_the_facts_of_a_pus_machine() {
+    let out = hexapod(&["check", HEXASLIDE, "--json"], "");
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["leg_kind"], "pus");
+    assert_eq!(v["drive_kind"], "ball-screw");
+    for q in numbers(&v["home_joints_m"]) {
+        assert!((q - 0.2529413).abs() < 5e-8, "{q}");
+    }
+    let margins = v["home_range_margins_m"][0].clone();
+    assert!((margins[0].as_f64().unwrap() - 0.2529413).abs() < 5e-8);
+    assert!((margins[1].as_f64().unwrap() - 0.2470587).abs() < 5e-8);
+    // the link makes asin(0.83354) = 56.46° with the plane across its rail
+    for a in numbers(&v["serial_singularity"]["home_link_angles_deg"]) {
+        assert!((a - 56.46).abs() < 0.01, "{a}");
+    }
+    assert!((v["reflected_mass_kg"].as_f64().unwrap() - 78.9568).abs() < 1e-4);
+    assert!((v["peak_force_n"].as_f64().unwrap() - 1884.96).abs() < 1e-2);
+    assert!((v["condition_number"].as_f64().unwrap() - 2.00).abs() < 0.01);
+    for f in numbers(&v["static_forces_n"]) {
+        assert!((f - 51.8911356).abs() < 1e-6, "{f}");
+    }
+
+    let text = hexapod(&["check", HEXAGLIDE], "");
+    let text = String::from_utf8_lossy(&text.stdout);
+    for part in [
+        "6 × pus, linear-motor drive",
+        "rail 0 … 2.4 m",
+        "4.57",
+        "206.405827",
+    ] {
+        assert!(text.contains(part), "`{part}` missing from:\n{text}");
+    }
+}
+
+/// The batch commands take and give the same keys on every machine: `ik`
+/// gives slider positions under "joints", `fk` takes them back, `dynamics`
+/// gives slider forces; an unreachable pose is an error line naming the leg.
+#[test]
+fn batch_commands_work_on_a_pus_machine() {
+    let pose = "{\"position\":[0.03,-0.02,-0.5],\"rpy\":[0.02,-0.03,0.05]}\n";
+    let ik = lines(&hexapod(&["ik", HEXAGLIDE], pose));
+    let q = ik[0]["joints"].to_string();
+    let fk = lines(&hexapod(
+        &["fk", HEXAGLIDE],
+        &format!("{{\"joints\":{q}}}\n"),
+    ));
+    for (a, b) in numbers(&fk[0]["position"]).iter().zip([0.03, -0.02, -0.5]) {
+        assert!((a - b).abs() < 1e-10);
+    }
+    let home = "{\"position\":[0,0,-0.53],\"quaternion\":[1,0,0,0],\"linear_acceleration\":[0,0,0],\"angular_acceleration\":[0,0,0]}\n";
+    let stat = lines(&hexapod(
+        &["dynamics", "inverse", HEXAGLIDE, "--no-friction"],
+        home,
+    ));
+    let f = numbers(&stat[0]["forces"]);
+    assert!(
+        (f[0] - 206.405827).abs() < 1e-6 && (f[1] + 206.405827).abs() < 1e-6,
+        "{f:?}"
+    );
+
+    let far = "{\"position\":[0,0,1.5],\"rpy\":[0,0,0]}\n";
+    let out = hexapod(&["ik", HEXASLIDE], far);
+    assert_eq!(out.status.code(), Some(1));
+    let err = lines(&out)[0]["error"].as_str().unwrap().to_string();
+    assert!(
+        err.contains("leg 1: no position reaches the platform joint"),
+        "{err}"
+    );
 }

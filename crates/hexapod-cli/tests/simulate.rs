@@ -91,9 +91,9 @@ fn a_stopped_run_keeps_its_data_and_fails() {
     ]);
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("left its stroke"), "{err}");
+    assert!(err.contains("left its range"), "{err}");
     let s = summary(&out);
-    assert!(s["stopped"].as_str().unwrap().contains("left its stroke"));
+    assert!(s["stopped"].as_str().unwrap().contains("left its range"));
     let rows = std::fs::read_to_string(out.join("timeseries.csv"))
         .unwrap()
         .lines()

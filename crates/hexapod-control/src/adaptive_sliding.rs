@@ -25,14 +25,14 @@
 //! with a duration here.
 
 use hexapod_core::dynamics::regressor::{
-    self, coulomb, PARAMETERS, PLATFORM_FIRST_MOMENT, PLATFORM_INERTIA, PLATFORM_MASS,
+    self, MAX_PARAMETERS, PLATFORM_FIRST_MOMENT, PLATFORM_INERTIA, PLATFORM_MASS,
 };
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::model::LEGS;
-use hexapod_core::{Data, Model, TaskVector};
+use hexapod_core::{Data, DynamicsError, Model, TaskVector};
 use nalgebra::{SMatrix, SVector, Vector6};
 
-use crate::controller::{pose_error, ControlInput, Controller};
+use crate::controller::{pose_error, ControlError, ControlInput, Controller};
 use crate::identification::{wu_gu_form, LeastSquaresSettings, MomentumLeastSquares};
 use crate::laws::sat;
 
@@ -146,11 +146,15 @@ pub fn layer_gain_product(model: &Model, gains: &AdaptiveSlidingGains, period_s:
     let mut data = model.make_data();
     // a slow upward motion, so that every leg has a definite sign(q̇)
     let twist = TaskVector::new(0.0, 0.0, 0.1, 0.0, 0.0, 0.0);
-    inverse_position(model, &mut data, model.home());
+    inverse_position(model, &mut data, model.home()).expect("a model's home is reachable");
     let y = *regressor::regressor(model, &mut data, &twist, &TaskVector::zeros());
+    let layout = model.layout();
     let k_max = (0..6)
         .map(|i| {
-            (0..LEGS).map(|j| y[(i, coulomb(j))].abs()).sum::<f64>() * gains.friction_bound_n
+            (0..LEGS)
+                .map(|j| y[(i, layout.coulomb(j))].abs())
+                .sum::<f64>()
+                * gains.friction_bound_n
                 + gains.disturbance_bound
                 + gains.reaching
         })
@@ -167,7 +171,7 @@ pub struct AdaptiveSliding {
     model: Model,
     data: Data,
     /// Model parameters with the payload and Coulomb entries zeroed: `Z_0 = Y·p_rest`.
-    p_rest: SVector<f64, PARAMETERS>,
+    p_rest: SVector<f64, MAX_PARAMETERS>,
     /// Nominal Coulomb friction per leg `p_r0` [N].
     p_r0: Vector6<f64>,
     p_hat0: Vector6<f64>,
@@ -195,9 +199,10 @@ impl AdaptiveSliding {
         ] {
             p_rest[k] = 0.0;
         }
-        let p_r0 = Vector6::from_fn(|i, _| p[coulomb(i)]);
+        let layout = *model.layout();
+        let p_r0 = Vector6::from_fn(|i, _| p[layout.coulomb(i)]);
         for i in 0..LEGS {
-            p_rest[coulomb(i)] = 0.0;
+            p_rest[layout.coulomb(i)] = 0.0;
         }
         Self {
             gains,
@@ -247,7 +252,7 @@ impl Controller for AdaptiveSliding {
         }
     }
 
-    fn step(&mut self, input: &ControlInput) -> TaskVector {
+    fn step(&mut self, input: &ControlInput) -> Result<TaskVector, ControlError> {
         let m = input.measured;
         let r = input.reference;
         let g = &self.gains;
@@ -259,10 +264,11 @@ impl Controller for AdaptiveSliding {
         self.s = m.twist - xd_r;
 
         // regressor Y(x, ẋ, Ẍ_r) and its parts
-        inverse_position(&self.model, &mut self.data, &m.pose);
+        inverse_position(&self.model, &mut self.data, &m.pose)?;
         let y = *regressor::regressor(&self.model, &mut self.data, &m.twist, &xdd_r);
         let y_a = regressor::wu_gu_payload_regressor(&self.data);
-        let y_r = SMatrix::<f64, 6, 6>::from_fn(|row, leg| y[(row, coulomb(leg))]);
+        let layout = self.model.layout();
+        let y_r = SMatrix::<f64, 6, 6>::from_fn(|row, leg| y[(row, layout.coulomb(leg))]);
         let z_0 = y * self.p_rest;
 
         // (7) with the gains of (8); K_D lower during the initial identification
@@ -284,7 +290,7 @@ impl Controller for AdaptiveSliding {
             .transpose()
             .lu()
             .solve(&wrench)
-            .unwrap_or(TaskVector::repeat(f64::NAN));
+            .ok_or(DynamicsError::SingularJacobian)?;
 
         match &mut self.identifier {
             // (11), stopped inside the boundary layer
@@ -301,7 +307,7 @@ impl Controller for AdaptiveSliding {
                 self.p_hat = wu_gu_form(&id.payload());
             }
         }
-        forces
+        Ok(forces)
     }
 
     fn signal_names(&self) -> Vec<String> {

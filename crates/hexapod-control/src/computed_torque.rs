@@ -17,7 +17,7 @@
 use hexapod_core::dynamics::{self, FrictionMode};
 use hexapod_core::{Data, Model, TaskVector};
 
-use crate::controller::{pose_error, ControlInput, Controller};
+use crate::controller::{pose_error, ControlError, ControlInput, Controller};
 use crate::laws::hold_average_friction_n;
 
 /// Gains and options of computed torque.
@@ -29,11 +29,8 @@ pub struct ComputedTorqueGains {
     pub damping_ratio: f64,
     /// Evaluate the law at the middle of the hold (see the module doc).
     pub hold_compensation: bool,
-    /// Compensate the model's actuator friction.
+    /// Compensate the model's friction (its own law, regularization included).
     pub friction: FrictionMode,
-    /// Regularization `ε` [m/s] of the Coulomb term `fc·tanh(q̇/ε)` assumed for
-    /// the plant; 0 for a sharp sign.
-    pub friction_smoothing_m_s: f64,
 }
 
 /// Task-space computed torque.
@@ -67,7 +64,7 @@ impl Controller for ComputedTorque {
 
     fn reset(&mut self) {}
 
-    fn step(&mut self, input: &ControlInput) -> TaskVector {
+    fn step(&mut self, input: &ControlInput) -> Result<TaskVector, ControlError> {
         let m = input.measured;
         let t = input.period_s;
         // where the law is evaluated: now, or the middle of the hold
@@ -93,32 +90,19 @@ impl Controller for ComputedTorque {
             &accel,
             &zero,
             FrictionMode::Excluded,
-        );
+        )?;
 
-        // friction along each leg, over the hold when compensating it
+        // friction along each joint, over the hold when compensating it
         if self.gains.friction == FrictionMode::Included {
             for (i, leg) in self.model.legs().iter().enumerate() {
-                f[i] += if self.gains.hold_compensation {
-                    let a = self.data.accelerations_m_s2[i];
-                    let v0 = m.rates_m_s[i];
-                    hold_average_friction_n(
-                        &leg.friction,
-                        self.gains.friction_smoothing_m_s,
-                        v0,
-                        a,
-                        t,
-                    )
+                let a = if self.gains.hold_compensation {
+                    self.data.qdd_m_s2[i]
                 } else {
-                    hold_average_friction_n(
-                        &leg.friction,
-                        self.gains.friction_smoothing_m_s,
-                        m.rates_m_s[i],
-                        0.0,
-                        t,
-                    )
+                    0.0
                 };
+                f[i] += hold_average_friction_n(&leg.friction, m.qd_m_s[i], a, t);
             }
         }
-        f
+        Ok(f)
     }
 }

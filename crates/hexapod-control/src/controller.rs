@@ -2,18 +2,34 @@
 //! what it is given at each control tick.
 
 use hexapod_core::kinematics::inverse;
-use hexapod_core::math::so3;
-use hexapod_core::{Data, Model, Pose, TaskVector};
+use hexapod_core::math::so3::{self, EulerSingularity};
+use hexapod_core::{Data, DynamicsError, IkError, Model, Pose, TaskVector};
 use nalgebra::{Vector3, Vector6};
+
+/// Why a controller gave no forces at a tick: its model of the mechanism
+/// has none to give at the measured state.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// The controller's dynamics failed (a leg cannot reach the measured
+    /// pose, or `Jᵀ` is singular there).
+    #[error("{0}")]
+    Dynamics(#[from] DynamicsError),
+    /// A leg of the controller's model cannot reach the measured pose.
+    #[error("no inverse kinematics at the measured pose: {0}")]
+    Kinematics(#[from] IkError),
+    /// A law in Euler-angle coordinates met their singularity.
+    #[error("{0}")]
+    EulerSingularity(#[from] EulerSingularity),
+}
 
 /// What the sensors tell the controller at a tick (all in {B}).
 #[derive(Debug, Clone, Copy)]
 pub struct Measurement {
-    /// Measured leg lengths [m].
-    pub lengths_m: Vector6<f64>,
-    /// Estimated leg rates [m/s].
-    pub rates_m_s: Vector6<f64>,
-    /// Platform pose, measured or from forward kinematics of the lengths.
+    /// Measured actuated coordinates `q` (leg lengths, slider positions) [m].
+    pub q_m: Vector6<f64>,
+    /// Their estimated rates `q̇` [m/s].
+    pub qd_m_s: Vector6<f64>,
+    /// Platform pose, measured or from forward kinematics of `q`.
     pub pose: Pose,
     /// Platform twist `[v; ω]` [m/s, rad/s].
     pub twist: TaskVector,
@@ -37,18 +53,19 @@ pub struct Reference {
     pub twist: TaskVector,
     /// Its derivative `[a; α]` in {B} [m/s², rad/s²].
     pub accel: TaskVector,
-    /// Leg lengths [m].
-    pub lengths_m: Vector6<f64>,
-    /// Leg rates [m/s].
-    pub rates_m_s: Vector6<f64>,
-    /// Leg accelerations [m/s²].
-    pub accelerations_m_s2: Vector6<f64>,
+    /// Actuated coordinates `q` [m].
+    pub q_m: Vector6<f64>,
+    /// Their rates `q̇` [m/s].
+    pub qd_m_s: Vector6<f64>,
+    /// Their accelerations `q̈` [m/s²].
+    pub qdd_m_s2: Vector6<f64>,
 }
 
 impl Reference {
     /// The reference for pose coordinates `x = [p; rpy]` and their first two
     /// derivatives: `ω = E(rpy)·rpy'`, `α = E·rpy'' + Ė·rpy'` (`math::so3`), then
-    /// inverse kinematics on `model` for the joint-space part. Allocates nothing.
+    /// inverse kinematics on `model` for the joint-space part; fails where a
+    /// leg cannot reach the pose. Allocates nothing.
     pub fn from_coordinates(
         model: &Model,
         data: &mut Data,
@@ -56,7 +73,7 @@ impl Reference {
         x: &Vector6<f64>,
         xd: &Vector6<f64>,
         xdd: &Vector6<f64>,
-    ) -> Self {
+    ) -> Result<Self, IkError> {
         let rpy = Vector3::new(x[3], x[4], x[5]);
         let rpy_rate = Vector3::new(xd[3], xd[4], xd[5]);
         let rpy_acc = Vector3::new(xdd[3], xdd[4], xdd[5]);
@@ -66,8 +83,8 @@ impl Reference {
         let pose = Pose::from_rpy(Vector3::new(x[0], x[1], x[2]), rpy);
         let twist = TaskVector::new(xd[0], xd[1], xd[2], omega.x, omega.y, omega.z);
         let accel = TaskVector::new(xdd[0], xdd[1], xdd[2], alpha.x, alpha.y, alpha.z);
-        inverse(model, data, &pose, &twist, &accel);
-        Self {
+        inverse(model, data, &pose, &twist, &accel)?;
+        Ok(Self {
             time_s,
             coordinates: *x,
             coordinate_rates: *xd,
@@ -75,14 +92,19 @@ impl Reference {
             pose,
             twist,
             accel,
-            lengths_m: data.lengths_m,
-            rates_m_s: data.rates_m_s,
-            accelerations_m_s2: data.accelerations_m_s2,
-        }
+            q_m: data.q_m,
+            qd_m_s: data.qd_m_s,
+            qdd_m_s2: data.qdd_m_s2,
+        })
     }
 
     /// A reference at rest at `pose` (regulation).
-    pub fn at_rest(model: &Model, data: &mut Data, time_s: f64, pose: &Pose) -> Self {
+    pub fn at_rest(
+        model: &Model,
+        data: &mut Data,
+        time_s: f64,
+        pose: &Pose,
+    ) -> Result<Self, IkError> {
         let rpy = pose.rpy_rad();
         let p = pose.position_m;
         let x = Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z);
@@ -119,8 +141,9 @@ pub trait Controller: Send {
     fn name(&self) -> &str;
     /// Forget all state (integrals, estimates, filters) and start afresh.
     fn reset(&mut self);
-    /// The actuator forces [N] (positive extending) to hold over the next period.
-    fn step(&mut self, input: &ControlInput) -> TaskVector;
+    /// The actuator forces [N] (positive pushing `q` up) to hold over the next
+    /// period, or why the controller's model has none at this state.
+    fn step(&mut self, input: &ControlInput) -> Result<TaskVector, ControlError>;
     /// Names of the internal signals this controller exposes for recording,
     /// with units (`s_x_m_s`, `m_hat_kg`, …). Called once, before the run.
     fn signal_names(&self) -> Vec<String> {

@@ -31,11 +31,11 @@
 //! proportional loop on `s` with gain `K_d/δ`, stable only below that.
 
 use hexapod_core::dynamics::{self, FrictionMode};
-use hexapod_core::math::so3;
+use hexapod_core::math::{sign, so3, wrap_angle};
 use hexapod_core::{Data, Model, TaskVector};
 use nalgebra::{Vector3, Vector6};
 
-use crate::controller::{ControlInput, Controller};
+use crate::controller::{ControlError, ControlInput, Controller};
 use crate::laws::sat;
 
 /// How the switching term acts on the sliding variable.
@@ -88,17 +88,6 @@ impl DirectSlidingMode {
     }
 }
 
-/// Wrap an angle difference into (−π, π].
-#[inline]
-fn wrap(a: f64) -> f64 {
-    let w = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI {
-        w + std::f64::consts::TAU
-    } else {
-        w
-    }
-}
-
 impl Controller for DirectSlidingMode {
     fn name(&self) -> &str {
         self.name
@@ -108,16 +97,15 @@ impl Controller for DirectSlidingMode {
         self.s = Vector6::zeros();
     }
 
-    fn step(&mut self, input: &ControlInput) -> TaskVector {
+    fn step(&mut self, input: &ControlInput) -> Result<TaskVector, ControlError> {
         let m = input.measured;
         let r = input.reference;
         let g = &self.gains;
 
-        // pose coordinates and their rates; NaN rates at pitch ±90° stop the run
+        // pose coordinates and their rates (undefined at pitch ±90°)
         let rpy = m.pose.rpy_rad();
         let omega = Vector3::new(m.twist[3], m.twist[4], m.twist[5]);
-        let rpy_rate = so3::euler_rates_from_angular_velocity(&rpy, &omega)
-            .unwrap_or(Vector3::repeat(f64::NAN));
+        let rpy_rate = so3::euler_rates_from_angular_velocity(&rpy, &omega)?;
         let p = m.pose.position_m;
         let q = Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z);
         let qd = Vector6::new(
@@ -127,14 +115,14 @@ impl Controller for DirectSlidingMode {
         // errors and the sliding surface (3.19)
         let mut e = q - r.coordinates;
         for a in e.iter_mut().skip(3) {
-            *a = wrap(*a);
+            *a = wrap_angle(*a);
         }
         let e_dot = qd - r.coordinate_rates;
         self.s = e * g.lambda + e_dot;
 
         // commanded pose-coordinate acceleration q̈_d − Λė − K_d·sw(s)
         let switch = self.s.map(|si| match g.switching {
-            Switching::Sign => hexapod_core::model::leg::sign(si),
+            Switching::Sign => sign(si),
             Switching::Saturation { boundary_layer } => sat(si / boundary_layer),
         });
         let qdd = r.coordinate_accelerations - e_dot * g.lambda - switch * g.switching_gain;
@@ -145,7 +133,7 @@ impl Controller for DirectSlidingMode {
         let alpha = e_mat * Vector3::new(qdd[3], qdd[4], qdd[5]) + e_dot_mat * rpy_rate;
         let accel = TaskVector::new(qdd[0], qdd[1], qdd[2], alpha.x, alpha.y, alpha.z);
         let zero = TaskVector::zeros();
-        *dynamics::inverse(
+        Ok(*dynamics::inverse(
             &self.model,
             &mut self.data,
             &m.pose,
@@ -153,7 +141,7 @@ impl Controller for DirectSlidingMode {
             &accel,
             &zero,
             FrictionMode::Excluded,
-        )
+        )?)
     }
 
     fn signal_names(&self) -> Vec<String> {

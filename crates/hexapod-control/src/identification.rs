@@ -41,8 +41,6 @@ pub struct LeastSquaresSettings {
     pub filter_hz: f64,
     /// Initial covariance `P₀ = p₀·E` (in the units of each unknown, squared).
     pub initial_covariance: f64,
-    /// Regularization `ε` of the friction sign [m/s].
-    pub friction_smoothing_m_s: f64,
 }
 
 /// What (1) needs at one tick.
@@ -121,34 +119,32 @@ impl MomentumLeastSquares {
         )
     }
 
-    fn sample(&mut self, pose: &Pose, twist: &TaskVector) -> Sample {
+    /// What (1) needs at `pose` with `twist`, or `None` where the model's
+    /// legs cannot reach the pose.
+    fn sample(&mut self, pose: &Pose, twist: &TaskVector) -> Option<Sample> {
         let model = &self.model;
         let data = &mut self.data;
-        inverse_position(model, data, pose);
+        inverse_position(model, data, pose).ok()?;
         let (a10, b10) = momentum::platform_regressor(model, data, twist);
         let legs = momentum::legs(model, data, twist);
         inverse_velocity(model, data, twist);
-        let eps = self.settings.friction_smoothing_m_s;
         let mut c = SMatrix::<f64, 6, 2>::zeros();
-        for i in 0..6 {
-            let qd = data.rates_m_s[i];
-            let sigma = if eps > 0.0 {
-                (qd / eps).tanh()
-            } else {
-                hexapod_core::model::leg::sign(qd)
-            };
+        for (i, leg) in model.legs().iter().enumerate() {
+            let qd = data.qd_m_s[i];
+            // the model's regularized sign: the shape of the friction, not its size
+            let sigma = leg.friction.sigma(qd);
             let row = data.jacobian.row(i).transpose();
             c.set_column(0, &(c.column(0) + row * sigma));
             c.set_column(1, &(c.column(1) + row * qd));
         }
-        Sample {
+        Some(Sample {
             a: SMatrix::<f64, 6, 5>::from_fn(|r, k| a10[(r, PAYLOAD[k])]),
             b: SMatrix::<f64, 6, 5>::from_fn(|r, k| b10[(r, PAYLOAD[k])]),
             c,
             pi_legs: legs.momentum,
             rest_legs: legs.rest,
             jt: data.jacobian.transpose(),
-        }
+        })
     }
 
     /// Feed the measured pose of this tick and the force commanded for the
@@ -176,7 +172,9 @@ impl MomentumLeastSquares {
             TaskVector::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
         };
         let twist = (disp(&p0) - disp(&p1) * 8.0 + disp(&p3) * 8.0 - disp(&p4)) / (12.0 * t);
-        let now = self.sample(&mid, &twist);
+        let Some(now) = self.sample(&mid, &twist) else {
+            return;
+        };
         let Some(prev) = self.previous.replace(now) else {
             return;
         };

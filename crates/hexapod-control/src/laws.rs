@@ -1,5 +1,6 @@
 //! Pieces shared by controllers.
 
+use hexapod_core::math::sign;
 use hexapod_core::model::JointFriction;
 
 /// `ln cosh x`, without overflow for large `|x|`.
@@ -9,40 +10,43 @@ fn ln_cosh(x: f64) -> f64 {
     a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
 }
 
-/// The friction force [N] averaged over a hold of `period_s` [s] while the
-/// actuator rate moves linearly from `rate_m_s` [m/s] with `accel_m_s2`
-/// [m/s²], for Coulomb friction regularized as `fc·tanh(q̇/ε)` with
-/// `ε = smoothing_m_s` plus viscous friction.
+/// The friction force [N] of `friction` (`JointFriction`: Coulomb
+/// regularized as `σ(q̇) = tanh(q̇/ε)`, Stribeck, viscous) averaged over a
+/// hold of `period_s` [s] while the rate moves linearly from `rate_m_s` [m/s]
+/// with `accel_m_s2` [m/s²].
 ///
 /// A force held over a control period acts through the whole period; where a
-/// leg reverses inside it, the friction at the start of the period is the wrong
-/// one for most of it. The average is exact for a linear rate:
+/// joint reverses inside it, the friction at the start of the period is the
+/// wrong one for most of it. The average of `σ` is exact for a linear rate:
 /// `(1/T)∫tanh((v₀ + a s)/ε) ds = ε/(aT)·[ln cosh((v₀ + aT)/ε) − ln cosh(v₀/ε)]`.
+/// The Stribeck shape `exp(−(q̇/vs)²)` changes little over a hold (`vs` is
+/// millimetres per second where `ε` is tenths of them) and is taken at the
+/// middle of it, times the exact average of `σ`.
 pub fn hold_average_friction_n(
     friction: &JointFriction,
-    smoothing_m_s: f64,
     rate_m_s: f64,
     accel_m_s2: f64,
     period_s: f64,
 ) -> f64 {
-    let eps = smoothing_m_s;
+    let eps = friction.smoothing_m_s;
     let dv = accel_m_s2 * period_s;
     let mid = rate_m_s + 0.5 * dv;
     let coulomb = if eps <= 0.0 {
         // no regularization: the share of the period spent on each side of zero
         let end = rate_m_s + dv;
         if rate_m_s.signum() == end.signum() || dv == 0.0 {
-            hexapod_core::model::leg::sign(mid)
+            sign(mid)
         } else {
             let t0 = -rate_m_s / dv; // fraction of the period before the reversal
-            hexapod_core::model::leg::sign(end) * (1.0 - 2.0 * t0)
+            sign(end) * (1.0 - 2.0 * t0)
         }
     } else if dv.abs() < 1e-6 * eps {
         (mid / eps).tanh()
     } else {
         eps / dv * (ln_cosh((rate_m_s + dv) / eps) - ln_cosh(rate_m_s / eps))
     };
-    friction.coulomb_n * coulomb + friction.viscous_n_s_m * mid
+    let stribeck = (friction.static_n - friction.coulomb_n) * friction.stribeck_shape(mid);
+    (friction.coulomb_n + stribeck) * coulomb + friction.viscous_n_s_m * mid
 }
 
 /// Saturation `sat(x) = x` for `|x| ≤ 1`, `sgn(x)` beyond: the boundary-layer
@@ -56,13 +60,20 @@ pub fn sat(x: f64) -> f64 {
 mod tests {
     use super::*;
 
+    fn friction(coulomb_n: f64, viscous_n_s_m: f64, smoothing_m_s: f64) -> JointFriction {
+        JointFriction {
+            coulomb_n,
+            static_n: coulomb_n,
+            stribeck_velocity_m_s: 0.01,
+            viscous_n_s_m,
+            smoothing_m_s,
+        }
+    }
+
     /// The closed form against a fine midpoint rule (error ~1e-10 N here).
     #[test]
     fn hold_average_matches_quadrature() {
-        let fr = JointFriction {
-            coulomb_n: 40.0,
-            viscous_n_s_m: 150.0,
-        };
+        let fr = friction(40.0, 150.0, 1e-3);
         for &(v0, a) in &[
             (0.002, -5.0),
             (-0.001, 3.0),
@@ -70,7 +81,7 @@ mod tests {
             (1e-5, 1e-3),
             (0.0, 0.0),
         ] {
-            let (t, eps, n) = (1e-3, 1e-3, 100_000);
+            let (t, eps, n) = (1e-3, fr.smoothing_m_s, 100_000);
             let quad: f64 = (0..n)
                 .map(|k| {
                     let v = v0 + a * t * (k as f64 + 0.5) / n as f64;
@@ -78,7 +89,7 @@ mod tests {
                 })
                 .sum::<f64>()
                 / n as f64;
-            let closed = hold_average_friction_n(&fr, eps, v0, a, t);
+            let closed = hold_average_friction_n(&fr, v0, a, t);
             assert!((closed - quad).abs() < 1e-6, "{v0} {a}: {closed} vs {quad}");
         }
     }
@@ -87,11 +98,32 @@ mod tests {
     /// pure viscous friction.
     #[test]
     fn hold_average_of_a_sign_reversal() {
+        let fr = friction(40.0, 0.0, 0.0);
+        assert!(hold_average_friction_n(&fr, 0.001, -2.0, 1e-3).abs() < 1e-12);
+        assert!((hold_average_friction_n(&fr, 0.001, -4.0, 1e-3) + 20.0).abs() < 1e-9);
+    }
+
+    /// With a Stribeck rise the average stays within the shape's change over
+    /// the hold of a fine midpoint rule of the whole law: the HexaSlide's
+    /// friction (60/90 N, 5 mm/s, ε = 0.1 mm/s) through a reversal.
+    #[test]
+    fn hold_average_with_stribeck_matches_quadrature() {
         let fr = JointFriction {
-            coulomb_n: 40.0,
-            viscous_n_s_m: 0.0,
+            coulomb_n: 60.0,
+            static_n: 90.0,
+            stribeck_velocity_m_s: 5e-3,
+            viscous_n_s_m: 200.0,
+            smoothing_m_s: 1e-4,
         };
-        assert!(hold_average_friction_n(&fr, 0.0, 0.001, -2.0, 1e-3).abs() < 1e-12);
-        assert!((hold_average_friction_n(&fr, 0.0, 0.001, -4.0, 1e-3) + 20.0).abs() < 1e-9);
+        for &(v0, a) in &[(5e-5, -0.1), (-2e-4, 0.3), (3e-3, 0.05), (0.0, 0.0)] {
+            let (t, n) = (1e-3, 100_000);
+            let quad: f64 = (0..n)
+                .map(|k| fr.force_n(v0 + a * t * (k as f64 + 0.5) / n as f64))
+                .sum::<f64>()
+                / n as f64;
+            let closed = hold_average_friction_n(&fr, v0, a, t);
+            // the shape moves by at most |a|·T·2|v|/vs² ≈ 1e-3 here: 30 N × 1e-3
+            assert!((closed - quad).abs() < 0.05, "{v0} {a}: {closed} vs {quad}");
+        }
     }
 }

@@ -1,8 +1,9 @@
 //! hexapod-control: the [`Controller`] trait and the controllers that
 //! implement it. A controller sees measurements and the reference, keeps its
-//! own state, and returns six actuator forces per tick without allocating.
+//! own state, and returns six actuator forces per tick without allocating —
+//! or a [`ControlError`] where its model has none to give.
 //!
-//! - [`pd`]: independent-joint PD on the leg lengths, with or without gravity
+//! - [`pd`]: independent-joint PD on the actuated coordinates, with or without gravity
 //!   compensation (the usual flight-simulator motion controller).
 //! - [`computed_torque`]: task-space computed torque with the model, the
 //!   reference for what perfect knowledge gives.
@@ -23,6 +24,6 @@ pub mod pd;
 
 pub use adaptive_sliding::{AdaptiveSliding, AdaptiveSlidingGains};
 pub use computed_torque::{ComputedTorque, ComputedTorqueGains};
-pub use controller::{ControlInput, Controller, Measurement, Reference};
+pub use controller::{ControlError, ControlInput, Controller, Measurement, Reference};
 pub use direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
 pub use pd::{JointPd, JointPdGains};

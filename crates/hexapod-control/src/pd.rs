@@ -1,16 +1,16 @@
-//! Independent-joint PD on the leg lengths, with or without gravity
+//! Independent-joint PD on the actuated coordinates, with or without gravity
 //! compensation: what most flight-simulator motion controllers use (Wu & Gu,
-//! §1). Each leg is servoed to the length the inverse kinematics gives.
+//! §1). Each joint is servoed to the `q` the inverse kinematics gives.
 
-use hexapod_core::dynamics::{self, FrictionMode};
+use hexapod_core::dynamics;
 use hexapod_core::{Data, Model, TaskVector};
 
-use crate::controller::{ControlInput, Controller};
+use crate::controller::{ControlError, ControlInput, Controller};
 
 /// Gains of the joint PD, the same on every leg.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointPdGains {
-    /// Stiffness on the length error [N/m].
+    /// Stiffness on the error of `q` [N/m].
     pub stiffness_n_m: f64,
     /// Damping on the rate error [N·s/m].
     pub damping_n_s_m: f64,
@@ -57,24 +57,15 @@ impl Controller for JointPd {
 
     fn reset(&mut self) {}
 
-    fn step(&mut self, input: &ControlInput) -> TaskVector {
+    fn step(&mut self, input: &ControlInput) -> Result<TaskVector, ControlError> {
         let (m, r) = (input.measured, input.reference);
         let k = self.gains.stiffness_n_m;
         let d = self.gains.damping_n_s_m;
-        let mut f = (r.lengths_m - m.lengths_m) * k + (r.rates_m_s - m.rates_m_s) * d;
+        let mut f = (r.q_m - m.q_m) * k + (r.qd_m_s - m.qd_m_s) * d;
         if self.gains.gravity_compensation {
-            // static forces at the measured pose: inverse dynamics at rest
-            let zero = TaskVector::zeros();
-            f += dynamics::inverse(
-                &self.model,
-                &mut self.data,
-                &m.pose,
-                &zero,
-                &zero,
-                &zero,
-                FrictionMode::Excluded,
-            );
+            // the forces that hold the platform still at the measured pose
+            f += dynamics::static_forces(&self.model, &mut self.data, &m.pose)?;
         }
-        f
+        Ok(f)
     }
 }

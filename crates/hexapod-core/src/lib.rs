@@ -15,12 +15,19 @@
 //! `Data` and allocate nothing.
 //!
 //! # Modules
-//! - [`model`]: the file format, validation, legs, inertia.
+//! - [`model`]: the file format, validation, legs (range, drive, friction),
+//!   inertia, the regressor's parameter layout.
+//! - [`load`]: reading a model file end to end, home pose included.
 //! - [`kinematics`]: inverse and forward kinematics, Jacobian, conditioning.
 //! - [`dynamics`]: Newton-Euler and Lagrange derivations, regressor, forward
 //!   and inverse dynamics, energy.
-//! - [`leg`]: what each kind of leg contributes (UPS now).
-//! - [`math`]: rotations and the Euler-rate map.
+//! - [`leg`]: what each kind of leg contributes: UPS (`leg/ups.rs`) and PUS
+//!   (`leg/pus.rs`), each with fallible position kinematics and its own block
+//!   of inertial parameters.
+//! - [`math`]: rotations, the Euler-rate map, the sign.
+//!
+//! Modules depend on one another in one direction:
+//! `math ← pose ← leg ← model ← data ← kinematics ← dynamics ← load`.
 //! - [`input`]: TOML parsing and range checks shared by the file readers.
 
 pub mod data;
@@ -28,11 +35,14 @@ pub mod dynamics;
 pub mod input;
 pub mod kinematics;
 pub mod leg;
+pub mod load;
 pub mod math;
 pub mod model;
 pub mod pose;
 
-pub use data::{Data, LegData};
-pub use dynamics::FrictionMode;
+pub use data::Data;
+pub use dynamics::{DynamicsError, FrictionMode};
+pub use kinematics::IkError;
+pub use leg::{LegData, LegError, LegKind};
 pub use model::{Model, ModelError, LEGS};
 pub use pose::{Pose, TaskVector};

@@ -23,9 +23,17 @@ fn expect(name: &str, parts: &[&str]) {
 }
 
 #[test]
-fn shipped_model_is_valid() {
-    let model = common::flight_sim();
-    assert_eq!(model.name(), "flight-sim-6-3");
+fn shipped_models_are_valid() {
+    let names: Vec<&str> = common::machines().iter().map(|m| m.model.name()).collect();
+    assert_eq!(
+        names,
+        [
+            "flight-sim-6-3",
+            "hexaslide",
+            "hexaglide",
+            "hexaglide-rigid"
+        ]
+    );
 }
 
 #[test]
@@ -62,7 +70,10 @@ fn missing_key_is_named() {
         "missing_platform_mass",
         &["missing field `mass_kg`", "platform"],
     );
-    expect("missing_lower_body", &["key `legs.lower`", "missing"]);
+    expect(
+        "missing_lower_body",
+        &["key `legs`", "missing field `lower`", "line 20"],
+    );
 }
 
 #[test]
@@ -89,7 +100,7 @@ fn non_positive_lengths_are_rejected() {
     );
     expect(
         "zero_screw_lead",
-        &["key `legs.actuator.screw_lead_m` = 0", "positive"],
+        &["key `legs.drive.screw_lead_m` = 0", "positive"],
     );
     expect(
         "negative_com_distance",
@@ -116,11 +127,16 @@ fn non_physical_inertia_is_rejected() {
     );
 }
 
+/// Legs may share a base joint (a 3-6 platform) or a platform joint (the 6-3
+/// flight simulator), not both.
 #[test]
-fn coincident_base_joints_are_rejected() {
+fn repeated_leg_is_rejected() {
     expect(
-        "coincident_base_joints",
-        &["legs 1 and 2", "distinct base joints"],
+        "repeated_leg",
+        &[
+            "key `legs`",
+            "legs 1 and 2 with the same base and platform joints",
+        ],
     );
 }
 
@@ -130,8 +146,109 @@ fn home_outside_stroke_is_rejected() {
         "home_outside_stroke",
         &[
             "key `home`",
-            "leg 1 at 1.7",
-            "inside its stroke [0.95, 1.6] m",
+            "leg 1 at q = 1.7",
+            "inside its range [0.95, 1.6] m",
+        ],
+    );
+    expect(
+        "pus_home_outside_rail",
+        &[
+            "key `home`",
+            "leg 1 at q = 0.252941 m",
+            "inside its range [0, 0.2] m",
+        ],
+    );
+}
+
+/// Keys inside a kind's own table keep their full path and line.
+#[test]
+fn pus_tables_name_their_keys() {
+    expect(
+        "pus_unknown_key",
+        &[
+            "key `legs.link.mas_kg`",
+            "unknown field `mas_kg`",
+            "line 43",
+        ],
+    );
+    expect(
+        "pus_with_ups_key",
+        &["key `legs.stroke_min_m`", "unknown field `stroke_min_m`"],
+    );
+    expect(
+        "linear_motor_with_screw",
+        &[
+            "key `legs.drive.screw_lead_m`",
+            "unknown field `screw_lead_m`",
+        ],
+    );
+    expect(
+        "missing_legs_kind",
+        &["key `legs.kind` = missing", "\"ups\"", "\"pus\""],
+    );
+}
+
+#[test]
+fn pus_values_are_checked() {
+    expect(
+        "pus_bad_branch",
+        &["key `legs.branches[2]` = 0", "+1 or -1"],
+    );
+    expect(
+        "pus_link_com_beyond",
+        &[
+            "key `legs.link.com_from_slider_joint_m` = 0.7",
+            "at most legs.link_length_m = 0.6",
+        ],
+    );
+    expect(
+        "pus_missing_directions",
+        &[
+            "key `legs.rail_directions` = missing",
+            "six rail directions",
+        ],
+    );
+    expect(
+        "pus_zero_direction",
+        &["key `legs.rail_directions[5]`", "a non-zero direction"],
+    );
+    expect(
+        "stribeck_without_velocity",
+        &[
+            "key `legs.friction.stribeck_velocity_m_s` = missing",
+            "static_n differs",
+        ],
+    );
+}
+
+#[test]
+fn unknown_drive_kind_is_rejected() {
+    expect(
+        "unknown_drive_kind",
+        &[
+            "key `legs.drive.kind` = \"hydraulic\"",
+            "\"ball-screw\" or \"linear-motor\"",
+        ],
+    );
+}
+
+/// A home no link reaches, or one within the margin of the serial
+/// singularity, is named with the leg and the reason.
+#[test]
+fn pus_home_must_be_reachable() {
+    expect(
+        "pus_home_unreachable",
+        &[
+            "key `home`",
+            "leg 1: no position reaches the platform joint",
+        ],
+    );
+    expect(
+        "pus_home_near_singular",
+        &[
+            "key `home`",
+            "leg 1: at the serial singularity",
+            "margin is 60.000°",
         ],
     );
 }
@@ -160,7 +277,7 @@ fn joint_lists_are_checked() {
 fn unknown_leg_kind_is_rejected() {
     expect(
         "unknown_leg_kind",
-        &["key `legs.kind` = \"rps\"", "\"ups\""],
+        &["key `legs.kind` = \"rps\"", "\"ups\"", "\"pus\""],
     );
 }
 

@@ -23,19 +23,20 @@ fn bench(c: &mut Criterion) {
     let model = &s.model;
     let mut data = model.make_data();
     let (x, xd, xdd) = s.trajectory.evaluate(0.37);
-    let reference = Reference::from_coordinates(model, &mut data, 0.37, &x, &xd, &xdd);
+    let reference = Reference::from_coordinates(model, &mut data, 0.37, &x, &xd, &xdd).unwrap();
     let (x, xd, xdd) = s.trajectory.evaluate(0.3705);
-    let reference_mid = Reference::from_coordinates(model, &mut data, 0.3705, &x, &xd, &xdd);
+    let reference_mid =
+        Reference::from_coordinates(model, &mut data, 0.3705, &x, &xd, &xdd).unwrap();
     // the platform slightly off the reference
     let pose = reference
         .pose
         .perturbed(&hexapod_core::TaskVector::repeat(2e-4));
     let twist = reference.twist * 0.99;
-    hexapod_core::kinematics::inverse_position(model, &mut data, &pose);
+    hexapod_core::kinematics::inverse_position(model, &mut data, &pose).unwrap();
     let rates = *hexapod_core::kinematics::inverse_velocity(model, &mut data, &twist);
     let measured = Measurement {
-        lengths_m: data.lengths_m,
-        rates_m_s: rates,
+        q_m: data.q_m,
+        qd_m_s: rates,
         pose,
         twist,
     };

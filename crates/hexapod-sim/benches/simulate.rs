@@ -1,6 +1,9 @@
-//! Ten seconds of the flight simulator under computed torque at 1 kHz on Wu &
-//! Gu's sine (`scenarios/flight-sim-computed-torque-sine.toml`), recorded to
-//! memory: the simulator's speed figure.
+//! Ten seconds of each machine under computed torque at 1 kHz, recorded to
+//! memory: the flight simulator on Wu & Gu's sine (one RK4 step per tick),
+//! the HexaSlide on its circle (ten substeps), the Hexaglide on its sines
+//! (four). The simulator's speed figures: per run, and per RK4 step of the
+//! plant with the tick's controller, sensors and reference shared among its
+//! substeps.
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
@@ -8,37 +11,54 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use hexapod_sim::{run, MemorySink, Scenario};
 
 fn bench(c: &mut Criterion) {
-    let s = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/flight-sim-computed-torque-sine.toml"
-    ))
-    .unwrap();
     let mut group = c.benchmark_group("simulate");
     group.sample_size(20);
-    group.bench_function("computed_torque_sine_10s", |b| {
-        b.iter(|| {
-            let mut ctl = s.controller().build(&s.model);
-            let mut sink = MemorySink::with_capacity(s.ticks());
-            run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {}).ticks
-        })
-    });
-    group.finish();
+    for (name, label) in [
+        (
+            "flight-sim-computed-torque-sine",
+            "computed_torque_sine_10s",
+        ),
+        (
+            "hexaslide-computed-torque-circle",
+            "hexaslide_computed_torque_circle_10s",
+        ),
+        (
+            "hexaglide-computed-torque-sine",
+            "hexaglide_computed_torque_sine_10s",
+        ),
+    ] {
+        let s = Scenario::load(format!(
+            "{}/../../scenarios/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                let mut ctl = s.controller().build(&s.model);
+                let mut sink = MemorySink::with_capacity(s.ticks());
+                run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {}).ticks
+            })
+        });
 
-    // one more run to show where the time goes
-    let mut ctl = s.controller().build(&s.model);
-    let mut sink = MemorySink::with_capacity(s.ticks());
-    let out = run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {});
-    let steps = (out.ticks * s.substeps) as f64;
-    println!(
-        "loop {:.4} s, {:.0} RK4 steps/s; dynamics {:.4} s, controller {:.4} s, reference {:.4} s, sensors {:.4} s, recording {:.4} s",
-        out.wall_time_s,
-        steps / out.wall_time_s,
-        out.timing.dynamics_s,
-        out.timing.controller_s,
-        out.timing.reference_s,
-        out.timing.sensors_s,
-        out.timing.recording_s
-    );
+        // one more run to show where the time goes
+        let mut ctl = s.controller().build(&s.model);
+        let mut sink = MemorySink::with_capacity(s.ticks());
+        let out = run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {});
+        let steps = (out.ticks * s.substeps) as f64;
+        println!(
+            "{name}: loop {:.4} s, {:.0} RK4 steps/s ({:.2} µs a step, the tick's work shared); \
+             dynamics {:.4} s, controller {:.4} s, reference {:.4} s, sensors {:.4} s, recording {:.4} s",
+            out.wall_time_s,
+            steps / out.wall_time_s,
+            out.wall_time_s / steps * 1e6,
+            out.timing.dynamics_s,
+            out.timing.controller_s,
+            out.timing.reference_s,
+            out.timing.sensors_s,
+            out.timing.recording_s
+        );
+    }
+    group.finish();
 }
 
 criterion_group!(benches, bench);

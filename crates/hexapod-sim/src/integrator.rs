@@ -1,40 +1,42 @@
 //! Fixed-step classical Runge-Kutta (RK4) for the plant, with the drive target
 //! and the external wrench held over each step. Allocates nothing.
 
+use hexapod_core::DynamicsError;
 use nalgebra::Vector6;
 
 use crate::plant::{Plant, PlantRate, PlantState};
 
-/// One RK4 step of `h` [s] from `state` at `t_s` [s].
+/// One RK4 step of `h` [s] from `state` at `t_s` [s]; fails where a stage
+/// leaves the poses every leg can reach.
 pub fn rk4_step(
     plant: &mut Plant,
     state: &PlantState,
     t_s: f64,
     h: f64,
     target_n: &Vector6<f64>,
-) -> PlantState {
+) -> Result<PlantState, DynamicsError> {
     // the wrench is held at its value at the start of the step, so a step in
     // the schedule that falls on a step boundary is taken exactly
     let wrench = plant.wrench(t_s);
-    let k1 = plant.rate(state, t_s, target_n, &wrench);
+    let k1 = plant.rate(state, t_s, target_n, &wrench)?;
     let k2 = plant.rate(
         &state.advanced(&k1, h / 2.0),
         t_s + h / 2.0,
         target_n,
         &wrench,
-    );
+    )?;
     let k3 = plant.rate(
         &state.advanced(&k2, h / 2.0),
         t_s + h / 2.0,
         target_n,
         &wrench,
-    );
-    let k4 = plant.rate(&state.advanced(&k3, h), t_s + h, target_n, &wrench);
+    )?;
+    let k4 = plant.rate(&state.advanced(&k3, h), t_s + h, target_n, &wrench)?;
     let mix = PlantRate {
         position: (k1.position + (k2.position + k3.position) * 2.0 + k4.position) / 6.0,
         rotation: (k1.rotation + (k2.rotation + k3.rotation) * 2.0 + k4.rotation) / 6.0,
         twist: (k1.twist + (k2.twist + k3.twist) * 2.0 + k4.twist) / 6.0,
         drive: (k1.drive + (k2.drive + k3.drive) * 2.0 + k4.drive) / 6.0,
     };
-    state.advanced(&mix, h)
+    Ok(state.advanced(&mix, h))
 }

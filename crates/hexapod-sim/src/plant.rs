@@ -1,10 +1,11 @@
 //! The plant: the mechanism as it really is, with what the controller does not
 //! know — true inertial parameters that may change during a run (a payload
-//! step), friction that varies, actuator limits and lag, and external wrenches.
+//! step), friction that differs and varies, actuator limits and lag, and
+//! external wrenches.
 
-use hexapod_core::dynamics::{self, FrictionMode};
+use hexapod_core::dynamics::{self, DynamicsError, FrictionMode};
 use hexapod_core::kinematics::inverse_position;
-use hexapod_core::{Data, Model, Pose, TaskVector};
+use hexapod_core::{Data, IkError, Model, Pose, TaskVector};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 
 use crate::actuator::ActuatorModel;
@@ -114,7 +115,7 @@ impl Plant {
         self.current != before
     }
 
-    /// The Jacobian of the state last given to [`Plant::legs`].
+    /// The Jacobian of the state last given to [`Plant::joints`].
     pub fn jacobian(&self) -> &nalgebra::Matrix6<f64> {
         &self.phases[self.current].2.jacobian
     }
@@ -134,20 +135,21 @@ impl Plant {
     }
 
     /// The state's rate at `t_s` [s] with the drive target `target_n` [N]
-    /// (the clamped command) and the external wrench `wrench`.
+    /// (the clamped command) and the external wrench `wrench`; fails where a
+    /// leg cannot reach the state's pose.
     pub fn rate(
         &mut self,
         state: &PlantState,
         t_s: f64,
         target_n: &Vector6<f64>,
         wrench: &TaskVector,
-    ) -> PlantRate {
+    ) -> Result<PlantRate, DynamicsError> {
         let lag = self.actuator.lag_s > 0.0;
         let (_, model, data) = &mut self.phases[self.current];
         let drive = if lag { state.drive_n } else { *target_n };
 
-        // leg rates, then friction, then the accelerations
-        inverse_position(model, data, &state.pose);
+        // joint rates, then friction, then the accelerations
+        inverse_position(model, data, &state.pose)?;
         let rates = *hexapod_core::kinematics::inverse_velocity(model, data, &state.twist);
         let net = drive - self.friction.forces_n(&rates, t_s);
         let acc = *dynamics::forward_at_current_pose(
@@ -157,31 +159,33 @@ impl Plant {
             &net,
             wrench,
             FrictionMode::Excluded,
-        );
+        )?;
 
         let w = state.twist;
         let omega = Quaternion::new(0.0, w[3], w[4], w[5]);
-        PlantRate {
+        Ok(PlantRate {
             position: Vector3::new(w[0], w[1], w[2]),
             rotation: omega * state.pose.rotation.into_inner() * 0.5,
             twist: acc,
             drive: self.actuator.drive_rate(target_n, &state.drive_n),
-        }
+        })
     }
 
-    /// True leg lengths and rates of `state` [m, m/s].
-    pub fn legs(&mut self, state: &PlantState) -> (Vector6<f64>, Vector6<f64>) {
+    /// True actuated coordinates and rates of `state` [m, m/s], or the leg
+    /// that cannot reach its pose.
+    pub fn joints(&mut self, state: &PlantState) -> Result<(Vector6<f64>, Vector6<f64>), IkError> {
         let (_, model, data) = &mut self.phases[self.current];
-        let q = *inverse_position(model, data, &state.pose);
+        let q = *inverse_position(model, data, &state.pose)?;
         let qd = *hexapod_core::kinematics::inverse_velocity(model, data, &state.twist);
-        (q, qd)
+        Ok((q, qd))
     }
 
-    /// Kinetic plus potential energy of `state` [J].
-    pub fn energy_j(&mut self, state: &PlantState) -> f64 {
+    /// Kinetic plus potential energy of `state` [J], or the leg that cannot
+    /// reach its pose.
+    pub fn energy_j(&mut self, state: &PlantState) -> Result<f64, IkError> {
         let (_, model, data) = &mut self.phases[self.current];
-        inverse_position(model, data, &state.pose);
-        dynamics::kinetic_energy(model, data, &state.twist)
-            + dynamics::potential_energy(model, data)
+        inverse_position(model, data, &state.pose)?;
+        Ok(dynamics::kinetic_energy(model, data, &state.twist)
+            + dynamics::potential_energy(model, data))
     }
 }

@@ -1,17 +1,20 @@
 //! The simulation loop: sensors → reference → controller → actuators → RK4
 //! substeps, at the control rate, with the controller's output held between
 //! ticks. A run stops with a [`StopReason`] — and keeps everything recorded so
-//! far — when a leg leaves its stroke, forward kinematics fails, a value stops
-//! being finite (checked after the controller and after every integration
-//! step) or a scenario limit is passed.
+//! far — when a joint leaves its range, a leg cannot follow the platform (a
+//! PUS link at its serial singularity), forward kinematics fails, the
+//! controller's model has no forces to give, a value stops being finite
+//! (checked after the controller and after every integration step) or a
+//! scenario limit is passed.
 
 use std::fmt;
 use std::time::Instant;
 
-use hexapod_control::{ControlInput, Controller, Reference};
-use hexapod_core::dynamics::{self, FrictionMode};
+use hexapod_control::{ControlError, ControlInput, Controller, Reference};
+use hexapod_core::dynamics::{self, DynamicsError, FrictionMode};
 use hexapod_core::kinematics::FkError;
-use hexapod_core::{Pose, TaskVector};
+use hexapod_core::math::wrap_angle;
+use hexapod_core::{IkError, Pose, TaskVector};
 use nalgebra::{Vector3, Vector6};
 
 use crate::integrator::rk4_step;
@@ -23,16 +26,47 @@ use crate::sensor::Sensors;
 /// Why a run ended before its duration.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StopReason {
-    /// A leg's true length left its stroke.
-    LegOutOfStroke {
+    /// A joint's true coordinate left its range (a leg its stroke, a slider its rail).
+    JointOutOfRange {
         /// The leg, 0-based.
         leg: usize,
-        /// Its length [m].
-        length_m: f64,
+        /// Its coordinate [m].
+        q_m: f64,
+        /// The range [m].
+        range_m: [f64; 2],
         /// When [s].
         time_s: f64,
     },
-    /// Forward kinematics of the measured lengths gave no pose.
+    /// A leg of the plant cannot follow the platform: a PUS link reached the
+    /// model's margin to its serial singularity, or could no longer reach.
+    LegUnreachable {
+        /// The leg and why.
+        error: IkError,
+        /// When [s].
+        time_s: f64,
+    },
+    /// The reference leaves the poses the controller's model can reach.
+    ReferenceUnreachable {
+        /// The leg and why.
+        error: IkError,
+        /// When [s].
+        time_s: f64,
+    },
+    /// The controller's model had no forces to give at the measured state.
+    ControllerFailed {
+        /// Why.
+        error: ControlError,
+        /// When [s].
+        time_s: f64,
+    },
+    /// The plant's dynamics failed (a state no physical motion reaches).
+    PlantFailed {
+        /// Why.
+        error: DynamicsError,
+        /// When [s].
+        time_s: f64,
+    },
+    /// Forward kinematics of the measured coordinates gave no pose.
     ForwardKinematicsFailed {
         /// The solver's reason.
         error: FkError,
@@ -69,15 +103,36 @@ pub enum StopReason {
 impl fmt::Display for StopReason {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            StopReason::LegOutOfStroke {
+            StopReason::JointOutOfRange {
                 leg,
-                length_m,
+                q_m,
+                range_m,
                 time_s,
             } => {
                 write!(
                     f,
-                    "leg {} left its stroke at t = {time_s:.4} s (length {length_m:.4} m)",
-                    leg + 1
+                    "leg {} left its range [{}, {}] m at t = {time_s:.4} s (q = {q_m:.4} m)",
+                    leg + 1,
+                    range_m[0],
+                    range_m[1]
+                )
+            }
+            StopReason::LegUnreachable { error, time_s } => {
+                write!(f, "{error} at t = {time_s:.4} s")
+            }
+            StopReason::ReferenceUnreachable { error, time_s } => {
+                write!(
+                    f,
+                    "the reference is unreachable at t = {time_s:.4} s: {error}"
+                )
+            }
+            StopReason::ControllerFailed { error, time_s } => {
+                write!(f, "the controller failed at t = {time_s:.4} s: {error}")
+            }
+            StopReason::PlantFailed { error, time_s } => {
+                write!(
+                    f,
+                    "the plant's dynamics failed at t = {time_s:.4} s: {error}"
                 )
             }
             StopReason::ForwardKinematicsFailed { error, time_s } => {
@@ -204,15 +259,6 @@ fn coordinates(pose: &Pose) -> Vector6<f64> {
     Vector6::new(p.x, p.y, p.z, r.x, r.y, r.z)
 }
 
-fn wrap(a: f64) -> f64 {
-    let w = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    if w == -std::f64::consts::PI {
-        std::f64::consts::PI
-    } else {
-        w
-    }
-}
-
 /// Seconds since `clock`, which moves to now.
 #[inline]
 fn lap(clock: &mut Instant) -> f64 {
@@ -235,7 +281,7 @@ pub fn columns(signals: &[String]) -> Vec<String> {
     c.extend(AXES.iter().map(|a| format!("ref_{a}")));
     c.extend(AXES.iter().map(|a| a.to_string()));
     c.extend(AXES.iter().map(|a| format!("err_{a}")));
-    c.extend((1..=6).map(|i| format!("length_leg{i}_m")));
+    c.extend((1..=6).map(|i| format!("q_leg{i}_m")));
     c.extend((1..=6).map(|i| format!("force_cmd_leg{i}_n")));
     c.extend((1..=6).map(|i| format!("force_leg{i}_n")));
     c.extend(WRENCH.iter().map(|w| format!("wrench_cmd_{w}")));
@@ -262,6 +308,7 @@ pub fn run(
     controller.reset();
 
     // initial state: on the reference (plus the offset), drives holding it
+    // (the scenario's validation checked that the start is reachable)
     let (x0, v0, a0) = scenario.trajectory.evaluate(0.0);
     let start = Reference::from_coordinates(
         model,
@@ -270,7 +317,8 @@ pub fn run(
         &(x0 + scenario.initial_offset),
         &v0,
         &a0,
-    );
+    )
+    .expect("validated scenarios start where every leg reaches");
     let twist0 = if scenario.initial_at_rest {
         TaskVector::zeros()
     } else {
@@ -293,6 +341,7 @@ pub fn run(
             &TaskVector::zeros(),
             FrictionMode::Excluded,
         )
+        .expect("validated scenarios start at a state with forces")
     };
     let mut state = PlantState {
         pose: start.pose,
@@ -319,8 +368,10 @@ pub fn run(
     let mut done = 0;
     let report_every = (ticks / 100).max(1);
     let loop_start = Instant::now();
-    // true leg lengths and rates of the current state, kept from the stroke check
-    let (mut q, mut qd) = plant.legs(&state);
+    // true joint coordinates and rates of the current state, kept from the range check
+    let (mut q, mut qd) = plant
+        .joints(&state)
+        .expect("validated scenarios start where every leg reaches");
 
     for k in 0..ticks {
         if stop.is_some() {
@@ -328,7 +379,13 @@ pub fn run(
         }
         let t = k as f64 * period;
         if plant.advance_to(t) {
-            (q, qd) = plant.legs(&state);
+            match plant.joints(&state) {
+                Ok(j) => (q, qd) = j,
+                Err(error) => {
+                    stop = Some(StopReason::LegUnreachable { error, time_s: t });
+                    break;
+                }
+            }
         }
 
         // sensors (each phase is timed from the previous phase's end)
@@ -343,11 +400,20 @@ pub fn run(
         timing.sensors_s += lap(&mut clock);
 
         // reference now and at the middle of the hold
+        let mid = t + 0.5 * period;
         let (x, xd, xdd) = scenario.trajectory.evaluate(t);
-        let reference = Reference::from_coordinates(model, &mut ref_data, t, &x, &xd, &xdd);
-        let (x, xd, xdd) = scenario.trajectory.evaluate(t + 0.5 * period);
-        let reference_mid =
-            Reference::from_coordinates(model, &mut ref_data, t + 0.5 * period, &x, &xd, &xdd);
+        let reference = Reference::from_coordinates(model, &mut ref_data, t, &x, &xd, &xdd)
+            .map_err(|error| (error, t));
+        let (x, xd, xdd) = scenario.trajectory.evaluate(mid);
+        let reference_mid = Reference::from_coordinates(model, &mut ref_data, mid, &x, &xd, &xdd)
+            .map_err(|error| (error, mid));
+        let (reference, reference_mid) = match (reference, reference_mid) {
+            (Ok(r), Ok(m)) => (r, m),
+            (Err((error, time_s)), _) | (_, Err((error, time_s))) => {
+                stop = Some(StopReason::ReferenceUnreachable { error, time_s });
+                break;
+            }
+        };
         timing.reference_s += lap(&mut clock);
 
         // controller (chokepoint 1: its output must be finite)
@@ -358,7 +424,13 @@ pub fn run(
             reference: &reference,
             reference_mid: &reference_mid,
         };
-        let command = controller.step(&input);
+        let command = match controller.step(&input) {
+            Ok(c) => c,
+            Err(error) => {
+                stop = Some(StopReason::ControllerFailed { error, time_s: t });
+                break;
+            }
+        };
         controller.signals(&mut signals);
         timing.controller_s += lap(&mut clock);
         if !command.iter().all(|f| f.is_finite()) {
@@ -380,7 +452,7 @@ pub fn run(
         let actual = coordinates(&state.pose);
         let mut err = reference.coordinates - actual;
         for e in err.iter_mut().skip(3) {
-            *e = wrap(*e);
+            *e = wrap_angle(*e);
         }
         let pos_err = Vector3::new(err[0], err[1], err[2]).norm();
         let rot_err = reference.pose.rotation.angle_to(&state.pose.rotation);
@@ -443,7 +515,17 @@ pub fn run(
         // plant: RK4 substeps with the command held (chokepoint 2 after each)
         for s in 0..scenario.substeps {
             let ts = t + s as f64 * h;
-            state = rk4_step(&mut plant, &state, ts, h, &target);
+            state = match rk4_step(&mut plant, &state, ts, h, &target) {
+                Ok(next) => next,
+                Err(DynamicsError::Kinematics(error)) => {
+                    stop = Some(StopReason::LegUnreachable { error, time_s: ts });
+                    break;
+                }
+                Err(error) => {
+                    stop = Some(StopReason::PlantFailed { error, time_s: ts });
+                    break;
+                }
+            };
             if !lag {
                 state.drive_n = target;
             }
@@ -454,11 +536,23 @@ pub fn run(
                 });
                 break;
             }
-            (q, qd) = plant.legs(&state);
-            if let Some(leg) = (0..6).find(|&i| !plant.model().legs()[i].stroke.contains(q[i])) {
-                stop = Some(StopReason::LegOutOfStroke {
+            match plant.joints(&state) {
+                Ok(j) => (q, qd) = j,
+                Err(error) => {
+                    stop = Some(StopReason::LegUnreachable {
+                        error,
+                        time_s: ts + h,
+                    });
+                    break;
+                }
+            }
+            let legs = plant.model().legs();
+            if let Some(leg) = (0..6).find(|&i| !legs[i].range.contains(q[i])) {
+                let range = legs[leg].range;
+                stop = Some(StopReason::JointOutOfRange {
                     leg,
-                    length_m: q[leg],
+                    q_m: q[leg],
+                    range_m: [range.min_m, range.max_m],
                     time_s: ts + h,
                 });
                 break;

@@ -1,7 +1,8 @@
-//! What the controller can know: leg-length encoders with quantisation and
-//! noise, leg rates by finite differences (as Kim et al. do at 1 kHz) or
-//! filtered, and the platform pose by forward kinematics of the measured
-//! lengths, the way a real machine gets it, or ideal.
+//! What the controller can know: encoders on the actuated joints (leg
+//! lengths, slider positions) with quantisation and noise, their rates by
+//! finite differences (as Kim et al. do at 1 kHz) or filtered, and the
+//! platform pose by forward kinematics of the readings, the way a real
+//! machine gets it, or ideal.
 
 use hexapod_control::Measurement;
 use hexapod_core::kinematics::{forward, FkError, FkOptions};
@@ -11,12 +12,12 @@ use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 
-/// How leg rates are estimated.
+/// How joint rates are estimated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum VelocityEstimate {
     /// The true rates.
     Ideal,
-    /// Backward difference of the measured lengths over one control period.
+    /// Backward difference of the readings over one control period.
     Difference,
     /// The backward difference through a first-order low-pass filter.
     Filtered {
@@ -30,7 +31,7 @@ pub enum VelocityEstimate {
 pub enum PoseEstimate {
     /// The true pose and twist.
     Ideal,
-    /// Forward kinematics of the measured lengths, warm-started from the last
+    /// Forward kinematics of the readings, warm-started from the last
     /// solution; the twist is `J⁻¹·q̇` with the estimated rates.
     ForwardKinematics,
 }
@@ -67,7 +68,7 @@ pub struct Sensors {
     rng: ChaCha8Rng,
     model: Model,
     data: Data,
-    previous_lengths_m: Vector6<f64>,
+    previous_q_m: Vector6<f64>,
     filtered_rates_m_s: Vector6<f64>,
     last_pose: Pose,
     started: bool,
@@ -81,7 +82,7 @@ impl Sensors {
             rng: ChaCha8Rng::seed_from_u64(seed),
             model: model.clone(),
             data: model.make_data(),
-            previous_lengths_m: Vector6::zeros(),
+            previous_q_m: Vector6::zeros(),
             filtered_rates_m_s: Vector6::zeros(),
             last_pose: *model.home(),
             started: false,
@@ -106,20 +107,20 @@ impl Sensors {
         &mut self,
         true_pose: &Pose,
         true_twist: &TaskVector,
-        true_lengths_m: &Vector6<f64>,
+        true_q_m: &Vector6<f64>,
         true_rates_m_s: &Vector6<f64>,
         period_s: f64,
     ) -> Result<Measurement, FkError> {
-        let lengths_m = Vector6::from_fn(|i, _| self.read_encoder(true_lengths_m[i]));
+        let q_m = Vector6::from_fn(|i, _| self.read_encoder(true_q_m[i]));
         if !self.started {
             // as if the sensors had been running: history consistent with the true rates
-            self.previous_lengths_m = lengths_m - true_rates_m_s * period_s;
+            self.previous_q_m = q_m - true_rates_m_s * period_s;
             self.filtered_rates_m_s = *true_rates_m_s;
             self.last_pose = *true_pose;
             self.started = true;
         }
-        let difference = (lengths_m - self.previous_lengths_m) / period_s;
-        self.previous_lengths_m = lengths_m;
+        let difference = (q_m - self.previous_q_m) / period_s;
+        self.previous_q_m = q_m;
         let rates_m_s = match self.spec.velocity {
             VelocityEstimate::Ideal => *true_rates_m_s,
             VelocityEstimate::Difference => difference,
@@ -135,7 +136,7 @@ impl Sensors {
                 let sol = forward(
                     &self.model,
                     &mut self.data,
-                    &lengths_m,
+                    &q_m,
                     &self.last_pose,
                     &FkOptions::default(),
                 )?;
@@ -152,8 +153,8 @@ impl Sensors {
             }
         };
         Ok(Measurement {
-            lengths_m,
-            rates_m_s,
+            q_m,
+            qd_m_s: rates_m_s,
             pose,
             twist,
         })

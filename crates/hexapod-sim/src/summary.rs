@@ -124,8 +124,12 @@ fn information_eigenvalues(scenario: &Scenario) -> [f64; 6] {
     for k in 0..steps {
         let t = k as f64 * dt;
         let (x, xd, xdd) = scenario.trajectory.evaluate(t);
-        let r = hexapod_control::Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd);
-        hexapod_core::kinematics::inverse_position(model, &mut data, &r.pose);
+        // the reference's own kinematics are those the regressor needs
+        let Ok(r) =
+            hexapod_control::Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd)
+        else {
+            continue; // validation checked every millisecond of it
+        };
         regressor::regressor(model, &mut data, &r.twist, &r.accel);
         let ya = regressor::wu_gu_payload_regressor(&data);
         info += ya.transpose() * ya * dt;

@@ -25,7 +25,7 @@ fn controller_steps_sensors_and_integration_allocate_nothing() {
     let model = &s.model;
     let mut data = model.make_data();
     let (x, xd, xdd) = s.trajectory.evaluate(0.3);
-    let reference = Reference::from_coordinates(model, &mut data, 0.3, &x, &xd, &xdd);
+    let reference = Reference::from_coordinates(model, &mut data, 0.3, &x, &xd, &xdd).unwrap();
     let mut sensors = Sensors::new(
         SensorSpec {
             resolution_m: 1e-6,
@@ -42,7 +42,7 @@ fn controller_steps_sensors_and_integration_allocate_nothing() {
         twist: reference.twist,
         drive_n: TaskVector::repeat(140.0),
     };
-    let (q, qd) = plant.legs(&state);
+    let (q, qd) = plant.joints(&state).unwrap();
     let measured = sensors
         .measure(&state.pose, &state.twist, &q, &qd, 1e-3)
         .unwrap();
@@ -68,41 +68,47 @@ fn controller_steps_sensors_and_integration_allocate_nothing() {
             damping_ratio: 1.0,
             hold_compensation: true,
             friction: FrictionMode::Included,
-            friction_smoothing_m_s: 0.01,
         },
     );
     let mut all = || {
-        pd.step(&input);
-        ct.step(&input);
-        let (q, qd) = plant.legs(&state);
+        pd.step(&input).unwrap();
+        ct.step(&input).unwrap();
+        let (q, qd) = plant.joints(&state).unwrap();
         sensors
             .measure(&state.pose, &state.twist, &q, &qd, 1e-3)
             .unwrap();
-        rk4_step(&mut plant, &state, 0.3, 1e-3, &TaskVector::repeat(150.0));
-        Reference::from_coordinates(model, &mut data, 0.3, &x, &xd, &xdd);
+        rk4_step(&mut plant, &state, 0.3, 1e-3, &TaskVector::repeat(150.0)).unwrap();
+        Reference::from_coordinates(model, &mut data, 0.3, &x, &xd, &xdd).unwrap();
         s.trajectory.evaluate(0.31);
     };
     all();
     assert_eq!(count(&mut all), 0);
 }
 
-/// A run allocates at setup only: twice the ticks cost no extra allocation.
+/// A run allocates at setup only: twice the ticks cost no extra allocation,
+/// on a UPS and on a PUS machine.
 #[test]
 fn the_loop_allocates_only_at_setup() {
     let _serial = SERIAL.lock().unwrap();
-    let mut short = common::shipped("flight-sim-computed-torque-sine");
-    short.duration_s = 0.2;
-    let mut long = short.clone();
-    long.duration_s = 0.4;
-    let allocations = |s: &hexapod_sim::Scenario| {
-        let mut c = s.controller().build(&s.model);
-        let mut sink = MemorySink::with_capacity(s.ticks());
-        count(|| {
-            run(s, c.as_mut(), &mut sink, &mut |_, _| {});
-        })
-    };
-    allocations(&short);
-    assert_eq!(allocations(&short), allocations(&long));
+    for name in [
+        "flight-sim-computed-torque-sine",
+        "hexaslide-computed-torque-circle",
+        "hexaglide-joint-pd-sine",
+    ] {
+        let mut short = common::shipped(name);
+        short.duration_s = 0.2;
+        let mut long = short.clone();
+        long.duration_s = 0.4;
+        let allocations = |s: &hexapod_sim::Scenario| {
+            let mut c = s.controller().build(&s.model);
+            let mut sink = MemorySink::with_capacity(s.ticks());
+            count(|| {
+                run(s, c.as_mut(), &mut sink, &mut |_, _| {});
+            })
+        };
+        allocations(&short);
+        assert_eq!(allocations(&short), allocations(&long), "{name}");
+    }
 }
 
 /// Every controller of the comparison scenarios, and ours, steps without
@@ -120,10 +126,10 @@ fn every_controller_steps_without_allocating() {
         let mut step = |k: usize| {
             let t = 0.3 + k as f64 * 1e-3;
             let (x, xd, xdd) = s.trajectory.evaluate(t);
-            let r = Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd);
+            let r = Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd).unwrap();
             let measured = hexapod_control::Measurement {
-                lengths_m: r.lengths_m,
-                rates_m_s: r.rates_m_s,
+                q_m: r.q_m,
+                qd_m_s: r.qd_m_s,
                 pose: r.pose,
                 twist: r.twist,
             };
@@ -134,7 +140,7 @@ fn every_controller_steps_without_allocating() {
                 reference: &r,
                 reference_mid: &r,
             };
-            c.step(&input);
+            c.step(&input).unwrap();
         };
         for k in 0..8 {
             step(k);

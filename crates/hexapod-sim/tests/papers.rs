@@ -8,7 +8,6 @@ mod common;
 use common::shipped;
 use hexapod_control::{AdaptiveSlidingGains, Reference};
 use hexapod_core::dynamics::regressor;
-use hexapod_core::kinematics::inverse_position;
 use hexapod_sim::{run, MemorySink, Outcome, Scenario};
 use nalgebra::{Matrix6, SymmetricEigen, Vector6};
 
@@ -109,8 +108,7 @@ fn wu_gu_payload_vector_is_not_identifiable() {
     for k in 0..2000 {
         let t = k as f64 * 1e-3;
         let (x, xd, xdd) = s.trajectory.evaluate(t);
-        let r = Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd);
-        inverse_position(model, &mut data, &r.pose);
+        let r = Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd).unwrap();
         regressor::regressor(model, &mut data, &r.twist, &r.accel);
         let ya = regressor::wu_gu_payload_regressor(&data);
         info += ya.transpose() * ya * 1e-3;

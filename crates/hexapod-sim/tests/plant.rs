@@ -1,10 +1,11 @@
-//! The plant on its own: energy on an uncontrolled motion, and a run that
-//! leaves the stroke stopping with that reason and a partial CSV.
+//! The plant on its own: energy on an uncontrolled motion, and runs that
+//! leave a joint's range or reach a PUS link's serial singularity stopping
+//! with that reason and the data recorded so far.
 
 mod common;
 
 use common::inline;
-use hexapod_control::{ControlInput, Controller};
+use hexapod_control::{ControlError, ControlInput, Controller};
 use hexapod_core::TaskVector;
 use hexapod_sim::{run, CsvSink, StopReason};
 
@@ -16,8 +17,8 @@ impl Controller for ConstantForces {
         "constant forces"
     }
     fn reset(&mut self) {}
-    fn step(&mut self, _: &ControlInput) -> TaskVector {
-        self.0
+    fn step(&mut self, _: &ControlInput) -> Result<TaskVector, ControlError> {
+        Ok(self.0)
     }
 }
 
@@ -48,10 +49,10 @@ fn energy_is_conserved_on_uncontrolled_motion_with_friction_off() {
     let out = run(&s, &mut c, &mut sink, &mut |_, _| {});
     assert!(out.stop.is_none(), "{:?}", out.stop);
     let mut plant = s.plant();
-    let e0 = plant.energy_j(&out.initial_state);
-    let e1 = plant.energy_j(&out.final_state);
-    let (q0, _) = plant.legs(&out.initial_state);
-    let (q1, _) = plant.legs(&out.final_state);
+    let e0 = plant.energy_j(&out.initial_state).unwrap();
+    let e1 = plant.energy_j(&out.final_state).unwrap();
+    let (q0, _) = plant.joints(&out.initial_state).unwrap();
+    let (q1, _) = plant.joints(&out.final_state).unwrap();
     let work = forces.dot(&(q1 - q0));
     assert!(
         (e1 - e0).abs() > 1.0,
@@ -90,21 +91,106 @@ fn leaving_the_stroke_stops_the_run_and_leaves_a_partial_csv() {
     let mut c = s.controller().build(&s.model);
     let out = run(&s, c.as_mut(), &mut sink, &mut |_, _| {});
     drop(sink);
-    let Some(StopReason::LegOutOfStroke {
-        length_m, time_s, ..
-    }) = out.stop.clone()
-    else {
-        panic!("expected a stroke stop, got {:?}", out.stop);
+    let Some(StopReason::JointOutOfRange { q_m, time_s, .. }) = out.stop.clone() else {
+        panic!("expected a range stop, got {:?}", out.stop);
     };
     assert!(
-        length_m < 0.95 && time_s > 0.1 && time_s < 5.0,
-        "{length_m} m at {time_s} s"
+        q_m < 0.95 && time_s > 0.1 && time_s < 5.0,
+        "{q_m} m at {time_s} s"
     );
-    assert!(out.stop.unwrap().to_string().contains("left its stroke"));
+    assert!(out
+        .stop
+        .unwrap()
+        .to_string()
+        .contains("left its range [0.95, 1.6] m"));
     let text = std::fs::read_to_string(&path).unwrap();
     let rows = text.lines().count() - 1;
     assert_eq!(rows, out.ticks, "one CSV row per tick run");
     assert!(rows > 100 && rows < 5000);
     assert!(text.lines().next().unwrap().starts_with("time_s,ref_x_m"));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A HexaSlide under the given constant slider forces [N], with a memory sink.
+fn push_hexaslide(forces: [f64; 6]) -> (hexapod_sim::Outcome, hexapod_sim::MemorySink) {
+    let s = inline(
+        r#"
+        model = "../models/hexaslide.toml"
+        duration_s = 5.0
+        [rates]
+        substeps = 10
+        [[trajectory.constant]]
+        offset = [0, 0, 0, 0, 0, 0]
+        [controller]
+        kind = "computed-torque"
+        natural_frequency_hz = 10.0
+        "#,
+    );
+    let mut c = ConstantForces(TaskVector::from(forces));
+    let mut sink = hexapod_sim::MemorySink::default();
+    let out = run(&s, &mut c, &mut sink, &mut |_, _| {});
+    (out, sink)
+}
+
+/// 300 N up every rail beats gravity and the 90 N of static friction: the
+/// sliders run to the rail ends, and the run stops when one passes 0.5 m,
+/// with the ticks before kept (the last recorded slider still on its rail).
+#[test]
+fn a_slider_leaving_its_rail_stops_the_run_and_keeps_the_data() {
+    let (out, sink) = push_hexaslide([300.0; 6]);
+    let Some(StopReason::JointOutOfRange {
+        leg,
+        q_m,
+        range_m,
+        time_s,
+    }) = out.stop.clone()
+    else {
+        panic!("expected a range stop, got {:?}", out.stop);
+    };
+    assert_eq!(range_m, [0.0, 0.5]);
+    // past the end by at most a substep's travel (< 1 mm/s·0.1 ms at most here)
+    assert!(q_m > 0.5 && q_m < 0.5 + 1e-3, "leg {} at {q_m} m", leg + 1);
+    assert!(time_s > 0.1 && time_s < 2.0, "{time_s} s");
+    assert_eq!(sink.rows(), out.ticks);
+    let last = *sink
+        .column(&format!("q_leg{}_m", leg + 1))
+        .unwrap()
+        .last()
+        .unwrap();
+    assert!(last <= 0.5 && last > 0.45, "{last}");
+    assert!(out
+        .stop
+        .unwrap()
+        .to_string()
+        .contains("left its range [0, 0.5] m"));
+}
+
+/// Pushing neighbouring sliders apart tilts the links towards their rails'
+/// normal planes: the run stops at the model's 5° margin to the serial
+/// singularity, named as such, not with a NaN or a wrong pose.
+#[test]
+fn reaching_the_serial_singularity_stops_the_run() {
+    let (out, sink) = push_hexaslide([300.0, -300.0, 300.0, -300.0, 300.0, -300.0]);
+    let Some(StopReason::LegUnreachable { error, time_s }) = out.stop.clone() else {
+        panic!("expected a singularity stop, got {:?}", out.stop);
+    };
+    let hexapod_core::LegError::SerialSingularity {
+        angle_deg,
+        margin_deg,
+    } = error.error
+    else {
+        panic!("expected the serial singularity, got {error}");
+    };
+    // crossed the margin within the last substep
+    assert!(
+        angle_deg < margin_deg && angle_deg > margin_deg - 0.1,
+        "{angle_deg}°"
+    );
+    assert!(time_s > 0.1 && time_s < 2.0);
+    assert_eq!(sink.rows(), out.ticks);
+    assert!(out
+        .stop
+        .unwrap()
+        .to_string()
+        .contains("at the serial singularity"));
 }

@@ -95,8 +95,8 @@ fn controllers_are_checked() {
 #[test]
 fn trajectories_are_checked() {
     expect(
-        "trajectory_out_of_stroke",
-        &["key `trajectory`", "inside the stroke"],
+        "trajectory_out_of_range",
+        &["key `trajectory`", "inside the joint range [0.95, 1.6] m"],
     );
     expect(
         "bad_circle_plane",

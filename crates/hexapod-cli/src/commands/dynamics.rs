@@ -1,13 +1,13 @@
 //! `hexapod dynamics forward|inverse MODEL`: task-space dynamics, one JSON line
 //! per state.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use hexapod_core::dynamics::{self, FrictionMode};
 use hexapod_core::TaskVector;
 use serde::{Deserialize, Serialize};
 
 use crate::args::DynamicsArgs;
-use crate::input::{finite, pose_in_stroke, task, PoseIn};
+use crate::input::{finite, pose_in_range, task, PoseIn};
 use crate::{jsonl, Outcome};
 
 /// The platform state and loads shared by both directions.
@@ -34,7 +34,8 @@ struct StateIn {
 struct ForwardIn {
     #[serde(flatten)]
     state: StateIn,
-    /// Actuator forces [N], positive extending.
+    /// Actuator forces [N], positive pushing `q` up (extending a leg,
+    /// moving a slider along its rail).
     forces: [f64; 6],
 }
 
@@ -89,12 +90,9 @@ pub fn forward(args: &DynamicsArgs) -> Result<Outcome> {
         let pose = input.state.pose.to_pose("")?;
         let (twist, wrench) = input.state.twist_and_wrench()?;
         finite("forces", &input.forces)?;
-        pose_in_stroke(&model, &mut data, &pose)?;
+        pose_in_range(&model, &mut data, &pose)?;
         let forces = TaskVector::from(input.forces);
-        let acc = *dynamics::forward(&model, &mut data, &pose, &twist, &forces, &wrench, mode);
-        if !acc.iter().all(|x| x.is_finite()) {
-            bail!("the mass matrix is singular at this pose");
-        }
+        let acc = *dynamics::forward(&model, &mut data, &pose, &twist, &forces, &wrench, mode)?;
         Ok(ForwardOut {
             linear_acceleration: [acc[0], acc[1], acc[2]],
             angular_acceleration: [acc[3], acc[4], acc[5]],
@@ -112,12 +110,9 @@ pub fn inverse(args: &DynamicsArgs) -> Result<Outcome> {
         let (twist, wrench) = input.state.twist_and_wrench()?;
         finite("linear_acceleration", &input.linear_acceleration)?;
         finite("angular_acceleration", &input.angular_acceleration)?;
-        pose_in_stroke(&model, &mut data, &pose)?;
+        pose_in_range(&model, &mut data, &pose)?;
         let accel = task(&input.linear_acceleration, &input.angular_acceleration);
-        let f = *dynamics::inverse(&model, &mut data, &pose, &twist, &accel, &wrench, mode);
-        if !f.iter().all(|x| x.is_finite()) {
-            bail!("the pose is singular: the legs cannot hold every wrench");
-        }
+        let f = *dynamics::inverse(&model, &mut data, &pose, &twist, &accel, &wrench, mode)?;
         Ok(InverseOut { forces: f.into() })
     })
 }

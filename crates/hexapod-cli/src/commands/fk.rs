@@ -1,4 +1,5 @@
-//! `hexapod fk MODEL`: leg lengths in, poses out, one JSON line each. Each line
+//! `hexapod fk MODEL`: actuated coordinates in (leg lengths, slider
+//! positions), poses out, one JSON line each. Each line
 //! starts from its `"guess"`, else from the previous line's solution (a stream
 //! of encoder readings), else from home.
 
@@ -14,7 +15,7 @@ use crate::{jsonl, Outcome};
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Input {
-    lengths: [f64; 6],
+    joints: [f64; 6],
     guess: Option<PoseIn>,
 }
 
@@ -42,14 +43,14 @@ pub fn run(args: &FkArgs) -> Result<Outcome> {
     let mut data = model.make_data();
     let mut last = *model.home();
     jsonl::run_stdio(|input: Input| {
-        finite("lengths", &input.lengths)?;
+        finite("joints", &input.joints)?;
         let guess = match &input.guess {
             Some(g) => g.to_pose("guess.")?,
             None if args.cold => *model.home(),
             None => last,
         };
-        let lengths = TaskVector::from(input.lengths);
-        let result = forward(&model, &mut data, &lengths, &guess, &options);
+        let q = TaskVector::from(input.joints);
+        let result = forward(&model, &mut data, &q, &guess, &options);
         let sol = match result {
             Ok(sol) => sol,
             Err(e) => {

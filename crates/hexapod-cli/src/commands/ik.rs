@@ -1,7 +1,8 @@
-//! `hexapod ik MODEL`: poses in, leg lengths out, one JSON line each.
+//! `hexapod ik MODEL`: poses in, actuated coordinates out (leg lengths, slider
+//! positions), one JSON line each.
 
 use anyhow::Result;
-use hexapod_core::kinematics::inverse_position;
+use hexapod_core::kinematics::{inverse_position, out_of_range};
 use serde::Serialize;
 
 use crate::args::ModelArg;
@@ -10,10 +11,10 @@ use crate::{jsonl, Outcome};
 
 #[derive(Serialize)]
 struct Output {
-    /// Actuator coordinates (leg lengths) [m], leg 1 first.
-    lengths: [f64; 6],
-    /// Whether every length lies inside its leg's stroke.
-    in_stroke: bool,
+    /// Actuated coordinates `q` (leg lengths, slider positions) [m], leg 1 first.
+    joints: [f64; 6],
+    /// Whether every coordinate lies inside its joint's range.
+    in_range: bool,
 }
 
 /// Run the command.
@@ -22,15 +23,11 @@ pub fn run(args: &ModelArg) -> Result<Outcome> {
     let mut data = model.make_data();
     jsonl::run_stdio(|input: PoseIn| {
         let pose = input.to_pose("")?;
-        let q = *inverse_position(&model, &mut data, &pose);
-        let in_stroke = model
-            .legs()
-            .iter()
-            .enumerate()
-            .all(|(i, l)| l.stroke.contains(q[i]));
+        let q = *inverse_position(&model, &mut data, &pose)?;
+        let in_range = out_of_range(&model, &data).is_none();
         Ok(Output {
-            lengths: q.into(),
-            in_stroke,
+            joints: q.into(),
+            in_range,
         })
     })
 }

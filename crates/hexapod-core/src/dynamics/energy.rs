@@ -23,7 +23,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, twist: &TaskVector) -> f64
         .legs()
         .iter()
         .enumerate()
-        .map(|(i, spec)| leg::kinetic_energy(spec, &data.legs[i], data.rates_m_s[i]))
+        .map(|(i, spec)| leg::kinetic_energy(&spec.kind, &data.legs[i], data.qd_m_s[i]))
         .sum();
     platform + legs
 }
@@ -39,7 +39,7 @@ pub fn potential_energy(model: &Model, data: &Data) -> f64 {
         .legs()
         .iter()
         .enumerate()
-        .map(|(i, spec)| leg::potential_energy(spec, &data.legs[i], g))
+        .map(|(i, spec)| leg::potential_energy(&spec.kind, &data.legs[i], g))
         .sum();
     platform + legs
 }
@@ -75,8 +75,8 @@ pub fn power(
     inverse_velocity(model, data, twist);
     friction_forces(model, data, friction);
     Power {
-        actuator_w: forces_n.dot(&data.rates_m_s),
-        friction_w: data.friction_forces_n.dot(&data.rates_m_s),
+        actuator_w: forces_n.dot(&data.qd_m_s),
+        friction_w: data.friction_forces_n.dot(&data.qd_m_s),
         external_w: wrench.dot(twist),
     }
 }

@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Matrix6};
 
-use super::{friction_forces, newton_euler, FrictionMode};
+use super::{friction_forces, newton_euler, DynamicsError, FrictionMode};
 use crate::data::Data;
 use crate::kinematics::inverse_position;
 use crate::leg;
@@ -31,7 +31,7 @@ pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data) -> &'d Matrix6<f64> {
     let mut bottom_right = i_o;
     for (i, spec) in model.legs().iter().enumerate() {
         let ld = &data.legs[i];
-        let mi = leg::effective_inertia(spec, ld);
+        let mi = leg::effective_inertia(&spec.kind, ld);
         let s = skew(&ld.arm_b_m);
         let mis = mi * s;
         top_left += mi;
@@ -52,8 +52,9 @@ pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data) -> &'d Matrix6<f64> {
 /// wrench `wrench` [N, N·m], all in {B}.
 ///
 /// Writes `data.mass_matrix`, `data.bias`, `data.friction_forces_n` and
-/// `data.acceleration`, and returns the acceleration (NaN if `M` is not
-/// positive definite, which a validated model never gives).
+/// `data.acceleration`, and returns the acceleration; fails where a leg
+/// cannot reach `pose`, or where `M` is not positive definite or the result
+/// not finite (which only inputs beyond floating point give).
 pub fn forward<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -62,8 +63,8 @@ pub fn forward<'d>(
     forces_n: &TaskVector,
     wrench: &TaskVector,
     friction: FrictionMode,
-) -> &'d TaskVector {
-    inverse_position(model, data, pose);
+) -> Result<&'d TaskVector, DynamicsError> {
+    inverse_position(model, data, pose)?;
     forward_at_current_pose(model, data, twist, forces_n, wrench, friction)
 }
 
@@ -76,16 +77,20 @@ pub fn forward_at_current_pose<'d>(
     forces_n: &TaskVector,
     wrench: &TaskVector,
     friction: FrictionMode,
-) -> &'d TaskVector {
+) -> Result<&'d TaskVector, DynamicsError> {
     // bias h(x, ẋ): the generalized force at zero acceleration
     data.bias = *newton_euler::generalized_force(model, data, twist, &TaskVector::zeros());
     friction_forces(model, data, friction);
     mass_matrix(model, data);
 
     let rhs = data.jacobian.transpose() * (forces_n - data.friction_forces_n) + wrench - data.bias;
-    data.acceleration = match data.mass_matrix.cholesky() {
-        Some(chol) => chol.solve(&rhs),
-        None => TaskVector::repeat(f64::NAN),
-    };
-    &data.acceleration
+    let chol = data
+        .mass_matrix
+        .cholesky()
+        .ok_or(DynamicsError::MassMatrix)?;
+    data.acceleration = chol.solve(&rhs);
+    if !data.acceleration.iter().all(|x| x.is_finite()) {
+        return Err(DynamicsError::Overflow);
+    }
+    Ok(&data.acceleration)
 }

@@ -66,7 +66,7 @@ pub fn generalized_force(
     for (i, spec) in model.legs().iter().enumerate() {
         let ld = &data.legs[i];
         let fi: Vector3<f64> =
-            leg::joint_force_lagrange(spec, ld, data.rates_m_s[i], data.accelerations_m_s2[i], g);
+            leg::joint_force_lagrange(&spec.kind, ld, data.qd_m_s[i], data.qdd_m_s2[i], g);
         force += fi;
         moment += ld.arm_b_m.cross(&fi);
     }

@@ -52,7 +52,7 @@ pub fn legs(model: &Model, data: &mut Data, twist: &TaskVector) -> Momentum {
     );
     for (i, spec) in model.legs().iter().enumerate() {
         let ld = &data.legs[i];
-        let (mu, rho) = leg::momentum_terms(spec, ld, data.rates_m_s[i], g);
+        let (mu, rho) = leg::momentum_terms(&spec.kind, ld, data.qd_m_s[i], g);
         let r = ld.arm_b_m;
         p_f += mu;
         p_m += r.cross(&mu);

@@ -45,13 +45,8 @@ pub fn generalized_force<'d>(
     // legs: joint force fᵢ through Jₐᵢᵀ
     for (i, spec) in model.legs().iter().enumerate() {
         let ld = &data.legs[i];
-        let fi: Vector3<f64> = leg::joint_force_newton_euler(
-            spec,
-            ld,
-            data.rates_m_s[i],
-            data.accelerations_m_s2[i],
-            g,
-        );
+        let fi: Vector3<f64> =
+            leg::joint_force_newton_euler(&spec.kind, ld, data.qd_m_s[i], data.qdd_m_s2[i], g);
         force += fi;
         moment += ld.arm_b_m.cross(&fi);
     }

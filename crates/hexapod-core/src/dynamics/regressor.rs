@@ -1,68 +1,42 @@
 //! The dynamics in linear-in-parameters form `Y(x, ẋ, ẍ)·p = M·ẍ + h + Jᵀf(q̇)`.
 //!
-//! Layout of `p` ([`PARAMETERS`] = 58 entries):
-//!
-//! | index | parameter |
-//! | --- | --- |
-//! | 0 | platform mass `m` [kg] |
-//! | 1..4 | platform first moment `m·c` in {P} [kg·m] |
-//! | 4..10 | platform inertia about the {P} origin in {P}: `Ixx, Iyy, Izz, Ixy, Ixz, Iyz` [kg·m²] |
-//! | 10 + 6i + k | parameter `k` of leg `i` (`crate::leg::parameter_names`) |
-//! | 46 + 2i | Coulomb friction of leg `i` [N] |
-//! | 47 + 2i | viscous friction of leg `i` [N·s/m] |
-//!
-//! Controllers pick subsets: Wu & Gu's `[m, Ixx, Iyy, Izz, m·r_z, m·r_z²]`
-//! (inertia about the centre of mass) maps onto columns 0, 4, 5, 6 and 3 by
-//! `Ixx_o = Ixx + m·r_z²`, `Iyy_o = Iyy + m·r_z²`, `Izz_o = Izz`
-//! ([`wu_gu_payload_regressor`]), and their `f_b1..f_b6` are the Coulomb columns.
+//! The layout of `p` is built when the model is validated from the blocks each
+//! kind of leg declares (`model::layout`): the platform's ten parameters, then
+//! each leg's block, then three friction parameters per leg. Controllers pick
+//! subsets: Wu & Gu's `[m, Ixx, Iyy, Izz, m·r_z, m·r_z²]` (inertia about the
+//! centre of mass) maps onto columns 0, 4, 5, 6 and 3 by `Ixx_o = Ixx + m·r_z²`,
+//! `Iyy_o = Iyy + m·r_z²`, `Izz_o = Izz` ([`wu_gu_payload_regressor`]), and
+//! their `f_b1..f_b6` are the Coulomb columns.
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use crate::data::Data;
 use crate::kinematics::{inverse_acceleration, inverse_velocity};
-use crate::leg::{self, LEG_PARAMETERS};
+use crate::leg;
 use crate::math::so3::skew;
-use crate::model::inertia::RIGID_BODY_PARAMETERS;
-use crate::model::leg::sign;
 use crate::model::{Model, LEGS};
 use crate::pose::{split, TaskVector};
 
-/// Length of the parameter vector.
-pub const PARAMETERS: usize = RIGID_BODY_PARAMETERS + LEGS * LEG_PARAMETERS + 2 * LEGS;
-/// Index of the platform mass.
-pub const PLATFORM_MASS: usize = 0;
-/// Index of the first of the three platform first moments.
-pub const PLATFORM_FIRST_MOMENT: usize = 1;
-/// Index of the first of the six platform inertia entries.
-pub const PLATFORM_INERTIA: usize = 4;
+pub use crate::model::layout::{
+    ParameterLayout, MAX_PARAMETERS, PLATFORM_FIRST_MOMENT, PLATFORM_INERTIA, PLATFORM_MASS,
+};
 
-/// Index of inertial parameter `k` of leg `leg` (both 0-based).
-pub const fn leg_parameter(leg: usize, k: usize) -> usize {
-    RIGID_BODY_PARAMETERS + LEG_PARAMETERS * leg + k
-}
-
-/// Index of the Coulomb friction of leg `leg` (0-based).
-pub const fn coulomb(leg: usize) -> usize {
-    RIGID_BODY_PARAMETERS + LEG_PARAMETERS * LEGS + 2 * leg
-}
-
-/// Index of the viscous friction of leg `leg` (0-based).
-pub const fn viscous(leg: usize) -> usize {
-    coulomb(leg) + 1
-}
-
-/// The parameter vector of a model, laid out as in this module's table.
-pub fn parameters(model: &Model) -> SVector<f64, PARAMETERS> {
-    let mut p = SVector::<f64, PARAMETERS>::zeros();
+/// The parameter vector of a model, laid out as `model.layout()` says (zero
+/// past its length).
+pub fn parameters(model: &Model) -> SVector<f64, MAX_PARAMETERS> {
+    let layout = model.layout();
+    let mut p = SVector::<f64, MAX_PARAMETERS>::zeros();
     for (k, x) in model.platform().parameters().iter().enumerate() {
         p[k] = *x;
     }
     for (i, spec) in model.legs().iter().enumerate() {
-        for (k, x) in leg::parameters(spec).iter().enumerate() {
-            p[leg_parameter(i, k)] = *x;
+        for (k, x) in leg::parameters(&spec.kind).iter().enumerate() {
+            p[layout.leg(i, k)] = *x;
         }
-        p[coulomb(i)] = spec.friction.coulomb_n;
-        p[viscous(i)] = spec.friction.viscous_n_s_m;
+        let f = &spec.friction;
+        p[layout.coulomb(i)] = f.coulomb_n;
+        p[layout.stribeck(i)] = f.static_n - f.coulomb_n;
+        p[layout.viscous(i)] = f.viscous_n_s_m;
     }
     p
 }
@@ -85,12 +59,13 @@ pub fn parameter_names(model: &Model) -> Vec<String> {
     .map(|s| s.to_string())
     .collect();
     for (i, spec) in model.legs().iter().enumerate() {
-        for name in leg::parameter_names(spec) {
+        for name in leg::parameter_names(&spec.kind) {
             names.push(format!("leg{}_{name}", i + 1));
         }
     }
     for i in 0..LEGS {
         names.push(format!("leg{}_coulomb_n", i + 1));
+        names.push(format!("leg{}_stribeck_excess_n", i + 1));
         names.push(format!("leg{}_viscous_n_s_m", i + 1));
     }
     names
@@ -109,13 +84,14 @@ fn inertia_map(w: &Vector3<f64>) -> SMatrix<f64, 3, 6> {
 /// The regressor `Y(x, ẋ, ẍ)` at the pose of the last position kinematics.
 ///
 /// Runs the velocity and acceleration kinematics, writes `data.regressor` and
-/// returns it. The friction columns use `sgn(q̇)` and `q̇` of each leg.
+/// returns it. The friction columns of each leg are `Jᵢᵀ` times `σ(q̇)`,
+/// `σ(q̇)·exp(−(q̇/vs)²)` and `q̇` (`model::JointFriction`).
 pub fn regressor<'d>(
     model: &Model,
     data: &'d mut Data,
     twist: &TaskVector,
     accel: &TaskVector,
-) -> &'d SMatrix<f64, 6, PARAMETERS> {
+) -> &'d SMatrix<f64, 6, MAX_PARAMETERS> {
     inverse_velocity(model, data, twist);
     inverse_acceleration(model, data, twist, accel);
     let g = model.gravity_b_m_s2();
@@ -146,18 +122,26 @@ pub fn regressor<'d>(
         .copy_from(&moment_i);
 
     // legs: joint-force regressor through Jₐᵢᵀ, then the friction columns
+    let layout = model.layout();
     for (i, spec) in model.legs().iter().enumerate() {
         let ld = &data.legs[i];
-        let yi = leg::joint_regressor(spec, ld, data.accelerations_m_s2[i], g);
-        let col = leg_parameter(i, 0);
-        y.fixed_view_mut::<3, LEG_PARAMETERS>(0, col).copy_from(&yi);
-        y.fixed_view_mut::<3, LEG_PARAMETERS>(3, col)
-            .copy_from(&(skew(&ld.arm_b_m) * yi));
-        let qd = data.rates_m_s[i];
+        let yi = leg::joint_regressor(&spec.kind, ld, data.qdd_m_s2[i], g);
+        let moment = skew(&ld.arm_b_m) * yi;
+        for k in 0..layout.leg_len(i) {
+            let col = layout.leg(i, k);
+            y.fixed_view_mut::<3, 1>(0, col).copy_from(&yi.column(k));
+            y.fixed_view_mut::<3, 1>(3, col)
+                .copy_from(&moment.column(k));
+        }
+        let qd = data.qd_m_s[i];
+        let f = &spec.friction;
+        let sigma = f.sigma(qd);
         let jrow = data.jacobian.row(i).transpose();
-        y.fixed_view_mut::<6, 1>(0, coulomb(i))
-            .copy_from(&(jrow * sign(qd)));
-        y.fixed_view_mut::<6, 1>(0, viscous(i))
+        y.fixed_view_mut::<6, 1>(0, layout.coulomb(i))
+            .copy_from(&(jrow * sigma));
+        y.fixed_view_mut::<6, 1>(0, layout.stribeck(i))
+            .copy_from(&(jrow * (sigma * f.stribeck_shape(qd))));
+        y.fixed_view_mut::<6, 1>(0, layout.viscous(i))
             .copy_from(&(jrow * qd));
     }
     &data.regressor

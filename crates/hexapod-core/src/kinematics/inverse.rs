@@ -1,17 +1,33 @@
-//! Inverse kinematics: pose → actuator coordinates; twist → rates; twist rate
+//! Inverse kinematics: pose → actuated coordinates; twist → rates; twist rate
 //! → accelerations. Analytic throughout (no finite differences).
 
 use crate::data::Data;
-use crate::leg;
+use crate::leg::{self, LegError};
 use crate::model::Model;
 use crate::pose::{split, Pose, TaskVector};
 
-/// Position kinematics at `pose`: platform joints, leg vectors, lengths, unit
-/// vectors and the Jacobian.
+/// Why a pose has no inverse kinematics: the leg that cannot reach it, and why.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("leg {}: {error}", leg + 1)]
+pub struct IkError {
+    /// The leg, 0-based.
+    pub leg: usize,
+    /// What stops it.
+    pub error: LegError,
+}
+
+/// Position kinematics at `pose`: platform joints, links, the actuated
+/// coordinates `q` and the Jacobian.
 ///
 /// Writes `data.pose`, `data.rotation_bp`, the position fields of `data.legs`,
-/// `data.lengths_m` [m] and `data.jacobian`; returns the lengths.
-pub fn inverse_position<'d>(model: &Model, data: &'d mut Data, pose: &Pose) -> &'d TaskVector {
+/// `data.q_m` [m] and `data.jacobian`; returns `q`, or the first leg that
+/// cannot reach the pose (no real root, or the serial singularity of a PUS
+/// leg), in which case `data` holds a partial result and no Jacobian.
+pub fn inverse_position<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    pose: &Pose,
+) -> Result<&'d TaskVector, IkError> {
     debug_assert!(data.belongs_to(model));
     data.pose = *pose;
     data.rotation_bp = pose.rotation.to_rotation_matrix().into_inner();
@@ -20,17 +36,17 @@ pub fn inverse_position<'d>(model: &Model, data: &'d mut Data, pose: &Pose) -> &
         let ld = &mut data.legs[i];
         ld.arm_b_m = data.rotation_bp * spec.platform_joint_p_m;
         ld.joint_b_m = pose.position_m + ld.arm_b_m;
-        data.lengths_m[i] = leg::position(spec, ld);
+        data.q_m[i] = leg::position(&spec.kind, ld).map_err(|error| IkError { leg: i, error })?;
     }
     super::jacobian(model, data);
-    &data.lengths_m
+    Ok(&data.q_m)
 }
 
 /// Velocity kinematics for the twist `twist = [v; ω]` [m/s, rad/s] in {B}, at
-/// the pose of the last [`inverse_position`].
+/// the pose of the last successful [`inverse_position`].
 ///
-/// Writes the joint velocities and axis rates of `data.legs` and
-/// `data.rates_m_s` [m/s]; returns the rates.
+/// Writes the joint velocities and link rates of `data.legs` and
+/// `data.qd_m_s` [m/s]; returns the rates.
 pub fn inverse_velocity<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -42,16 +58,16 @@ pub fn inverse_velocity<'d>(
         // velocity of the platform joint, ȧ = v + ω × r
         let ld = &mut data.legs[i];
         ld.joint_velocity_b_m_s = v + omega.cross(&ld.arm_b_m);
-        data.rates_m_s[i] = leg::velocity(spec, ld);
+        data.qd_m_s[i] = leg::velocity(&spec.kind, ld);
     }
-    &data.rates_m_s
+    &data.qd_m_s
 }
 
 /// Acceleration kinematics for `accel = [a; α]` [m/s², rad/s²] in {B}, at the
 /// pose and twist of the last [`inverse_position`] and [`inverse_velocity`].
 ///
-/// Writes the joint accelerations and axis accelerations of `data.legs` and
-/// `data.accelerations_m_s2` [m/s²]; returns them.
+/// Writes the joint accelerations and link accelerations of `data.legs` and
+/// `data.qdd_m_s2` [m/s²]; returns them.
 pub fn inverse_acceleration<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -66,9 +82,9 @@ pub fn inverse_acceleration<'d>(
         let ld = &mut data.legs[i];
         let r = ld.arm_b_m;
         ld.joint_acceleration_b_m_s2 = a + alpha.cross(&r) + omega.cross(&omega.cross(&r));
-        data.accelerations_m_s2[i] = leg::acceleration(spec, ld, data.rates_m_s[i]);
+        data.qdd_m_s2[i] = leg::acceleration(&spec.kind, ld, data.qd_m_s[i]);
     }
-    &data.accelerations_m_s2
+    &data.qdd_m_s2
 }
 
 /// All three stages at once: position, velocity and acceleration kinematics.
@@ -78,8 +94,20 @@ pub fn inverse(
     pose: &Pose,
     twist: &TaskVector,
     accel: &TaskVector,
-) {
-    inverse_position(model, data, pose);
+) -> Result<(), IkError> {
+    inverse_position(model, data, pose)?;
     inverse_velocity(model, data, twist);
     inverse_acceleration(model, data, twist, accel);
+    Ok(())
+}
+
+/// The first leg whose coordinate in `data.q_m` is outside its range, with
+/// that coordinate [m].
+pub fn out_of_range(model: &Model, data: &Data) -> Option<(usize, f64)> {
+    model
+        .legs()
+        .iter()
+        .enumerate()
+        .find(|(i, leg)| !leg.range.contains(data.q_m[*i]))
+        .map(|(i, _)| (i, data.q_m[i]))
 }

@@ -7,7 +7,7 @@ use crate::data::Data;
 use crate::model::Model;
 
 /// Fill `data.jacobian` from the leg gradients and arms of the last position
-/// kinematics. Row `i` is `[gᵢᵀ, (rᵢ × gᵢ)ᵀ]` with `rᵢ = R·pᵢ`, because
+/// kinematics (which calls this itself). Row `i` is `[gᵢᵀ, (rᵢ × gᵢ)ᵀ]` with `rᵢ = R·pᵢ`, because
 /// `q̇ᵢ = gᵢ·(v + ω × rᵢ) = gᵢ·v + (rᵢ × gᵢ)·ω`.
 pub fn jacobian(model: &Model, data: &mut Data) {
     debug_assert!(data.belongs_to(model));

@@ -5,5 +5,7 @@ mod inverse;
 mod jacobian;
 
 pub use forward::{forward, FkError, FkOptions, FkSolution};
-pub use inverse::{inverse, inverse_acceleration, inverse_position, inverse_velocity};
+pub use inverse::{
+    inverse, inverse_acceleration, inverse_position, inverse_velocity, out_of_range, IkError,
+};
 pub use jacobian::{condition_number, jacobian};

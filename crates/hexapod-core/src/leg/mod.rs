@@ -1,15 +1,17 @@
 //! The kinds of leg, behind one interface.
 //!
 //! Every kind of leg is a chain with one actuated coordinate `q` whose whole
-//! configuration follows from where its platform joint `aᵢ` is. So the
-//! platform sees a leg only through
+//! configuration follows from where its platform joint `aᵢ` is, and whose last
+//! body is a link ending in that joint. So the platform sees a leg only through
 //!
-//! 1. its inverse kinematics: `q(aᵢ)`, the gradient `gᵢ = ∂q/∂aᵢ` (which makes
-//!    the Jacobian row `[gᵢᵀ, (R·pᵢ × gᵢ)ᵀ]`), `q̇` and `q̈`;
+//! 1. its inverse kinematics: `q(aᵢ)` — which may fail, with a [`LegError`] —,
+//!    the gradient `gᵢ = ∂q/∂aᵢ` (which makes the Jacobian row
+//!    `[gᵢᵀ, (R·pᵢ × gᵢ)ᵀ]`), `q̇` and `q̈`;
 //! 2. the force `fᵢ(aᵢ, ȧᵢ, äᵢ)` [N] its bodies need at the platform joint to
 //!    move as the joint moves (gravity included, actuator and friction not):
 //!    the leg's own inverse dynamics as a 3-DOF system in the coordinates `aᵢ`,
-//!    derived twice (Newton-Euler and Lagrange) and in linear-in-parameters form;
+//!    derived twice (Newton-Euler and Lagrange) and in linear-in-parameters form
+//!    with the kind's own block of named inertial parameters;
 //! 3. its effective inertia `∂fᵢ/∂äᵢ` (3×3), for the task-space mass matrix;
 //! 4. its kinetic and potential energy, for the power balance;
 //! 5. the same dynamics in momentum form, `f = d/dt(∂T/∂ȧ) + (∂V/∂a − ∂T/∂a)`,
@@ -17,68 +19,162 @@
 //!
 //! The actuator force `Fᵢ` acts on the platform as `Fᵢ·gᵢ`, so that
 //! `Σ Jₐᵢᵀ (gᵢ Fᵢ − fᵢ)` is what the legs give the platform. This module
-//! dispatches on [`LegKind`]; each kind lives in its own file.
+//! dispatches on [`LegKind`]; each kind lives in its own file and knows nothing
+//! of the model around it (the drive enters as a reflected mass).
 
+pub mod pus;
 pub mod ups;
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
-use crate::data::LegData;
-use crate::model::{Leg, LegKind};
+pub use pus::{LinkBody, PusLeg, Rail};
+pub use ups::{LegBody, UpsLeg};
 
-/// Inertial parameters per leg in the regressor; each kind documents its six.
-pub const LEG_PARAMETERS: usize = 6;
+/// The most inertial parameters any kind of leg has (a UPS leg's six); the
+/// fixed size of the per-leg regressor block.
+pub const MAX_LEG_PARAMETERS: usize = 6;
 
-/// Position kinematics from `ld.joint_b_m`: sets the link and gradient; returns `q` [m].
+/// The kinds of leg. Each carries its geometry, its bodies and its inertial
+/// parameters (derived once, when the model is validated).
+#[derive(Debug, Clone, PartialEq)]
+pub enum LegKind {
+    /// Universal joint at the base, actuated prismatic joint, spherical joint
+    /// at the platform (the Stewart-Gough leg of Wu & Gu and Iqbal & Bhatti).
+    Ups(UpsLeg),
+    /// Actuated slider on a fixed rail, universal joint on the slider, link of
+    /// constant length, spherical joint at the platform (the HexaSlide of Kim,
+    /// Kim & Ryu and the Hexaglide of Honegger, Codourey & Burdet).
+    Pus(PusLeg),
+}
+
+/// Kinematic quantities of one leg, in {B}. The link is the leg's last body:
+/// for a UPS leg the whole leg from its base joint, for a PUS leg the
+/// constant-length link from the slider joint.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LegData {
+    /// Platform joint in {P} rotated into {B}, `R·pᵢ` [m].
+    pub arm_b_m: Vector3<f64>,
+    /// Platform joint centre `aᵢ = p + R·pᵢ` in {B} [m].
+    pub joint_b_m: Vector3<f64>,
+    /// Velocity of the platform joint centre [m/s].
+    pub joint_velocity_b_m_s: Vector3<f64>,
+    /// Acceleration of the platform joint centre [m/s²].
+    pub joint_acceleration_b_m_s2: Vector3<f64>,
+    /// The link vector from its lower joint to the platform joint [m].
+    pub link_b_m: Vector3<f64>,
+    /// Length of the link vector [m].
+    pub link_length_m: f64,
+    /// Its reciprocal [1/m], so that the hot paths multiply instead of divide.
+    pub inverse_link_length_1_m: f64,
+    /// Unit vector along the link, towards the platform [-].
+    pub axis_b: Vector3<f64>,
+    /// Time derivative of the unit vector [1/s].
+    pub axis_rate_b: Vector3<f64>,
+    /// Second time derivative of the unit vector [1/s²].
+    pub axis_acceleration_b: Vector3<f64>,
+    /// Gradient of the actuated coordinate with respect to the platform joint
+    /// position, `∂q/∂aᵢ` [-]: the unit vector for UPS, `u/(u·a)` for PUS.
+    pub gradient_b: Vector3<f64>,
+    /// Its time derivative [1/s].
+    pub gradient_rate_b: Vector3<f64>,
+    /// Cosine between the link and the direction the actuator moves its end,
+    /// `u·a` for PUS (1 for UPS) [-]: 0 at the serial singularity.
+    pub transmission: f64,
+}
+
+/// Why a leg cannot reach a platform joint position.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum LegError {
+    /// No slider position puts the link's end there (PUS: the quadratic for
+    /// `q` has no real root; the joint is further from the rail than the link
+    /// is long).
+    #[error("no position reaches the platform joint (discriminant {discriminant_m2:.3e} m² < 0)")]
+    Unreachable {
+        /// `(a·d)² − d·d + l²` [m²].
+        discriminant_m2: f64,
+    },
+    /// The link is (within the model's margin) perpendicular to the direction
+    /// its actuator moves it, where `∂q/∂a` is unbounded.
+    #[error(
+        "at the serial singularity: the link is {angle_deg:.3}° from perpendicular to its rail \
+         (the model's margin is {margin_deg:.3}°)"
+    )]
+    SerialSingularity {
+        /// Angle between the link and the plane perpendicular to the rail [deg].
+        angle_deg: f64,
+        /// The smallest angle the model allows [deg].
+        margin_deg: f64,
+    },
+    /// The leg has no direction: its two joints coincide (UPS).
+    #[error("the leg's joints coincide (length {length_m:.3e} m)")]
+    Degenerate {
+        /// Distance between the joints [m].
+        length_m: f64,
+    },
+    /// The platform joint position is not finite.
+    #[error("the platform joint position is not finite")]
+    NonFinite,
+}
+
+/// Position kinematics from `ld.joint_b_m`: sets the link, gradient and
+/// transmission; returns `q` [m], or why the leg cannot get there.
 #[inline]
-pub fn position(leg: &Leg, ld: &mut LegData) -> f64 {
-    match &leg.kind {
+pub fn position(kind: &LegKind, ld: &mut LegData) -> Result<f64, LegError> {
+    if !ld.joint_b_m.iter().all(|x| x.is_finite()) {
+        return Err(LegError::NonFinite);
+    }
+    match kind {
         LegKind::Ups(ups) => ups::position(ups, ld),
+        LegKind::Pus(pus) => pus::position(pus, ld),
     }
 }
 
 /// Velocity kinematics from `ld.joint_velocity_b_m_s`; returns `q̇` [m/s].
 #[inline]
-pub fn velocity(leg: &Leg, ld: &mut LegData) -> f64 {
-    match &leg.kind {
+pub fn velocity(kind: &LegKind, ld: &mut LegData) -> f64 {
+    match kind {
         LegKind::Ups(_) => ups::velocity(ld),
+        LegKind::Pus(pus) => pus::velocity(pus, ld),
     }
 }
 
 /// Acceleration kinematics from `ld.joint_acceleration_b_m_s2` and the rate
 /// `qd` [m/s]; returns `q̈` [m/s²].
 #[inline]
-pub fn acceleration(leg: &Leg, ld: &mut LegData, qd: f64) -> f64 {
-    match &leg.kind {
+pub fn acceleration(kind: &LegKind, ld: &mut LegData, qd: f64) -> f64 {
+    match kind {
         LegKind::Ups(_) => ups::acceleration(ld, qd),
+        LegKind::Pus(pus) => pus::acceleration(pus, ld),
     }
 }
 
 /// The force [N] the leg needs at its platform joint, by Newton-Euler on each body.
 #[inline]
 pub fn joint_force_newton_euler(
-    leg: &Leg,
+    kind: &LegKind,
     ld: &LegData,
     qd: f64,
     qdd: f64,
     gravity: &Vector3<f64>,
 ) -> Vector3<f64> {
-    match &leg.kind {
-        LegKind::Ups(ups) => ups::joint_force_newton_euler(leg, ups, ld, qd, qdd, gravity),
+    match kind {
+        LegKind::Ups(ups) => ups::joint_force_newton_euler(ups, ld, qd, qdd, gravity),
+        LegKind::Pus(pus) => pus::joint_force_newton_euler(pus, ld, qdd, gravity),
     }
 }
 
 /// The same force [N] from the leg's Lagrangian in the coordinates `aᵢ`.
 #[inline]
 pub fn joint_force_lagrange(
-    leg: &Leg,
+    kind: &LegKind,
     ld: &LegData,
     qd: f64,
     qdd: f64,
     gravity: &Vector3<f64>,
 ) -> Vector3<f64> {
-    match &leg.kind {
-        LegKind::Ups(_) => ups::joint_force_lagrange(leg, ld, qd, qdd, gravity),
+    match kind {
+        LegKind::Ups(ups) => ups::joint_force_lagrange(ups, ld, qd, qdd, gravity),
+        LegKind::Pus(pus) => pus::joint_force_lagrange(pus, ld, qdd, gravity),
     }
 }
 
@@ -87,63 +183,94 @@ pub fn joint_force_lagrange(
 /// acceleration in either term (for identification from measured motion).
 #[inline]
 pub fn momentum_terms(
-    leg: &Leg,
+    kind: &LegKind,
     ld: &LegData,
     qd: f64,
     gravity: &Vector3<f64>,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    match &leg.kind {
-        LegKind::Ups(_) => ups::momentum_terms(leg, ld, qd, gravity),
+    match kind {
+        LegKind::Ups(ups) => ups::momentum_terms(ups, ld, qd, gravity),
+        LegKind::Pus(pus) => pus::momentum_terms(pus, ld, qd, gravity),
     }
 }
 
-/// The joint force in linear form: `fᵢ = Yᵢ · θᵢ` with `θᵢ` from [`parameters`].
+/// The joint force in linear form: `fᵢ = Yᵢ · θᵢ` with `θᵢ` from
+/// [`parameters`]; columns beyond the kind's count are zero.
 #[inline]
 pub fn joint_regressor(
-    leg: &Leg,
+    kind: &LegKind,
     ld: &LegData,
     qdd: f64,
     gravity: &Vector3<f64>,
-) -> SMatrix<f64, 3, LEG_PARAMETERS> {
-    match &leg.kind {
+) -> SMatrix<f64, 3, MAX_LEG_PARAMETERS> {
+    match kind {
         LegKind::Ups(_) => ups::joint_regressor(ld, qdd, gravity),
+        LegKind::Pus(pus) => pus::joint_regressor(pus, ld, qdd, gravity),
     }
 }
 
-/// The leg's six inertial parameters, in the order of [`joint_regressor`].
-pub fn parameters(leg: &Leg) -> [f64; LEG_PARAMETERS] {
-    match &leg.kind {
-        LegKind::Ups(_) => *leg.parameters(),
+/// The leg's inertial parameters, in the order of [`joint_regressor`].
+#[inline]
+pub fn parameters(kind: &LegKind) -> &[f64] {
+    match kind {
+        LegKind::Ups(ups) => ups.parameters(),
+        LegKind::Pus(pus) => pus.parameters(),
     }
 }
 
-/// Names of the six inertial parameters, for reports.
-pub fn parameter_names(leg: &Leg) -> [&'static str; LEG_PARAMETERS] {
-    match &leg.kind {
-        LegKind::Ups(_) => ups::PARAMETER_NAMES,
+/// Names of the inertial parameters, with units, for reports.
+pub fn parameter_names(kind: &LegKind) -> &'static [&'static str] {
+    match kind {
+        LegKind::Ups(_) => &ups::PARAMETER_NAMES,
+        LegKind::Pus(_) => &pus::PARAMETER_NAMES,
     }
 }
 
 /// Effective inertia `∂fᵢ/∂äᵢ` [kg], 3×3 in {B}.
 #[inline]
-pub fn effective_inertia(leg: &Leg, ld: &LegData) -> Matrix3<f64> {
-    match &leg.kind {
-        LegKind::Ups(_) => ups::effective_inertia(leg, ld),
+pub fn effective_inertia(kind: &LegKind, ld: &LegData) -> Matrix3<f64> {
+    match kind {
+        LegKind::Ups(ups) => ups::effective_inertia(ups, ld),
+        LegKind::Pus(pus) => pus::effective_inertia(pus, ld),
     }
 }
 
-/// Kinetic energy [J] of the leg's bodies and rotor.
+/// Kinetic energy [J] of the leg's bodies and the drive's moving parts.
 #[inline]
-pub fn kinetic_energy(leg: &Leg, ld: &LegData, qd: f64) -> f64 {
-    match &leg.kind {
-        LegKind::Ups(_) => ups::kinetic_energy(leg, ld, qd),
+pub fn kinetic_energy(kind: &LegKind, ld: &LegData, qd: f64) -> f64 {
+    match kind {
+        LegKind::Ups(ups) => ups::kinetic_energy(ups, ld, qd),
+        LegKind::Pus(pus) => pus::kinetic_energy(pus, ld, qd),
     }
 }
 
 /// Potential energy [J] of the leg's bodies in gravity, zero at the {B} origin.
 #[inline]
-pub fn potential_energy(leg: &Leg, ld: &LegData, gravity: &Vector3<f64>) -> f64 {
-    match &leg.kind {
+pub fn potential_energy(kind: &LegKind, ld: &LegData, gravity: &Vector3<f64>) -> f64 {
+    match kind {
         LegKind::Ups(ups) => ups::potential_energy(ups, ld, gravity),
+        LegKind::Pus(pus) => pus::potential_energy(pus, ld, gravity),
     }
+}
+
+/// Mass of the leg's bodies [kg] (the drive's reflected mass excluded).
+pub fn moving_mass_kg(kind: &LegKind) -> f64 {
+    match kind {
+        LegKind::Ups(ups) => ups.lower.mass_kg + ups.upper.mass_kg,
+        LegKind::Pus(pus) => pus.slider_mass_kg + pus.link.mass_kg,
+    }
+}
+
+/// The kind's key in model files: `"ups"` or `"pus"`.
+pub fn kind_name(kind: &LegKind) -> &'static str {
+    match kind {
+        LegKind::Ups(_) => "ups",
+        LegKind::Pus(_) => "pus",
+    }
+}
+
+/// `P⊥ x`: the part of `x` across the unit vector `u`.
+#[inline]
+pub(crate) fn across(u: &Vector3<f64>, x: &Vector3<f64>) -> Vector3<f64> {
+    x - u * u.dot(x)
 }

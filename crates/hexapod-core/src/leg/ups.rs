@@ -20,12 +20,13 @@
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
-use super::LEG_PARAMETERS;
-use crate::data::LegData;
-use crate::model::{Leg, UpsLeg};
+use super::{across, LegData, LegError, MAX_LEG_PARAMETERS};
+
+/// Number of inertial parameters of a UPS leg.
+pub const PARAMETERS: usize = 6;
 
 /// Names of the six inertial parameters of a UPS leg, in regressor order.
-pub const PARAMETER_NAMES: [&str; LEG_PARAMETERS] = [
+pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "upper_mass_kg",
     "upper_first_moment_kg_m",
     "upper_inertia_about_platform_joint_kg_m2",
@@ -34,10 +35,67 @@ pub const PARAMETER_NAMES: [&str; LEG_PARAMETERS] = [
     "rotor_reflected_mass_kg",
 ];
 
-/// `P⊥ x`: the part of `x` across the unit vector `u`, eq. (3).
-#[inline]
-fn across(u: &Vector3<f64>, x: &Vector3<f64>) -> Vector3<f64> {
-    x - u * u.dot(x)
+/// A UPS leg: two slender bodies that turn with the leg, sliding in each other.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UpsLeg {
+    /// Base joint centre in {B} [m] (`bi_b`).
+    pub base_joint_b_m: Vector3<f64>,
+    /// The cylinder that turns about the base joint; its centre of mass is
+    /// `com_from_joint_m` from the base joint along the leg.
+    pub lower: LegBody,
+    /// The rod that ends in the platform joint; its centre of mass is
+    /// `com_from_joint_m` from the platform joint back along the leg.
+    pub upper: LegBody,
+    /// The drive's moving inertia seen along the leg [kg] (a rotor's `J·(2π/lead)²`).
+    pub reflected_mass_kg: f64,
+    parameters: [f64; PARAMETERS],
+}
+
+/// A slender leg body. It has no inertia about the leg axis, so the leg's spin
+/// about its own axis (which the universal joint leaves to the kinematics)
+/// carries no energy and drops out of the dynamics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegBody {
+    /// Mass [kg].
+    pub mass_kg: f64,
+    /// Distance of the centre of mass from the body's joint along the leg [m].
+    pub com_from_joint_m: f64,
+    /// Moment of inertia about a transverse axis through the centre of mass [kg·m²].
+    pub transverse_inertia_kg_m2: f64,
+}
+
+impl UpsLeg {
+    /// A UPS leg; its six inertial parameters θ = [m₂, m₂c₂, m₂c₂² + I₂,
+    /// m₁c₁² + I₁, m₁c₁, m_r] are derived here once.
+    pub fn new(
+        base_joint_b_m: Vector3<f64>,
+        lower: LegBody,
+        upper: LegBody,
+        reflected_mass_kg: f64,
+    ) -> Self {
+        let (lo, up) = (&lower, &upper);
+        let parameters = [
+            up.mass_kg,
+            up.mass_kg * up.com_from_joint_m,
+            up.mass_kg * up.com_from_joint_m.powi(2) + up.transverse_inertia_kg_m2,
+            lo.mass_kg * lo.com_from_joint_m.powi(2) + lo.transverse_inertia_kg_m2,
+            lo.mass_kg * lo.com_from_joint_m,
+            reflected_mass_kg,
+        ];
+        Self {
+            base_joint_b_m,
+            lower,
+            upper,
+            reflected_mass_kg,
+            parameters,
+        }
+    }
+
+    /// The six inertial parameters, in the order of [`PARAMETER_NAMES`].
+    #[inline]
+    pub fn parameters(&self) -> &[f64] {
+        &self.parameters
+    }
 }
 
 /// The coefficients of eqs. (4)–(6) at leg length `l`.
@@ -52,8 +110,8 @@ struct Coefficients {
 impl Coefficients {
     /// The coefficients for the leg state `ld` (its `1/l` from the position kinematics).
     #[inline]
-    fn new(leg: &Leg, ld: &LegData) -> Self {
-        let [m2, h2, j2, j1, h1, mr] = *leg.parameters();
+    fn new(ups: &UpsLeg, ld: &LegData) -> Self {
+        let [m2, h2, j2, j1, h1, mr] = ups.parameters;
         let inv = ld.inverse_link_length_1_m;
         let inv2 = inv * inv;
         Self {
@@ -66,15 +124,22 @@ impl Coefficients {
     }
 }
 
-/// Leg vector, length, unit vector and gradient from the platform joint.
+/// Leg vector, length, unit vector and gradient from the platform joint; a
+/// leg whose joints coincide has no direction.
 #[inline]
-pub fn position(ups: &UpsLeg, ld: &mut LegData) -> f64 {
+pub fn position(ups: &UpsLeg, ld: &mut LegData) -> Result<f64, LegError> {
     ld.link_b_m = ld.joint_b_m - ups.base_joint_b_m;
     ld.link_length_m = ld.link_b_m.norm();
+    if ld.link_length_m <= f64::MIN_POSITIVE.sqrt() {
+        return Err(LegError::Degenerate {
+            length_m: ld.link_length_m,
+        });
+    }
     ld.inverse_link_length_1_m = 1.0 / ld.link_length_m;
     ld.axis_b = ld.link_b_m * ld.inverse_link_length_1_m;
     ld.gradient_b = ld.axis_b;
-    ld.link_length_m
+    ld.transmission = 1.0;
+    Ok(ld.link_length_m)
 }
 
 /// Leg rate and the rate of the unit vector, eq. (1).
@@ -84,6 +149,7 @@ pub fn velocity(ld: &mut LegData) -> f64 {
     let ad = ld.joint_velocity_b_m_s;
     let ld_rate = u.dot(&ad);
     ld.axis_rate_b = (ad - u * ld_rate) * ld.inverse_link_length_1_m;
+    ld.gradient_rate_b = ld.axis_rate_b;
     ld_rate
 }
 
@@ -105,7 +171,6 @@ pub fn acceleration(ld: &mut LegData, qd: f64) -> f64 {
 /// transverse angular velocity (`u × ȧ / l`); the transposed maps take the
 /// body's Newton force and Euler torque to the platform joint (virtual work).
 pub fn joint_force_newton_euler(
-    leg: &Leg,
     ups: &UpsLeg,
     ld: &LegData,
     qd: f64,
@@ -131,7 +196,7 @@ pub fn joint_force_newton_euler(
     let f2 = u * u.dot(&newton2) + across(&u, &newton2) * ((l - c2) * inv) + euler2.cross(&u) * inv;
 
     // rotor: reflected mass along the leg
-    let fr = u * (leg.parameters()[5] * qdd);
+    let fr = u * (ups.reflected_mass_kg * qdd);
     f1 + f2 + fr
 }
 
@@ -143,7 +208,7 @@ pub fn joint_force_newton_euler(
 ///     β' = 2 m₂c₂/l² − 2 (J₁ + J₂)/l³,   γ' = −(m₁c₁ − m₂c₂)/l²
 /// ```
 pub fn joint_force_lagrange(
-    leg: &Leg,
+    ups: &UpsLeg,
     ld: &LegData,
     qd: f64,
     qdd: f64,
@@ -158,7 +223,7 @@ pub fn joint_force_lagrange(
         beta_prime,
         gamma,
         gamma_prime,
-    } = Coefficients::new(leg, ld);
+    } = Coefficients::new(ups, ld);
 
     // eq. (6)
     u * ((alpha - beta) * qdd
@@ -179,12 +244,12 @@ pub fn joint_regressor(
     ld: &LegData,
     qdd: f64,
     gravity: &Vector3<f64>,
-) -> SMatrix<f64, 3, LEG_PARAMETERS> {
+) -> SMatrix<f64, 3, MAX_LEG_PARAMETERS> {
     let (u, inv) = (ld.axis_b, ld.inverse_link_length_1_m);
     let udd = ld.axis_acceleration_b;
     let rel = ld.joint_acceleration_b_m_s2 - gravity;
     let turn = across(&u, &udd) * inv;
-    let mut y = SMatrix::<f64, 3, LEG_PARAMETERS>::zeros();
+    let mut y = SMatrix::<f64, 3, MAX_LEG_PARAMETERS>::zeros();
     y.set_column(0, &rel);
     y.set_column(1, &-(udd + across(&u, &rel) * inv));
     y.set_column(2, &turn);
@@ -194,32 +259,19 @@ pub fn joint_regressor(
     y
 }
 
-/// The six parameters θ = [m₂, m₂c₂, m₂c₂² + I₂, m₁c₁² + I₁, m₁c₁, m_r].
-pub fn parameters(ups: &UpsLeg, actuator: &crate::model::Actuator) -> [f64; LEG_PARAMETERS] {
-    let (lo, up) = (&ups.lower, &ups.upper);
-    [
-        up.mass_kg,
-        up.mass_kg * up.com_from_joint_m,
-        up.mass_kg * up.com_from_joint_m.powi(2) + up.transverse_inertia_kg_m2,
-        lo.mass_kg * lo.com_from_joint_m.powi(2) + lo.transverse_inertia_kg_m2,
-        lo.mass_kg * lo.com_from_joint_m,
-        actuator.reflected_mass_kg(),
-    ]
-}
-
 /// Effective inertia `α u uᵀ + β P⊥` [kg], eq. (4).
 #[inline]
-pub fn effective_inertia(leg: &Leg, ld: &LegData) -> Matrix3<f64> {
+pub fn effective_inertia(ups: &UpsLeg, ld: &LegData) -> Matrix3<f64> {
     let u = ld.axis_b;
-    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ld);
+    let Coefficients { alpha, beta, .. } = Coefficients::new(ups, ld);
     let uut = u * u.transpose();
     uut * alpha + (Matrix3::identity() - uut) * beta
 }
 
 /// Kinetic energy [J], eq. (4).
-pub fn kinetic_energy(leg: &Leg, ld: &LegData, qd: f64) -> f64 {
+pub fn kinetic_energy(ups: &UpsLeg, ld: &LegData, qd: f64) -> f64 {
     let u = ld.axis_b;
-    let Coefficients { alpha, beta, .. } = Coefficients::new(leg, ld);
+    let Coefficients { alpha, beta, .. } = Coefficients::new(ups, ld);
     0.5 * alpha * qd * qd + 0.5 * beta * across(&u, &ld.joint_velocity_b_m_s).norm_squared()
 }
 
@@ -241,7 +293,7 @@ pub fn potential_energy(ups: &UpsLeg, ld: &LegData, gravity: &Vector3<f64>) -> f
 ///
 /// Returns `(momentum, rest)` [N·s, N]; needs position and velocity kinematics only.
 pub fn momentum_terms(
-    leg: &Leg,
+    ups: &UpsLeg,
     ld: &LegData,
     qd: f64,
     gravity: &Vector3<f64>,
@@ -254,7 +306,7 @@ pub fn momentum_terms(
         beta_prime,
         gamma,
         gamma_prime,
-    } = Coefficients::new(leg, ld);
+    } = Coefficients::new(ups, ld);
     let momentum = ad * beta + u * ((alpha - beta) * qd);
     let rest = ld.axis_rate_b * (-(alpha - beta) * qd)
         + u * (0.5 * beta_prime * (qd * qd - ad.norm_squared())

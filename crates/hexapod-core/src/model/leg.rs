@@ -1,10 +1,11 @@
-//! Per-leg geometry, stroke, actuator and friction, and the kinds of leg.
-//!
-//! A kind of leg is a chain with one actuated joint whose configuration is
-//! fixed by where its platform joint is; `docs/architecture.md` lists what a
-//! kind must provide. The physics of each kind is in `crate::leg`.
+//! What a model knows of each leg beyond its kind: the platform joint, the
+//! range of the actuated coordinate, the drive and the friction along it.
+//! The kinds themselves, and their physics, are in `crate::leg`.
 
 use nalgebra::Vector3;
+
+use crate::leg::LegKind;
+use crate::math::sign;
 
 /// One leg of the mechanism.
 #[derive(Debug, Clone, PartialEq)]
@@ -13,99 +14,48 @@ pub struct Leg {
     pub kind: LegKind,
     /// Platform joint centre in {P} [m] (`pi_p` in the frame grammar).
     pub platform_joint_p_m: Vector3<f64>,
-    /// Range of the actuator coordinate.
-    pub stroke: Stroke,
-    /// Motor and screw.
-    pub actuator: Actuator,
-    /// Friction along the actuator.
+    /// Range of the actuated coordinate `q` (leg length, slider position).
+    pub range: JointRange,
+    /// What drives the actuated joint.
+    pub drive: Drive,
+    /// Friction along the actuated joint.
     pub friction: JointFriction,
-    /// The six inertial parameters of the regressor, derived once from the
-    /// bodies and the actuator (the hot paths read them many times per call).
-    parameters: [f64; crate::leg::LEG_PARAMETERS],
 }
 
-impl Leg {
-    /// A leg, with its inertial parameters derived from the bodies and actuator.
-    pub fn new(
-        kind: LegKind,
-        platform_joint_p_m: Vector3<f64>,
-        stroke: Stroke,
-        actuator: Actuator,
-        friction: JointFriction,
-    ) -> Self {
-        let parameters = match &kind {
-            LegKind::Ups(ups) => crate::leg::ups::parameters(ups, &actuator),
-        };
-        Self {
-            kind,
-            platform_joint_p_m,
-            stroke,
-            actuator,
-            friction,
-            parameters,
-        }
-    }
-
-    /// The leg's six inertial parameters (meaning by kind, `crate::leg`).
-    #[inline]
-    pub fn parameters(&self) -> &[f64; crate::leg::LEG_PARAMETERS] {
-        &self.parameters
-    }
-}
-
-/// The kinds of leg. Each carries what only it has.
-#[derive(Debug, Clone, PartialEq)]
-pub enum LegKind {
-    /// Universal joint at the base, actuated prismatic joint, spherical joint
-    /// at the platform (the Stewart-Gough leg of Wu & Gu and Iqbal & Bhatti).
-    Ups(UpsLeg),
-}
-
-/// A UPS leg: two slender bodies that turn with the leg, sliding in each other.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UpsLeg {
-    /// Base joint centre in {B} [m] (`bi_b`).
-    pub base_joint_b_m: Vector3<f64>,
-    /// The cylinder that turns about the base joint; its centre of mass is
-    /// `com_from_joint_m` from the base joint along the leg.
-    pub lower: LegBody,
-    /// The rod that ends in the platform joint; its centre of mass is
-    /// `com_from_joint_m` from the platform joint back along the leg.
-    pub upper: LegBody,
-}
-
-/// A slender leg body. It has no inertia about the leg axis, so the leg's spin
-/// about its own axis (which the universal joint leaves to the kinematics)
-/// carries no energy and drops out of the dynamics.
+/// Limits of the actuated coordinate `q` [m].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LegBody {
-    /// Mass [kg].
-    pub mass_kg: f64,
-    /// Distance of the centre of mass from the body's joint along the leg [m].
-    pub com_from_joint_m: f64,
-    /// Moment of inertia about a transverse axis through the centre of mass [kg·m²].
-    pub transverse_inertia_kg_m2: f64,
-}
-
-/// Limits of the actuator coordinate `q` [m].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Stroke {
+pub struct JointRange {
     /// Smallest allowed value [m].
     pub min_m: f64,
     /// Largest allowed value [m].
     pub max_m: f64,
 }
 
-impl Stroke {
-    /// Whether `q_m` [m] lies in the closed range.
+impl JointRange {
+    /// Whether `q_m` [m] lies in the closed range (false for NaN).
+    #[inline]
     pub fn contains(&self, q_m: f64) -> bool {
         q_m >= self.min_m && q_m <= self.max_m
     }
+
+    /// Distance to the nearer end [m], negative outside the range.
+    pub fn margin_m(&self, q_m: f64) -> f64 {
+        (q_m - self.min_m).min(self.max_m - q_m)
+    }
+}
+
+/// What moves the actuated joint and how hard it can push.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Drive {
+    /// A rotary motor turning a ball screw.
+    BallScrew(BallScrew),
+    /// A linear motor acting directly along the joint (no rotor).
+    LinearMotor(LinearMotor),
 }
 
 /// A rotary motor driving a ball screw.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Actuator {
+pub struct BallScrew {
     /// Travel per revolution [m/rev].
     pub screw_lead_m: f64,
     /// Peak motor torque [N·m].
@@ -114,50 +64,108 @@ pub struct Actuator {
     pub rotor_inertia_kg_m2: f64,
 }
 
-impl Actuator {
+/// A linear motor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearMotor {
+    /// Peak force [N].
+    pub peak_force_n: f64,
+}
+
+impl BallScrew {
     /// Screw ratio: motor angle per unit of travel [rad/m].
     pub fn ratio_rad_per_m(&self) -> f64 {
         std::f64::consts::TAU / self.screw_lead_m
     }
+}
 
-    /// The rotor inertia seen along the actuator, `J·(2π/lead)²` [kg].
+impl Drive {
+    /// The drive's moving inertia seen along the joint [kg]: `J·(2π/lead)²`
+    /// for a ball screw, none for a linear motor (its forcer is the slider).
     pub fn reflected_mass_kg(&self) -> f64 {
-        self.rotor_inertia_kg_m2 * self.ratio_rad_per_m().powi(2)
+        match self {
+            Drive::BallScrew(b) => b.rotor_inertia_kg_m2 * b.ratio_rad_per_m().powi(2),
+            Drive::LinearMotor(_) => 0.0,
+        }
     }
 
-    /// Peak force along the actuator, `2π·T/lead` [N].
+    /// Peak force along the joint [N]: `2π·T/lead` for a ball screw.
     pub fn peak_force_n(&self) -> f64 {
-        self.peak_motor_torque_n_m * self.ratio_rad_per_m()
+        match self {
+            Drive::BallScrew(b) => b.peak_motor_torque_n_m * b.ratio_rad_per_m(),
+            Drive::LinearMotor(m) => m.peak_force_n,
+        }
+    }
+
+    /// The drive's key in model files.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Drive::BallScrew(_) => "ball-screw",
+            Drive::LinearMotor(_) => "linear-motor",
+        }
     }
 }
 
-/// Coulomb plus viscous friction along the actuator: `fc·sgn(q̇) + b·q̇`
-/// opposes the motion, with `sgn(0) = 0`.
+/// Friction along the actuated joint, Coulomb with a Stribeck rise at low
+/// speed plus viscous, opposing the motion:
+///
+/// ```text
+/// f(q̇) = (fc + (fs − fc)·exp(−(q̇/vs)²))·σ(q̇) + b·q̇,   σ(q̇) = tanh(q̇/ε)  (sgn(q̇) when ε = 0)
+/// ```
+///
+/// `ε` regularizes the sign so that fixed-step integration stays accurate
+/// through reversals (the tanh form of Simscape's Translational Friction);
+/// with `ε = 0`, `sgn(0) = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointFriction {
-    /// Coulomb force [N].
+    /// Coulomb force `fc` [N].
     pub coulomb_n: f64,
-    /// Viscous coefficient [N·s/m].
+    /// Force at rest `fs` [N] (the Stribeck peak; equal to `fc` for none).
+    pub static_n: f64,
+    /// Stribeck velocity `vs` [m/s].
+    pub stribeck_velocity_m_s: f64,
+    /// Viscous coefficient `b` [N·s/m].
     pub viscous_n_s_m: f64,
+    /// Regularization `ε` of the sign [m/s]; 0 for a sharp sign.
+    pub smoothing_m_s: f64,
 }
 
 impl JointFriction {
-    /// The friction force [N] at actuator rate `qd_m_s` [m/s], positive when
-    /// `qd_m_s` is (it opposes the motion).
+    /// The regularized sign `σ(q̇)` [-].
+    #[inline]
+    pub fn sigma(&self, qd_m_s: f64) -> f64 {
+        if self.smoothing_m_s > 0.0 {
+            (qd_m_s / self.smoothing_m_s).tanh()
+        } else {
+            sign(qd_m_s)
+        }
+    }
+
+    /// The Stribeck shape `exp(−(q̇/vs)²)` [-].
+    #[inline]
+    pub fn stribeck_shape(&self, qd_m_s: f64) -> f64 {
+        let r = qd_m_s / self.stribeck_velocity_m_s;
+        (-r * r).exp()
+    }
+
+    /// The friction force [N] at rate `qd_m_s` [m/s], positive when `qd_m_s`
+    /// is (it opposes the motion).
     #[inline]
     pub fn force_n(&self, qd_m_s: f64) -> f64 {
-        self.coulomb_n * sign(qd_m_s) + self.viscous_n_s_m * qd_m_s
+        let stribeck = if self.static_n == self.coulomb_n {
+            0.0
+        } else {
+            (self.static_n - self.coulomb_n) * self.stribeck_shape(qd_m_s)
+        };
+        (self.coulomb_n + stribeck) * self.sigma(qd_m_s) + self.viscous_n_s_m * qd_m_s
     }
-}
 
-/// `sgn` with `sgn(0) = 0`.
-#[inline]
-pub fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
+    /// The same friction with every force coefficient scaled by `s` [-].
+    pub fn scaled(&self, s: f64) -> Self {
+        Self {
+            coulomb_n: self.coulomb_n * s,
+            static_n: self.static_n * s,
+            viscous_n_s_m: self.viscous_n_s_m * s,
+            ..*self
+        }
     }
 }

@@ -1,13 +1,16 @@
 //! The mechanism model: immutable, validated, made only from a model file.
 //!
-//! A [`Model`] holds geometry, inertia, limits and friction. Everything a
-//! computation writes goes into a [`crate::Data`] made by [`Model::make_data`].
+//! A [`Model`] holds geometry, inertia, limits, drives and friction. Everything
+//! a computation writes goes into a [`crate::Data`] made by `Model::make_data`.
+//! Reading a file end to end (`Model::load`) lives in `crate::load`, above the
+//! kinematics it needs to check the home pose; this module needs none of them.
 
 mod error;
 pub mod file;
 pub mod inertia;
+pub mod layout;
 pub mod leg;
-mod validate;
+pub(crate) mod validate;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -16,9 +19,9 @@ use nalgebra::Vector3;
 
 pub use error::ModelError;
 pub use inertia::RigidInertia;
-pub use leg::{Actuator, JointFriction, Leg, LegBody, LegKind, Stroke, UpsLeg};
+pub use layout::{ParameterLayout, MAX_PARAMETERS};
+pub use leg::{BallScrew, Drive, JointFriction, JointRange, Leg, LinearMotor};
 
-use crate::data::Data;
 use crate::pose::Pose;
 
 /// Number of legs of every mechanism hexapod models.
@@ -38,26 +41,10 @@ pub struct Model {
     legs: [Leg; LEGS],
     home: Pose,
     characteristic_length_m: f64,
+    layout: ParameterLayout,
 }
 
 impl Model {
-    /// Read and validate a model file.
-    pub fn load(path: impl AsRef<Path>) -> Result<Model, ModelError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text, path)
-    }
-
-    /// Validate a model given as TOML text; `source` names it in error messages.
-    pub fn from_toml_str(text: &str, source: impl AsRef<Path>) -> Result<Model, ModelError> {
-        let source = source.as_ref();
-        let file = validate::parse(text, source)?;
-        validate::validate(&file, source)
-    }
-
     /// A copy of this model with another platform inertia (a payload change),
     /// validated again. The copy is a new model: make a new `Data` for it.
     pub fn with_platform(&self, platform: RigidInertia) -> Result<Model, ModelError> {
@@ -68,9 +55,15 @@ impl Model {
         Ok(model)
     }
 
-    /// Allocate the scratch and results that every computation on this model needs.
-    pub fn make_data(&self) -> Data {
-        Data::new(self)
+    /// A copy of this model with other friction on every leg (a plant that
+    /// differs from the model in its friction only). A new model, as above.
+    pub fn with_friction(&self, friction: [JointFriction; LEGS]) -> Model {
+        let mut model = self.clone();
+        for (leg, f) in model.legs.iter_mut().zip(friction) {
+            leg.friction = f;
+        }
+        model.id = NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed);
+        model
     }
 
     /// Unique identity of this model, used to check that a `Data` belongs to it.
@@ -114,20 +107,24 @@ impl Model {
     }
 
     /// Length that makes rotations comparable to translations in the scaled
-    /// Jacobian: the mean distance of the platform joints from the {P} origin [m].
+    /// Jacobian: the RMS distance of the platform joints from the {P} origin [m].
     pub fn characteristic_length_m(&self) -> f64 {
         self.characteristic_length_m
     }
 
-    /// Total moving mass: platform plus every leg body [kg] (rotor inertia excluded).
+    /// Where each block of the regressor's parameter vector starts.
+    pub fn layout(&self) -> &ParameterLayout {
+        &self.layout
+    }
+
+    /// Total moving mass: platform plus every leg body [kg] (the drives'
+    /// reflected mass excluded).
     pub fn moving_mass_kg(&self) -> f64 {
         self.platform.mass_kg
             + self
                 .legs
                 .iter()
-                .map(|leg| match &leg.kind {
-                    LegKind::Ups(ups) => ups.lower.mass_kg + ups.upper.mass_kg,
-                })
+                .map(|leg| crate::leg::moving_mass_kg(&leg.kind))
                 .sum::<f64>()
     }
 }

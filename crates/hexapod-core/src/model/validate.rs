@@ -1,30 +1,31 @@
 //! Raw model file → [`Model`]: the only place a `Model` is made. Every check
-//! names the file, the key path, the value found and what was expected.
+//! names the file, the key path, the value found and what was expected. The
+//! checks that need the kinematics (the home pose) follow in `crate::load`.
 
 use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
 
 use crate::input::{parse_toml, InvalidInput};
-
-use super::file::{LegBodyFile, LegsFile, ModelFile, RigidBodyFile};
-use super::inertia::{check_physical, InertiaDefect, RigidInertia};
-use super::leg::{Actuator, JointFriction, Leg, LegBody, LegKind, Stroke, UpsLeg};
-use super::{Model, ModelError, LEGS, NEXT_MODEL_ID};
-use crate::kinematics;
+use crate::leg::{LegBody, LegKind, LinkBody, PusLeg, Rail, UpsLeg};
 use crate::pose::Pose;
 
-/// Base joints closer than this are taken as coincident [m].
-const COINCIDENT_JOINTS_M: f64 = 1e-6;
-/// A home pose whose scaled Jacobian has a larger condition number is singular.
-const SINGULAR_CONDITION: f64 = 1e8;
+use super::file::{
+    BallScrewFile, DriveFile, FrictionFile, Kinds, LegBodyFile, LegsFile, LinearMotorFile,
+    ModelFile, ModelFileOf, PusLegsFile, RigidBodyFile, UpsLegsFile,
+};
+use super::inertia::{check_physical, InertiaDefect, RigidInertia};
+use super::layout::ParameterLayout;
+use super::leg::{BallScrew, Drive, JointFriction, JointRange, Leg, LinearMotor};
+use super::{Model, ModelError, LEGS, NEXT_MODEL_ID};
 
-/// Parse TOML text into the raw structs, with the key path of any error.
-pub(super) fn parse(text: &str, path: &Path) -> Result<ModelFile, ModelError> {
-    parse_toml(text, path)
-}
+/// Stribeck velocity assumed where the file gives no Stribeck rise [m/s]; it
+/// then multiplies a zero force and only shapes a regressor column.
+const DEFAULT_STRIBECK_VELOCITY_M_S: f64 = 0.01;
+/// Default margin to the serial singularity of a PUS leg [deg].
+const DEFAULT_SINGULARITY_MARGIN_DEG: f64 = 5.0;
 
-type Checker<'a> = crate::input::Checker<'a, ModelError>;
+pub(crate) type Checker<'a> = crate::input::Checker<'a, ModelError>;
 
 impl InvalidInput for ModelError {
     fn invalid(path: &Path, key: &str, value: String, expected: &str) -> Self {
@@ -45,8 +46,63 @@ impl InvalidInput for ModelError {
     }
 }
 
-/// Raw file → validated model.
-pub(super) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelError> {
+/// Parse TOML text into the raw structs, with the key path of any error: the
+/// `kind` keys first, then the whole file as the structs of those kinds.
+pub(crate) fn parse(text: &str, path: &Path) -> Result<ModelFile, ModelError> {
+    let ck = Checker::new(path);
+    let kinds: Kinds = parse_toml(text, path)?;
+    // without a legs table the full read names what is missing
+    let Some(legs) = kinds.legs else {
+        return Ok(
+            parse_toml::<ModelFileOf<UpsLegsFile<BallScrewFile>>, ModelError>(text, path)?
+                .map_legs(|l| LegsFile::Ups(l.map_drive(DriveFile::BallScrew))),
+        );
+    };
+    let ups = match legs.kind.as_deref() {
+        Some("ups") => true,
+        Some("pus") => false,
+        other => {
+            return Err(ck.invalid(
+                "legs.kind",
+                other.map_or("missing".to_string(), |k| format!("\"{k}\"")),
+                "\"ups\" (universal–prismatic–spherical) or \"pus\" (slider on a rail, link)",
+            ))
+        }
+    };
+    let screw = match legs.drive.map(|d| d.kind) {
+        None => true, // the full read names the missing table
+        Some(Some(k)) if k == "ball-screw" => true,
+        Some(Some(k)) if k == "linear-motor" => false,
+        Some(k) => {
+            return Err(ck.invalid(
+                "legs.drive.kind",
+                k.map_or("missing".to_string(), |k| format!("\"{k}\"")),
+                "\"ball-screw\" or \"linear-motor\"",
+            ))
+        }
+    };
+    Ok(match (ups, screw) {
+        (true, true) => {
+            parse_toml::<ModelFileOf<UpsLegsFile<BallScrewFile>>, ModelError>(text, path)?
+                .map_legs(|l| LegsFile::Ups(l.map_drive(DriveFile::BallScrew)))
+        }
+        (true, false) => {
+            parse_toml::<ModelFileOf<UpsLegsFile<LinearMotorFile>>, ModelError>(text, path)?
+                .map_legs(|l| LegsFile::Ups(l.map_drive(DriveFile::LinearMotor)))
+        }
+        (false, true) => {
+            parse_toml::<ModelFileOf<PusLegsFile<BallScrewFile>>, ModelError>(text, path)?
+                .map_legs(|l| LegsFile::Pus(l.map_drive(DriveFile::BallScrew)))
+        }
+        (false, false) => {
+            parse_toml::<ModelFileOf<PusLegsFile<LinearMotorFile>>, ModelError>(text, path)?
+                .map_legs(|l| LegsFile::Pus(l.map_drive(DriveFile::LinearMotor)))
+        }
+    })
+}
+
+/// Raw file → validated model (its home pose not yet checked: `crate::load`).
+pub(crate) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelError> {
     let ck = Checker::new(path);
     if file.name.trim().is_empty() {
         return Err(ck.invalid("name", "\"\"", "a non-empty name"));
@@ -56,19 +112,32 @@ pub(super) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelErro
         file.gravity_m_s2.unwrap_or([0.0, 0.0, -9.81]),
     )?;
     let platform = platform(&ck, &file.platform)?;
-    let legs = legs(&ck, &file.legs)?;
+    let legs = match &file.legs {
+        LegsFile::Ups(raw) => ups_legs(&ck, raw)?,
+        LegsFile::Pus(raw) => pus_legs(&ck, raw)?,
+    };
 
     // home pose
     let position = ck.vector3("home.position_m", file.home.position_m)?;
     let rpy_deg = ck.vector3("home.rpy_deg", file.home.rpy_deg.unwrap_or([0.0; 3]))?;
     let home = Pose::from_rpy(position, rpy_deg.map(f64::to_radians));
 
-    let characteristic_length_m = legs
+    // the RMS radius of the platform joints scales rotations in the Jacobian
+    let characteristic_length_m = (legs
         .iter()
-        .map(|leg| leg.platform_joint_p_m.norm())
+        .map(|leg| leg.platform_joint_p_m.norm_squared())
         .sum::<f64>()
-        / LEGS as f64;
-    let mut model = Model {
+        / LEGS as f64)
+        .sqrt();
+    if characteristic_length_m <= 0.0 {
+        return Err(ck.invalid(
+            "legs.platform_joints_m",
+            "all at the {P} origin",
+            "platform joints away from the {P} origin",
+        ));
+    }
+    let layout = ParameterLayout::new(&legs);
+    Ok(Model {
         id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         name: file.name.clone(),
         description: file.description.clone(),
@@ -78,45 +147,8 @@ pub(super) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelErro
         legs,
         home,
         characteristic_length_m,
-    };
-    if characteristic_length_m <= 0.0 {
-        return Err(ck.invalid(
-            "legs.platform_joints_m",
-            "all at the {P} origin",
-            "platform joints away from the {P} origin",
-        ));
-    }
-    model.characteristic_length_m = characteristic_length_m;
-    check_home(&ck, &model)?;
-    Ok(model)
-}
-
-/// The home pose must put every leg inside its stroke and be far from singular.
-fn check_home(ck: &Checker, model: &Model) -> Result<(), ModelError> {
-    let mut data = model.make_data();
-    let home = *model.home();
-    let q = *kinematics::inverse_position(model, &mut data, &home);
-    for (i, leg) in model.legs().iter().enumerate() {
-        if !leg.stroke.contains(q[i]) {
-            return Err(ck.invalid(
-                "home",
-                format!("leg {} at {:.6} m", i + 1, q[i]),
-                &format!(
-                    "every leg inside its stroke [{}, {}] m",
-                    leg.stroke.min_m, leg.stroke.max_m
-                ),
-            ));
-        }
-    }
-    let cond = kinematics::condition_number(model, &data);
-    if !(cond.is_finite() && cond < SINGULAR_CONDITION) {
-        return Err(ck.invalid(
-            "home",
-            format!("a pose whose scaled Jacobian has condition number {cond:.3e}"),
-            &format!("a non-singular pose (condition number below {SINGULAR_CONDITION:.0e})"),
-        ));
-    }
-    Ok(())
+        layout,
+    })
 }
 
 /// Platform inertia: positive mass, finite centre of mass, physical tensor.
@@ -142,6 +174,14 @@ fn platform(ck: &Checker, raw: &RigidBodyFile) -> Result<RigidInertia, ModelErro
 pub(super) fn check_platform(body: &RigidInertia, path: &Path) -> Result<(), ModelError> {
     let ck = Checker::new(path);
     ck.positive("platform.mass_kg", body.mass_kg)?;
+    ck.vector3("platform.com_m", body.com_m.into())?;
+    if !body.inertia_com_kg_m2.iter().all(|x| x.is_finite()) {
+        return Err(ck.invalid(
+            "platform.inertia_kg_m2",
+            "a tensor with non-finite entries",
+            "finite moments of inertia",
+        ));
+    }
     match check_physical(&body.inertia_com_kg_m2) {
         Ok(()) => Ok(()),
         Err(InertiaDefect::NotPositiveDefinite { principal_kg_m2 }) => Err(ck.invalid(
@@ -157,23 +197,33 @@ pub(super) fn check_platform(body: &RigidInertia, path: &Path) -> Result<(), Mod
     }
 }
 
-/// Joint centres given either as a list of points or in polar form.
-fn joints(
-    ck: &Checker,
-    side: &str,
-    list: &Option<Vec<[f64; 3]>>,
+/// Six points given either as a list (`legs.{side}_joints_m` or
+/// `legs.{side}_starts_m`) or in polar form (`_radius_m`, `_angles_deg`, `_z_m`).
+struct PointsForm<'a> {
+    list_key: &'a str,
+    list: &'a Option<Vec<[f64; 3]>>,
+    prefix: &'a str,
     radius: Option<f64>,
-    angles_deg: &Option<Vec<f64>>,
+    angles_deg: &'a Option<Vec<f64>>,
     z: Option<f64>,
-) -> Result<[Vector3<f64>; LEGS], ModelError> {
-    let key_list = format!("legs.{side}_joints_m");
-    let key_radius = format!("legs.{side}_radius_m");
-    let key_angles = format!("legs.{side}_angles_deg");
-    let key_z = format!("legs.{side}_z_m");
+}
+
+/// Six points, and the angles of the polar form if they were given so [rad].
+struct Points {
+    points: [Vector3<f64>; LEGS],
+    angles_rad: Option<[f64; LEGS]>,
+}
+
+/// The six points of a [`PointsForm`].
+fn points(ck: &Checker, form: &PointsForm) -> Result<Points, ModelError> {
+    let key_list = format!("legs.{}", form.list_key);
+    let key_radius = format!("legs.{}_radius_m", form.prefix);
+    let key_angles = format!("legs.{}_angles_deg", form.prefix);
+    let key_z = format!("legs.{}_z_m", form.prefix);
     let mut out = [Vector3::zeros(); LEGS];
-    match (list, radius, angles_deg) {
+    match (form.list, form.radius, form.angles_deg) {
         (Some(points), None, None) => {
-            if z.is_some() {
+            if form.z.is_some() {
                 return Err(ck.invalid(
                     &key_z,
                     "given",
@@ -186,10 +236,14 @@ fn joints(
             for (i, p) in points.iter().enumerate() {
                 out[i] = ck.vector3(&format!("{key_list}[{i}]"), *p)?;
             }
+            Ok(Points {
+                points: out,
+                angles_rad: None,
+            })
         }
         (None, Some(r), Some(angles)) => {
             let r = ck.positive(&key_radius, r)?;
-            let z = ck.finite(&key_z, z.unwrap_or(0.0))?;
+            let z = ck.finite(&key_z, form.z.unwrap_or(0.0))?;
             if angles.len() != LEGS {
                 return Err(ck.invalid(
                     &key_angles,
@@ -197,26 +251,44 @@ fn joints(
                     "6 angles",
                 ));
             }
+            let mut rad = [0.0; LEGS];
             for (i, a) in angles.iter().enumerate() {
-                let a = ck.finite(&format!("{key_angles}[{i}]"), *a)?.to_radians();
-                out[i] = Vector3::new(r * a.cos(), r * a.sin(), z);
+                rad[i] = ck.finite(&format!("{key_angles}[{i}]"), *a)?.to_radians();
+                out[i] = Vector3::new(r * rad[i].cos(), r * rad[i].sin(), z);
             }
+            Ok(Points {
+                points: out,
+                angles_rad: Some(rad),
+            })
         }
-        _ => {
-            return Err(ck.invalid(
-                &format!("legs.{side}_*"),
-                "an incomplete or doubled description",
-                &format!("either `{key_list}` or both `{key_radius}` and `{key_angles}`"),
-            ))
-        }
+        _ => Err(ck.invalid(
+            &format!("legs.{}_*", form.prefix),
+            "an incomplete or doubled description",
+            &format!("either `{key_list}` or both `{key_radius}` and `{key_angles}`"),
+        )),
     }
-    Ok(out)
 }
 
-fn leg_body(ck: &Checker, key: &str, raw: &Option<LegBodyFile>) -> Result<LegBody, ModelError> {
-    let raw = raw
-        .as_ref()
-        .ok_or_else(|| ck.invalid(key, "missing", &format!("a `[{key}]` table for ups legs")))?;
+/// Platform joints, shared by every kind.
+fn platform_joints(
+    ck: &Checker,
+    list: &Option<Vec<[f64; 3]>>,
+    radius: Option<f64>,
+    angles_deg: &Option<Vec<f64>>,
+    z: Option<f64>,
+) -> Result<[Vector3<f64>; LEGS], ModelError> {
+    let form = PointsForm {
+        list_key: "platform_joints_m",
+        list,
+        prefix: "platform",
+        radius,
+        angles_deg,
+        z,
+    };
+    Ok(points(ck, &form)?.points)
+}
+
+fn leg_body(ck: &Checker, key: &str, raw: &LegBodyFile) -> Result<LegBody, ModelError> {
     Ok(LegBody {
         mass_kg: ck.positive(&format!("{key}.mass_kg"), raw.mass_kg)?,
         com_from_joint_m: ck
@@ -228,35 +300,84 @@ fn leg_body(ck: &Checker, key: &str, raw: &Option<LegBodyFile>) -> Result<LegBod
     })
 }
 
-/// The six legs: kind, joints, stroke, bodies, actuator, friction.
-fn legs(ck: &Checker, raw: &LegsFile) -> Result<[Leg; LEGS], ModelError> {
-    if raw.kind != "ups" {
-        return Err(ck.invalid("legs.kind", format!("\"{}\"", raw.kind), "\"ups\""));
-    }
-    let base = joints(
+/// `[legs.drive]`.
+fn drive(ck: &Checker, raw: &DriveFile) -> Result<Drive, ModelError> {
+    Ok(match raw {
+        DriveFile::BallScrew(b) => Drive::BallScrew(BallScrew {
+            screw_lead_m: ck.positive("legs.drive.screw_lead_m", b.screw_lead_m)?,
+            peak_motor_torque_n_m: ck
+                .positive("legs.drive.peak_motor_torque_n_m", b.peak_motor_torque_n_m)?,
+            rotor_inertia_kg_m2: ck
+                .non_negative("legs.drive.rotor_inertia_kg_m2", b.rotor_inertia_kg_m2)?,
+        }),
+        DriveFile::LinearMotor(m) => Drive::LinearMotor(LinearMotor {
+            peak_force_n: ck.positive("legs.drive.peak_force_n", m.peak_force_n)?,
+        }),
+    })
+}
+
+/// `[legs.friction]`.
+fn friction(ck: &Checker, raw: &FrictionFile) -> Result<JointFriction, ModelError> {
+    let coulomb_n = ck.non_negative("legs.friction.coulomb_n", raw.coulomb_n)?;
+    let static_n = ck.non_negative("legs.friction.static_n", raw.static_n.unwrap_or(coulomb_n))?;
+    let stribeck_velocity_m_s = match raw.stribeck_velocity_m_s {
+        Some(v) => ck.positive("legs.friction.stribeck_velocity_m_s", v)?,
+        None if static_n != coulomb_n => {
+            return Err(ck.invalid(
+                "legs.friction.stribeck_velocity_m_s",
+                "missing",
+                "a Stribeck velocity: static_n differs from coulomb_n",
+            ))
+        }
+        None => DEFAULT_STRIBECK_VELOCITY_M_S,
+    };
+    Ok(JointFriction {
+        coulomb_n,
+        static_n,
+        stribeck_velocity_m_s,
+        viscous_n_s_m: ck.non_negative("legs.friction.viscous_n_s_m", raw.viscous_n_s_m)?,
+        smoothing_m_s: ck.non_negative(
+            "legs.friction.smoothing_m_s",
+            raw.smoothing_m_s.unwrap_or(0.0),
+        )?,
+    })
+}
+
+/// Six UPS legs: joints, stroke, bodies, drive, friction.
+fn ups_legs(ck: &Checker, raw: &UpsLegsFile) -> Result<[Leg; LEGS], ModelError> {
+    let base = points(
         ck,
-        "base",
-        &raw.base_joints_m,
-        raw.base_radius_m,
-        &raw.base_angles_deg,
-        raw.base_z_m,
-    )?;
-    let platform = joints(
+        &PointsForm {
+            list_key: "base_joints_m",
+            list: &raw.base_joints_m,
+            prefix: "base",
+            radius: raw.base_radius_m,
+            angles_deg: &raw.base_angles_deg,
+            z: raw.base_z_m,
+        },
+    )?
+    .points;
+    let platform = platform_joints(
         ck,
-        "platform",
         &raw.platform_joints_m,
         raw.platform_radius_m,
         &raw.platform_angles_deg,
         raw.platform_z_m,
     )?;
+    // a leg must have a length: both of its joints distinct is checked at
+    // home; here a leg that repeats another at both ends
     for i in 0..LEGS {
         for j in i + 1..LEGS {
-            let d = (base[i] - base[j]).norm();
-            if d < COINCIDENT_JOINTS_M {
+            let d = (base[i] - base[j]).norm() + (platform[i] - platform[j]).norm();
+            if d < 1e-9 {
                 return Err(ck.invalid(
-                    "legs.base_joints",
-                    format!("legs {} and {} {d:.3e} m apart", i + 1, j + 1),
-                    "distinct base joints (at least 1e-6 m apart)",
+                    "legs",
+                    format!(
+                        "legs {} and {} with the same base and platform joints",
+                        i + 1,
+                        j + 1
+                    ),
+                    "no two legs joining the same two points",
                 ));
             }
         }
@@ -272,33 +393,168 @@ fn legs(ck: &Checker, raw: &LegsFile) -> Result<[Leg; LEGS], ModelError> {
     }
     let lower = leg_body(ck, "legs.lower", &raw.lower)?;
     let upper = leg_body(ck, "legs.upper", &raw.upper)?;
-    let actuator = Actuator {
-        screw_lead_m: ck.positive("legs.actuator.screw_lead_m", raw.actuator.screw_lead_m)?,
-        peak_motor_torque_n_m: ck.positive(
-            "legs.actuator.peak_motor_torque_n_m",
-            raw.actuator.peak_motor_torque_n_m,
-        )?,
-        rotor_inertia_kg_m2: ck.non_negative(
-            "legs.actuator.rotor_inertia_kg_m2",
-            raw.actuator.rotor_inertia_kg_m2,
+    let drive = drive(ck, &raw.drive)?;
+    let friction = friction(ck, &raw.friction)?;
+    Ok(std::array::from_fn(|i| Leg {
+        kind: LegKind::Ups(UpsLeg::new(
+            base[i],
+            lower,
+            upper,
+            drive.reflected_mass_kg(),
+        )),
+        platform_joint_p_m: platform[i],
+        range: JointRange { min_m, max_m },
+        drive,
+        friction,
+    }))
+}
+
+/// Six PUS legs: rails, links, branches, bodies, drive, friction.
+fn pus_legs(ck: &Checker, raw: &PusLegsFile) -> Result<[Leg; LEGS], ModelError> {
+    // rails: a list of starts and directions, or a circle of starts with
+    // directions inward and rising at an elevation
+    let Points {
+        points: starts,
+        angles_rad: angles,
+    } = points(
+        ck,
+        &PointsForm {
+            list_key: "rail_starts_m",
+            list: &raw.rail_starts_m,
+            prefix: "rail",
+            radius: raw.rail_radius_m,
+            angles_deg: &raw.rail_angles_deg,
+            z: raw.rail_z_m,
+        },
+    )?;
+    let mut directions = [Vector3::zeros(); LEGS];
+    match (angles, &raw.rail_directions, raw.rail_elevation_deg) {
+        (None, Some(list), None) => {
+            if list.len() != LEGS {
+                return Err(ck.invalid(
+                    "legs.rail_directions",
+                    format!("{} directions", list.len()),
+                    "6 directions",
+                ));
+            }
+            for (i, d) in list.iter().enumerate() {
+                let key = format!("legs.rail_directions[{i}]");
+                let v = ck.vector3(&key, *d)?;
+                if v.norm() < 1e-9 {
+                    return Err(ck.invalid(&key, format!("{d:?}"), "a non-zero direction"));
+                }
+                directions[i] = v.normalize();
+            }
+        }
+        (Some(phi), None, elevation) => {
+            let e = ck
+                .finite("legs.rail_elevation_deg", elevation.unwrap_or(0.0))?
+                .to_radians();
+            for i in 0..LEGS {
+                directions[i] =
+                    Vector3::new(-phi[i].cos() * e.cos(), -phi[i].sin() * e.cos(), e.sin());
+            }
+        }
+        (None, None, _) => {
+            return Err(ck.invalid(
+                "legs.rail_directions",
+                "missing",
+                "six rail directions beside `legs.rail_starts_m`",
+            ))
+        }
+        (None, Some(_), Some(_)) => {
+            return Err(ck.invalid(
+                "legs.rail_elevation_deg",
+                "given",
+                "no elevation beside `legs.rail_directions` (it belongs to the polar form)",
+            ))
+        }
+        (Some(_), Some(_), _) => {
+            return Err(ck.invalid(
+                "legs.rail_directions",
+                "given",
+                "no directions with the polar form (`legs.rail_elevation_deg` sets them)",
+            ))
+        }
+    }
+    let rail_length_m = ck.positive("legs.rail_length_m", raw.rail_length_m)?;
+    let link_length_m = ck.positive("legs.link_length_m", raw.link_length_m)?;
+    if raw.branches.len() != LEGS {
+        return Err(ck.invalid(
+            "legs.branches",
+            format!("{} branches", raw.branches.len()),
+            "6 branches, each +1 or -1",
+        ));
+    }
+    let mut branches = [0.0; LEGS];
+    for (i, b) in raw.branches.iter().enumerate() {
+        branches[i] = match b {
+            1 => 1.0,
+            -1 => -1.0,
+            other => {
+                return Err(ck.invalid(&format!("legs.branches[{i}]"), other, "+1 or -1"));
+            }
+        };
+    }
+    let margin_deg = raw
+        .singularity_margin_deg
+        .unwrap_or(DEFAULT_SINGULARITY_MARGIN_DEG);
+    if !(margin_deg.is_finite() && (0.0..90.0).contains(&margin_deg)) {
+        return Err(ck.invalid(
+            "legs.singularity_margin_deg",
+            margin_deg,
+            "an angle from 0 up to 90 degrees",
+        ));
+    }
+    let platform = platform_joints(
+        ck,
+        &raw.platform_joints_m,
+        raw.platform_radius_m,
+        &raw.platform_angles_deg,
+        raw.platform_z_m,
+    )?;
+    let slider_mass_kg = ck.non_negative("legs.slider.mass_kg", raw.slider.mass_kg)?;
+    let cl = ck.non_negative(
+        "legs.link.com_from_slider_joint_m",
+        raw.link.com_from_slider_joint_m,
+    )?;
+    if cl > link_length_m {
+        return Err(ck.invalid(
+            "legs.link.com_from_slider_joint_m",
+            cl,
+            &format!("a point on the link (at most legs.link_length_m = {link_length_m})"),
+        ));
+    }
+    let link = LinkBody {
+        mass_kg: ck.non_negative("legs.link.mass_kg", raw.link.mass_kg)?,
+        com_from_slider_joint_m: cl,
+        transverse_inertia_kg_m2: ck.non_negative(
+            "legs.link.transverse_inertia_kg_m2",
+            raw.link.transverse_inertia_kg_m2,
         )?,
     };
-    let friction = JointFriction {
-        coulomb_n: ck.non_negative("legs.friction.coulomb_n", raw.friction.coulomb_n)?,
-        viscous_n_s_m: ck
-            .non_negative("legs.friction.viscous_n_s_m", raw.friction.viscous_n_s_m)?,
-    };
-    Ok(std::array::from_fn(|i| {
-        Leg::new(
-            LegKind::Ups(UpsLeg {
-                base_joint_b_m: base[i],
-                lower,
-                upper,
-            }),
-            platform[i],
-            Stroke { min_m, max_m },
-            actuator,
-            friction,
-        )
+    let drive = drive(ck, &raw.drive)?;
+    let friction = friction(ck, &raw.friction)?;
+    Ok(std::array::from_fn(|i| Leg {
+        kind: LegKind::Pus(PusLeg::new(
+            Rail {
+                start_b_m: starts[i],
+                direction_b: directions[i],
+                length_m: rail_length_m,
+            },
+            link_length_m,
+            branches[i],
+            slider_mass_kg,
+            link,
+            drive.reflected_mass_kg(),
+            margin_deg.to_radians(),
+        )),
+        platform_joint_p_m: platform[i],
+        range: JointRange {
+            min_m: 0.0,
+            max_m: rail_length_m,
+        },
+        drive,
+        friction,
     }))
 }

@@ -210,7 +210,7 @@ pub struct PayloadFile {
     pub inertia_kg_m2: Option<[f64; 3]>,
 }
 
-/// `[plant.friction]`.
+/// `[plant.friction]`: the plant's friction where it differs from the model's.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlantFrictionFile {
@@ -218,11 +218,11 @@ pub struct PlantFrictionFile {
     pub coulomb_n: Option<f64>,
     /// Viscous coefficient [N·s/m]; default the model's.
     pub viscous_n_s_m: Option<f64>,
-    /// Stribeck peak above Coulomb [N]; default 0.
-    pub stribeck_n: Option<f64>,
-    /// Stribeck velocity [m/s]; default 0.01.
+    /// Force at rest, the Stribeck peak [N]; default the model's.
+    pub static_n: Option<f64>,
+    /// Stribeck velocity [m/s]; default the model's.
     pub stribeck_velocity_m_s: Option<f64>,
-    /// Sign regularization [m/s]; default 0.01.
+    /// Sign regularization [m/s]; default the model's.
     pub smoothing_m_s: Option<f64>,
     /// Relative drift amplitude; default 0.
     pub drift_amplitude: Option<f64>,

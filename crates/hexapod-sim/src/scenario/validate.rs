@@ -8,10 +8,10 @@ use hexapod_control::identification::LeastSquaresSettings;
 use hexapod_control::{
     AdaptiveSlidingGains, ComputedTorqueGains, DirectSlidingModeGains, JointPdGains, Switching,
 };
-use hexapod_core::dynamics::FrictionMode;
+use hexapod_core::dynamics::{self, FrictionMode};
 use hexapod_core::input::{parse_toml, Checker, InvalidInput};
-use hexapod_core::kinematics::inverse_position;
-use hexapod_core::model::RigidInertia;
+use hexapod_core::kinematics::{inverse_position, out_of_range};
+use hexapod_core::model::{JointFriction, RigidInertia};
 use hexapod_core::Model;
 use nalgebra::{Matrix3, Vector3, Vector6};
 
@@ -23,8 +23,8 @@ use crate::plant::WrenchEvent;
 use crate::sensor::{PoseEstimate, SensorSpec, VelocityEstimate};
 use crate::trajectory::{Component, Plane, Trajectory};
 
-/// Time step at which the reference is checked against the stroke [s].
-const STROKE_CHECK_STEP_S: f64 = 1e-3;
+/// Time step at which the reference is checked against the joint ranges [s].
+const RANGE_CHECK_STEP_S: f64 = 1e-3;
 
 pub(super) fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioError> {
     parse_toml(text, path)
@@ -92,7 +92,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
     }
 
     let trajectory = trajectory(&ck, &file.trajectory, &model)?;
-    check_reference_in_stroke(&ck, &model, &trajectory, duration_s)?;
+    check_reference_in_range(&ck, &model, &trajectory, duration_s)?;
     let raw_controllers: Vec<(String, &ControllerFile)> =
         match (&file.controller, &file.controllers) {
             (Some(c), None) => vec![("controller".to_string(), c)],
@@ -133,17 +133,43 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
     }
     let plant_phases = payloads(&ck, file, &model)?;
 
-    // friction
+    // friction: the model's law, each coefficient replaceable
     let fr = &file.plant.friction;
-    let leg = &model.legs()[0];
-    let coulomb = ck.non_negative(
-        "plant.friction.coulomb_n",
-        fr.coulomb_n.unwrap_or(leg.friction.coulomb_n),
-    )?;
-    let viscous = ck.non_negative(
-        "plant.friction.viscous_n_s_m",
-        fr.viscous_n_s_m.unwrap_or(leg.friction.viscous_n_s_m),
-    )?;
+    let mut joints = [JointFriction {
+        coulomb_n: 0.0,
+        static_n: 0.0,
+        stribeck_velocity_m_s: 1.0,
+        viscous_n_s_m: 0.0,
+        smoothing_m_s: 0.0,
+    }; 6];
+    for (joint, leg) in joints.iter_mut().zip(model.legs()) {
+        let m = leg.friction;
+        let coulomb_n = ck.non_negative(
+            "plant.friction.coulomb_n",
+            fr.coulomb_n.unwrap_or(m.coulomb_n),
+        )?;
+        // a Coulomb force given without a static one keeps the model's rise
+        let static_default = m.static_n - m.coulomb_n + coulomb_n;
+        *joint = JointFriction {
+            coulomb_n,
+            static_n: ck.non_negative(
+                "plant.friction.static_n",
+                fr.static_n.unwrap_or(static_default),
+            )?,
+            stribeck_velocity_m_s: ck.positive(
+                "plant.friction.stribeck_velocity_m_s",
+                fr.stribeck_velocity_m_s.unwrap_or(m.stribeck_velocity_m_s),
+            )?,
+            viscous_n_s_m: ck.non_negative(
+                "plant.friction.viscous_n_s_m",
+                fr.viscous_n_s_m.unwrap_or(m.viscous_n_s_m),
+            )?,
+            smoothing_m_s: ck.non_negative(
+                "plant.friction.smoothing_m_s",
+                fr.smoothing_m_s.unwrap_or(m.smoothing_m_s),
+            )?,
+        };
+    }
     let drift_amplitude = ck.non_negative(
         "plant.friction.drift_amplitude",
         fr.drift_amplitude.unwrap_or(0.0),
@@ -156,17 +182,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
         ));
     }
     let friction = PlantFriction {
-        coulomb_n: Vector6::repeat(coulomb),
-        viscous_n_s_m: Vector6::repeat(viscous),
-        stribeck_n: ck.non_negative("plant.friction.stribeck_n", fr.stribeck_n.unwrap_or(0.0))?,
-        stribeck_velocity_m_s: ck.positive(
-            "plant.friction.stribeck_velocity_m_s",
-            fr.stribeck_velocity_m_s.unwrap_or(0.01),
-        )?,
-        smoothing_m_s: ck.non_negative(
-            "plant.friction.smoothing_m_s",
-            fr.smoothing_m_s.unwrap_or(1e-2),
-        )?,
+        joints,
         drift_amplitude,
         drift_period_s: ck.positive(
             "plant.friction.drift_period_s",
@@ -179,7 +195,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
     let actuator = ActuatorModel {
         limit_n: Vector6::from_fn(|i, _| {
             if limited {
-                model.legs()[i].actuator.peak_force_n()
+                model.legs()[i].drive.peak_force_n()
             } else {
                 f64::INFINITY
             }
@@ -206,20 +222,9 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
         });
     }
 
-    // computed torque knows the plant's friction law exactly, regularization included
-    for entry in &mut controllers {
-        match &mut entry.spec {
-            ControllerSpec::ComputedTorque(g) => g.friction_smoothing_m_s = friction.smoothing_m_s,
-            ControllerSpec::AdaptiveSliding(g, _) => {
-                if let Adaptation::LeastSquares(ls) = &mut g.adaptation {
-                    ls.friction_smoothing_m_s = friction.smoothing_m_s;
-                }
-            }
-            _ => {}
-        }
-    }
     let sensors = sensors(&ck, file)?;
     let initial_offset = ck.vector6("initial.offset", file.initial.offset.unwrap_or([0.0; 6]))?;
+    check_start(&ck, &plant_phases[0].1, &trajectory, &initial_offset)?;
     let limits = Limits {
         max_position_error_m: file
             .limits
@@ -323,35 +328,73 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
     })
 }
 
-/// The reference must keep every leg inside its stroke for the whole run.
-fn check_reference_in_stroke(
+/// The pose of pose coordinates `x = [p; rpy]`.
+fn pose_of(x: &Vector6<f64>) -> hexapod_core::Pose {
+    hexapod_core::Pose::from_rpy(
+        Vector3::new(x[0], x[1], x[2]),
+        Vector3::new(x[3], x[4], x[5]),
+    )
+}
+
+/// The reference must be reachable by every leg and keep every joint inside
+/// its range for the whole run.
+fn check_reference_in_range(
     ck: &Ck,
     model: &Model,
     traj: &Trajectory,
     duration_s: f64,
 ) -> Result<(), ScenarioError> {
     let mut data = model.make_data();
-    let steps = (duration_s / STROKE_CHECK_STEP_S).ceil() as usize;
+    let steps = (duration_s / RANGE_CHECK_STEP_S).ceil() as usize;
     for k in 0..=steps {
-        let t = (k as f64 * STROKE_CHECK_STEP_S).min(duration_s);
+        let t = (k as f64 * RANGE_CHECK_STEP_S).min(duration_s);
         let (x, _, _) = traj.evaluate(t);
-        let pose = hexapod_core::Pose::from_rpy(
-            Vector3::new(x[0], x[1], x[2]),
-            Vector3::new(x[3], x[4], x[5]),
-        );
-        let q = *inverse_position(model, &mut data, &pose);
-        for (i, leg) in model.legs().iter().enumerate() {
-            if !leg.stroke.contains(q[i]) {
-                return Err(ck.invalid(
-                    "trajectory",
-                    format!("leg {} at {:.4} m at t = {t:.3} s", i + 1, q[i]),
-                    &format!(
-                        "a reference inside the stroke [{}, {}] m",
-                        leg.stroke.min_m, leg.stroke.max_m
-                    ),
-                ));
-            }
+        if let Err(e) = inverse_position(model, &mut data, &pose_of(&x)) {
+            return Err(ck.invalid(
+                "trajectory",
+                format!("a pose at t = {t:.3} s where {e}"),
+                "a reference every leg reaches",
+            ));
         }
+        if let Some((i, q)) = out_of_range(model, &data) {
+            let range = model.legs()[i].range;
+            return Err(ck.invalid(
+                "trajectory",
+                format!("leg {} at q = {q:.4} m at t = {t:.3} s", i + 1),
+                &format!(
+                    "a reference inside the joint range [{}, {}] m",
+                    range.min_m, range.max_m
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The start (the reference at t = 0 plus the initial offset) must be a pose
+/// every leg of the plant reaches, inside the ranges, with forces that hold it.
+fn check_start(
+    ck: &Ck,
+    plant: &Model,
+    traj: &Trajectory,
+    offset: &Vector6<f64>,
+) -> Result<(), ScenarioError> {
+    let (x0, _, _) = traj.evaluate(0.0);
+    let pose = pose_of(&(x0 + offset));
+    let mut data = plant.make_data();
+    if let Err(e) = dynamics::static_forces(plant, &mut data, &pose) {
+        return Err(ck.invalid(
+            "initial.offset",
+            format!("a start where {e}"),
+            "a start every leg reaches, away from singularities",
+        ));
+    }
+    if let Some((i, q)) = out_of_range(plant, &data) {
+        return Err(ck.invalid(
+            "initial.offset",
+            format!("a start with leg {} at q = {q:.4} m", i + 1),
+            "a start with every joint inside its range",
+        ));
     }
     Ok(())
 }
@@ -473,7 +516,6 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
             } else {
                 FrictionMode::Excluded
             },
-            friction_smoothing_m_s: 0.0, // set from the plant's friction by the caller
         }),
         "direct-sliding-mode" => {
             let switching = match c.switching.as_deref().unwrap_or("sat") {
@@ -546,7 +588,6 @@ fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, 
                 "least-squares" => Adaptation::LeastSquares(LeastSquaresSettings {
                     filter_hz: opt("identification_filter_hz", c.identification_filter_hz, 2.0)?,
                     initial_covariance: opt("initial_covariance", c.initial_covariance, 1e4)?,
-                    friction_smoothing_m_s: 0.0, // set from the plant's friction by the caller
                 }),
                 other => {
                     return Err(ck.invalid(
