@@ -16,9 +16,60 @@
 
 use hexapod_core::dynamics::{self, FrictionMode};
 use hexapod_core::{Data, Model, TaskVector};
+use serde::Deserialize;
 
+use crate::config::{self, ConfigError, ControllerConfig};
 use crate::controller::{pose_error, ControlError, ControlInput, Controller};
 use crate::laws::hold_average_friction_n;
+
+/// The keys of `kind = "computed-torque"`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ComputedTorqueFile {
+    natural_frequency_hz: Option<f64>,
+    damping_ratio: Option<f64>,
+    hold_compensation: Option<bool>,
+    friction_compensation: Option<bool>,
+}
+
+/// Read and check the keys of `kind = "computed-torque"`:
+/// `natural_frequency_hz` (> 0, required), `damping_ratio` (> 0, default 1),
+/// `hold_compensation` and `friction_compensation` (default true).
+pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigError> {
+    let raw: ComputedTorqueFile = config::read(table)?;
+    let ck = config::checker();
+    Ok(Box::new(ComputedTorqueGains {
+        natural_frequency_hz: ck.positive(
+            "natural_frequency_hz",
+            config::required(
+                "natural_frequency_hz",
+                raw.natural_frequency_hz,
+                "computed-torque",
+            )?,
+        )?,
+        damping_ratio: ck.positive("damping_ratio", raw.damping_ratio.unwrap_or(1.0))?,
+        hold_compensation: raw.hold_compensation.unwrap_or(true),
+        friction: if raw.friction_compensation.unwrap_or(true) {
+            FrictionMode::Included
+        } else {
+            FrictionMode::Excluded
+        },
+    }))
+}
+
+impl ControllerConfig for ComputedTorqueGains {
+    fn kind(&self) -> &'static str {
+        "computed-torque"
+    }
+
+    fn name(&self) -> String {
+        "computed torque".to_string()
+    }
+
+    fn build(&self, model: &Model) -> Box<dyn Controller> {
+        Box::new(ComputedTorque::new(model, *self))
+    }
+}
 
 /// Gains and options of computed torque.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,10 +1,13 @@
-//! The `Controller` trait: what every controller of hexapod implements, and
-//! what it is given at each control tick.
+//! The `Controller` trait: what every controller of hexapod implements, what
+//! it is given at each control tick, and what it tells the simulator and the
+//! report about itself — its signals, its parameter estimates beside their
+//! truth and the paper's value, and summary figures of its own.
 
 use hexapod_core::kinematics::inverse;
 use hexapod_core::math::so3::{self, EulerSingularity};
 use hexapod_core::{Data, DynamicsError, IkError, Model, Pose, TaskVector};
 use nalgebra::{Vector3, Vector6};
+use serde::Serialize;
 
 /// Why a controller gave no forces at a tick: its model of the mechanism
 /// has none to give at the measured state.
@@ -105,14 +108,11 @@ impl Reference {
         time_s: f64,
         pose: &Pose,
     ) -> Result<Self, IkError> {
-        let rpy = pose.rpy_rad();
-        let p = pose.position_m;
-        let x = Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z);
         Self::from_coordinates(
             model,
             data,
             time_s,
-            &x,
+            &pose.coordinates(),
             &Vector6::zeros(),
             &Vector6::zeros(),
         )
@@ -132,6 +132,39 @@ pub struct ControlInput<'a> {
     pub reference: &'a Reference,
     /// The reference half a period ahead, the middle of the hold.
     pub reference_mid: &'a Reference,
+}
+
+/// One parameter a controller estimates, as the summary and the report show it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Estimate {
+    /// Its name (`m`, `Ixx`, `m_s`, `b1`, …).
+    pub name: String,
+    /// Its unit (`kg`, `kg·m²`, `N`, …).
+    pub unit: String,
+    /// The recorded signal that holds the estimate over time.
+    pub column: String,
+    /// Its true value on the plant model asked about, where there is one.
+    #[serde(rename = "true")]
+    pub truth: Option<f64>,
+    /// The value the paper reports, where it gives one.
+    pub paper: Option<f64>,
+    /// Whether the data can determine it (an unidentifiable combination is
+    /// shown, not scored).
+    pub identifiable: bool,
+}
+
+/// What a finished run offers a controller's summary figures.
+pub trait RunRecord {
+    /// The values of a recorded column, one per control tick, or `None`.
+    fn column(&self, name: &str) -> Option<Vec<f64>>;
+    /// The control period [s].
+    fn period_s(&self) -> f64;
+    /// The simulated time covered [s].
+    fn duration_s(&self) -> f64;
+    /// The reference in pose coordinates at `t_s` [s]: `(x, ẋ, ẍ)`.
+    fn reference(&self, t_s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>);
+    /// The plant's true model at `t_s` [s].
+    fn plant_at(&self, t_s: f64) -> &Model;
 }
 
 /// A controller: immutable gains from the scenario, its own state, six forces
@@ -154,12 +187,23 @@ pub trait Controller: Send {
     fn signals(&self, out: &mut [f64]) {
         let _ = out;
     }
+    /// The parameters this controller estimates (each recorded as one of its
+    /// signals), with their truth on `plant`, the true model of a moment.
+    fn estimates(&self, plant: &Model) -> Vec<Estimate> {
+        let _ = plant;
+        Vec::new()
+    }
+    /// Summary figures of its own, computed from the finished run: named
+    /// JSON values that `summary.json` and the report show as they are.
+    fn figures(&self, run: &dyn RunRecord) -> Vec<(String, serde_json::Value)> {
+        let _ = run;
+        Vec::new()
+    }
 }
 
 /// The pose error `[p_d − p; log(R_d·Rᵀ)]` in {B} [m, rad]: the displacement
 /// that takes `actual` to `desired` (rotation on the {B} side).
+#[inline]
 pub fn pose_error(desired: &Pose, actual: &Pose) -> TaskVector {
-    let dp = desired.position_m - actual.position_m;
-    let dr = (desired.rotation * actual.rotation.inverse()).scaled_axis();
-    TaskVector::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+    actual.displacement_to(desired)
 }

@@ -24,6 +24,15 @@
 //! lag the forces and bias the inertias) and little loss on the fast
 //! oscillations a sampled sliding law excites, at the price of running two
 //! ticks behind.
+//!
+//! Forgetting. Without it the gain shrinks like `1/t`: after a payload change
+//! at time `t₀` the estimate would need about another `t₀` to move halfway.
+//! Exponential forgetting would track changes but pays for it all the time,
+//! averaging the sensor noise over its memory only. Instead the identifier
+//! watches its own residual — the filtered balance (1) less its prediction —
+//! and, where it jumps far above its running level (the plant changed, not
+//! the noise), resets the covariance to `P₀` and so learns afresh from the
+//! current estimate; in between it keeps the full memory of least squares.
 
 use hexapod_core::dynamics::momentum;
 use hexapod_core::kinematics::{inverse_position, inverse_velocity};
@@ -41,7 +50,22 @@ pub struct LeastSquaresSettings {
     pub filter_hz: f64,
     /// Initial covariance `P₀ = p₀·E` (in the units of each unknown, squared).
     pub initial_covariance: f64,
+    /// How a change of the plant is detected, or `None` for no forgetting.
+    pub change_detection: Option<ChangeDetection>,
 }
+
+/// When the identifier takes its residual as a sign that the plant changed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChangeDetection {
+    /// The residual's size over its running RMS that counts as a change [-].
+    pub threshold: f64,
+    /// Time after the start and after each reset in which no change is
+    /// detected, while the estimates settle [s].
+    pub holdoff_s: f64,
+}
+
+/// Time constant of the residual's running mean square [s].
+const RESIDUAL_MEMORY_S: f64 = 1.0;
 
 /// What (1) needs at one tick.
 #[derive(Debug, Clone, Copy)]
@@ -68,6 +92,12 @@ pub struct MomentumLeastSquares {
     estimate: SVector<f64, UNKNOWNS>,
     covariance: SMatrix<f64, UNKNOWNS, UNKNOWNS>,
     initial: SVector<f64, UNKNOWNS>,
+    /// Running mean of the squared residual [N²].
+    residual_ms: f64,
+    /// Time since the start or the last reset [s].
+    since_reset_s: f64,
+    /// Covariance resets so far.
+    resets: usize,
 }
 
 impl MomentumLeastSquares {
@@ -90,7 +120,15 @@ impl MomentumLeastSquares {
             estimate: x0,
             covariance: SMatrix::identity() * settings.initial_covariance,
             initial: x0,
+            residual_ms: 0.0,
+            since_reset_s: 0.0,
+            resets: 0,
         }
+    }
+
+    /// How many times a change of the plant reset the covariance.
+    pub fn resets(&self) -> usize {
+        self.resets
     }
 
     /// Start again from the initial estimates.
@@ -196,7 +234,22 @@ impl MomentumLeastSquares {
         self.filtered_regressor += (row - self.filtered_regressor) * c;
         self.filtered_target += (target - self.filtered_target) * c;
 
-        // recursive least squares, no forgetting
+        // a change of the plant: the residual far above its running level
+        let residual =
+            (self.filtered_target - self.filtered_regressor * self.estimate).norm_squared();
+        self.since_reset_s += t;
+        if let Some(change) = self.settings.change_detection {
+            let settled = self.since_reset_s > change.holdoff_s;
+            if settled && residual > change.threshold.powi(2) * self.residual_ms {
+                self.covariance = SMatrix::identity() * self.settings.initial_covariance;
+                self.since_reset_s = 0.0;
+                self.resets += 1;
+            }
+        }
+        let w = t / RESIDUAL_MEMORY_S;
+        self.residual_ms += (residual - self.residual_ms) * w.min(1.0);
+
+        // recursive least squares, no forgetting between resets
         let psi = &self.filtered_regressor;
         let p = &self.covariance;
         let ps = p * psi.transpose();

@@ -13,17 +13,24 @@
 //! - [`identification`]: payload identification by least squares on the
 //!   momentum balance (no measured acceleration).
 //! - [`laws`]: pieces shared by controllers (friction over a hold, sat).
+//! - [`config`], [`registry`]: each controller reads its own table of a
+//!   scenario file; the registry lists them by `kind`, one line each.
 
 pub mod adaptive_sliding;
 pub mod computed_torque;
+pub mod config;
 pub mod controller;
 pub mod direct_sliding_mode;
 pub mod identification;
 pub mod laws;
 pub mod pd;
+pub mod registry;
 
 pub use adaptive_sliding::{AdaptiveSliding, AdaptiveSlidingGains};
 pub use computed_torque::{ComputedTorque, ComputedTorqueGains};
-pub use controller::{ControlError, ControlInput, Controller, Measurement, Reference};
+pub use config::{ConfigError, ControllerConfig};
+pub use controller::{
+    ControlError, ControlInput, Controller, Estimate, Measurement, Reference, RunRecord,
+};
 pub use direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
 pub use pd::{JointPd, JointPdGains};

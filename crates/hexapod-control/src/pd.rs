@@ -4,8 +4,52 @@
 
 use hexapod_core::dynamics;
 use hexapod_core::{Data, Model, TaskVector};
+use serde::Deserialize;
 
+use crate::config::{self, ConfigError, ControllerConfig};
 use crate::controller::{ControlError, ControlInput, Controller};
+
+/// The keys of `kind = "joint-pd"`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointPdFile {
+    stiffness_n_m: Option<f64>,
+    damping_n_s_m: Option<f64>,
+    gravity_compensation: Option<bool>,
+}
+
+/// Read and check the keys of `kind = "joint-pd"`: `stiffness_n_m` (> 0) and
+/// `damping_n_s_m` (≥ 0), both required; `gravity_compensation`, default true.
+pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigError> {
+    let raw: JointPdFile = config::read(table)?;
+    let ck = config::checker();
+    let kind = "joint-pd";
+    Ok(Box::new(JointPdGains {
+        stiffness_n_m: ck.positive(
+            "stiffness_n_m",
+            config::required("stiffness_n_m", raw.stiffness_n_m, kind)?,
+        )?,
+        damping_n_s_m: ck.non_negative(
+            "damping_n_s_m",
+            config::required("damping_n_s_m", raw.damping_n_s_m, kind)?,
+        )?,
+        gravity_compensation: raw.gravity_compensation.unwrap_or(true),
+    }))
+}
+
+impl ControllerConfig for JointPdGains {
+    fn kind(&self) -> &'static str {
+        "joint-pd"
+    }
+
+    fn name(&self) -> String {
+        JointPd::name_of(self).to_string()
+    }
+
+    fn build(&self, model: &Model) -> Box<dyn Controller> {
+        Box::new(JointPd::new(model, *self))
+    }
+}
 
 /// Gains of the joint PD, the same on every leg.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,16 +75,19 @@ pub struct JointPd {
 impl JointPd {
     /// A PD controller using `model` for its gravity compensation.
     pub fn new(model: &Model, gains: JointPdGains) -> Self {
-        let name = if gains.gravity_compensation {
-            "joint PD + gravity"
-        } else {
-            "joint PD"
-        };
         Self {
             gains,
             model: model.clone(),
             data: model.make_data(),
-            name: name.to_string(),
+            name: Self::name_of(&gains).to_string(),
+        }
+    }
+
+    fn name_of(gains: &JointPdGains) -> &'static str {
+        if gains.gravity_compensation {
+            "joint PD + gravity"
+        } else {
+            "joint PD"
         }
     }
 

@@ -44,5 +44,5 @@ pub use data::Data;
 pub use dynamics::{DynamicsError, FrictionMode};
 pub use kinematics::IkError;
 pub use leg::{LegData, LegError, LegKind};
-pub use model::{Model, ModelError, LEGS};
+pub use model::{Belief, Model, ModelError, LEGS};
 pub use pose::{Pose, TaskVector};

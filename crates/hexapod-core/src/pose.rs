@@ -50,6 +50,30 @@ impl Pose {
         }
     }
 
+    /// The pose coordinates `[x, y, z, roll, pitch, yaw]` [m, rad] (Z-Y-X Euler angles).
+    pub fn coordinates(&self) -> TaskVector {
+        let r = self.rpy_rad();
+        let p = self.position_m;
+        TaskVector::new(p.x, p.y, p.z, r.x, r.y, r.z)
+    }
+
+    /// The pose of coordinates `x = [x, y, z, roll, pitch, yaw]` [m, rad].
+    pub fn from_coordinates(x: &TaskVector) -> Self {
+        Self::from_rpy(
+            Vector3::new(x[0], x[1], x[2]),
+            Vector3::new(x[3], x[4], x[5]),
+        )
+    }
+
+    /// The displacement `[p_o − p; log(R_o·Rᵀ)]` in {B} [m, rad] that takes this
+    /// pose to `other` (the rotation applied on the {B} side, as in
+    /// [`Pose::perturbed`]: `self.perturbed(&self.displacement_to(other)) = other`).
+    pub fn displacement_to(&self, other: &Pose) -> TaskVector {
+        let dp = other.position_m - self.position_m;
+        let dr = (other.rotation * self.rotation.inverse()).scaled_axis();
+        TaskVector::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+    }
+
     /// Distance to another pose: position [m] and rotation angle [rad].
     pub fn distance(&self, other: &Pose) -> (f64, f64) {
         (

@@ -248,7 +248,7 @@ pub fn signals(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
     let names: Vec<String> = sink
         .columns()
         .iter()
-        .skip(hexapod_sim::run::columns(&[]).len())
+        .skip(hexapod_sim::columns::Columns::STANDARD)
         .cloned()
         .collect();
     if names.is_empty() {
@@ -269,23 +269,24 @@ pub fn signals(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
     Ok(true)
 }
 
-/// Estimates of an adaptive controller against the true values, one panel per
-/// parameter (like Wu & Gu's Fig. 2); nothing for other controllers.
+/// Estimates of any controller that exposes them, against the true values
+/// and the paper's, one panel per parameter (like Wu & Gu's Fig. 2), from the
+/// summary's `"parameters"` (each names its recorded column and unit);
+/// nothing for controllers that estimate nothing.
 pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
     let Some(list) = summary.extra.get("parameters").and_then(|v| v.as_array()) else {
         return Ok(false);
     };
-    let columns = hexapod_control::adaptive_sliding::ESTIMATE_SIGNALS;
-    let units = ["kg", "kg·m²", "kg·m²", "kg·m²", "kg·m", "kg·m²"];
     let t = column(sink, "time_s");
     let mut panels = Vec::new();
-    for ((p, c), unit) in list.iter().zip(columns).zip(units) {
+    for p in list.iter().take(18) {
         let name = p["name"].as_str().unwrap_or("?").to_string();
-        let truth = p["true"].as_f64().unwrap_or(f64::NAN);
-        let mut series = vec![
-            ("estimate".to_string(), column(sink, c)),
-            ("true".to_string(), vec![truth; t.len()]),
-        ];
+        let unit = p["unit"].as_str().unwrap_or("");
+        let c = p["column"].as_str().unwrap_or("");
+        let mut series = vec![("estimate".to_string(), column(sink, c))];
+        if let Some(truth) = p["true"].as_f64() {
+            series.push(("true".to_string(), vec![truth; t.len()]));
+        }
         if let Some(paper) = p["paper"].as_f64() {
             series.push(("paper's Table 1".to_string(), vec![paper; t.len()]));
         }
@@ -379,7 +380,7 @@ pub fn control(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
         "moment y [N·m]",
         "moment z [N·m]",
     ];
-    let panels: Vec<_> = hexapod_sim::run::WRENCH
+    let panels: Vec<_> = hexapod_sim::columns::WRENCH
         .iter()
         .zip(labels)
         .map(|(w, label)| {

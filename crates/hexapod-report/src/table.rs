@@ -49,9 +49,7 @@ pub fn extras(run: &RunReport) -> Vec<String> {
     let x = &run.summary.extra;
     let mut out = Vec::new();
     if let Some(list) = x.get("parameters").and_then(|v| v.as_array()) {
-        out.push(
-            "| parameter | true | estimate | error | paper (Table 1) | paper's error |".to_string(),
-        );
+        out.push("| parameter | true | estimate | error | paper | paper's error |".to_string());
         out.push("| --- | --- | --- | --- | --- | --- |".to_string());
         for p in list {
             let t = p["true"].as_f64().unwrap_or(f64::NAN);
@@ -68,13 +66,9 @@ pub fn extras(run: &RunReport) -> Vec<String> {
         }
         out.push(String::new());
     }
-    for key in [
-        "parameters_within_1_percent",
-        "identification_obstacles",
-        "regulation",
-        "after_disturbance",
-    ] {
-        if let Some(obj) = x.get(key).and_then(|v| v.as_object()) {
+    // every other figure a run has, whoever computed it
+    for (key, value) in x.iter().filter(|(k, _)| k.as_str() != "parameters") {
+        if let Some(obj) = value.as_object() {
             let items: Vec<String> = obj
                 .iter()
                 .map(|(k, v)| match v.as_f64() {
@@ -88,17 +82,14 @@ pub fn extras(run: &RunReport) -> Vec<String> {
     out
 }
 
-/// One Markdown table comparing the controllers of the `comparison-*`
-/// scenarios side by side (rows: controllers; per scenario: RMS and maximum
-/// position error, peak force, chattering, controller time per step), or
-/// nothing when there are no such runs.
+/// One Markdown table comparing the controllers of the scenarios that ask
+/// for it (`comparison = true`) side by side (rows: controllers; per
+/// scenario: RMS and maximum position error, peak force, chattering,
+/// controller time per step), or nothing when there are no such runs.
 pub fn comparison(runs: &[RunReport]) -> Vec<String> {
     let mut scenarios: Vec<&str> = Vec::new();
     let mut controllers: Vec<&str> = Vec::new();
-    for r in runs
-        .iter()
-        .filter(|r| r.summary.scenario.starts_with("comparison-"))
-    {
+    for r in runs.iter().filter(|r| r.summary.comparison) {
         if !scenarios.contains(&r.summary.scenario.as_str()) {
             scenarios.push(&r.summary.scenario);
         }

@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("controller_step");
     for entry in &entries {
-        let mut controller = entry.spec.build(model);
+        let mut controller = entry.build(model);
         let mut tick = 0u64;
         group.bench_function(entry.label.as_str(), |b| {
             b.iter(|| {

@@ -7,6 +7,7 @@
 //! [`record::Sink`]; [`summary::Summary`] is the `summary.json` of a run.
 
 pub mod actuator;
+pub mod columns;
 pub mod friction;
 pub mod integrator;
 pub mod plant;
@@ -14,10 +15,11 @@ pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod sensor;
+pub mod stop;
 pub mod summary;
 pub mod trajectory;
 
 pub use record::{CsvSink, MemorySink, Sink, Tee};
 pub use run::{run, Outcome, StopReason};
-pub use scenario::{ControllerEntry, ControllerSpec, Scenario, ScenarioError};
+pub use scenario::{ControllerEntry, Scenario, ScenarioError};
 pub use summary::Summary;

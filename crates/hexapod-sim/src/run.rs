@@ -7,160 +7,23 @@
 //! (checked after the controller and after every integration step) or a
 //! scenario limit is passed.
 
-use std::fmt;
 use std::time::Instant;
 
-use hexapod_control::{ControlError, ControlInput, Controller, Reference};
+use hexapod_control::{ControlInput, Controller, Measurement, Reference};
 use hexapod_core::dynamics::{self, DynamicsError, FrictionMode};
-use hexapod_core::kinematics::FkError;
+use hexapod_core::kinematics::first_out_of_range;
 use hexapod_core::math::wrap_angle;
-use hexapod_core::{IkError, Pose, TaskVector};
+use hexapod_core::{Data, TaskVector};
 use nalgebra::{Vector3, Vector6};
 
+use crate::columns::{Columns, Tick};
 use crate::integrator::rk4_step;
-use crate::plant::PlantState;
+use crate::plant::{Plant, PlantState};
 use crate::record::Sink;
 use crate::scenario::Scenario;
 use crate::sensor::Sensors;
 
-/// Why a run ended before its duration.
-#[derive(Debug, Clone, PartialEq)]
-pub enum StopReason {
-    /// A joint's true coordinate left its range (a leg its stroke, a slider its rail).
-    JointOutOfRange {
-        /// The leg, 0-based.
-        leg: usize,
-        /// Its coordinate [m].
-        q_m: f64,
-        /// The range [m].
-        range_m: [f64; 2],
-        /// When [s].
-        time_s: f64,
-    },
-    /// A leg of the plant cannot follow the platform: a PUS link reached the
-    /// model's margin to its serial singularity, or could no longer reach.
-    LegUnreachable {
-        /// The leg and why.
-        error: IkError,
-        /// When [s].
-        time_s: f64,
-    },
-    /// The reference leaves the poses the controller's model can reach.
-    ReferenceUnreachable {
-        /// The leg and why.
-        error: IkError,
-        /// When [s].
-        time_s: f64,
-    },
-    /// The controller's model had no forces to give at the measured state.
-    ControllerFailed {
-        /// Why.
-        error: ControlError,
-        /// When [s].
-        time_s: f64,
-    },
-    /// The plant's dynamics failed (a state no physical motion reaches).
-    PlantFailed {
-        /// Why.
-        error: DynamicsError,
-        /// When [s].
-        time_s: f64,
-    },
-    /// Forward kinematics of the measured coordinates gave no pose.
-    ForwardKinematicsFailed {
-        /// The solver's reason.
-        error: FkError,
-        /// When [s].
-        time_s: f64,
-    },
-    /// A quantity stopped being finite.
-    NonFinite {
-        /// Which: "controller output" or "plant state".
-        quantity: &'static str,
-        /// When [s].
-        time_s: f64,
-    },
-    /// A limit of the scenario's `[limits]` was passed.
-    LimitExceeded {
-        /// The limit's key.
-        limit: &'static str,
-        /// The value reached.
-        value: f64,
-        /// The limit.
-        bound: f64,
-        /// When [s].
-        time_s: f64,
-    },
-    /// The sink could not take a row (disk full, say).
-    RecordingFailed {
-        /// What the sink said.
-        message: String,
-        /// When [s].
-        time_s: f64,
-    },
-}
-
-impl fmt::Display for StopReason {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StopReason::JointOutOfRange {
-                leg,
-                q_m,
-                range_m,
-                time_s,
-            } => {
-                write!(
-                    f,
-                    "leg {} left its range [{}, {}] m at t = {time_s:.4} s (q = {q_m:.4} m)",
-                    leg + 1,
-                    range_m[0],
-                    range_m[1]
-                )
-            }
-            StopReason::LegUnreachable { error, time_s } => {
-                write!(f, "{error} at t = {time_s:.4} s")
-            }
-            StopReason::ReferenceUnreachable { error, time_s } => {
-                write!(
-                    f,
-                    "the reference is unreachable at t = {time_s:.4} s: {error}"
-                )
-            }
-            StopReason::ControllerFailed { error, time_s } => {
-                write!(f, "the controller failed at t = {time_s:.4} s: {error}")
-            }
-            StopReason::PlantFailed { error, time_s } => {
-                write!(
-                    f,
-                    "the plant's dynamics failed at t = {time_s:.4} s: {error}"
-                )
-            }
-            StopReason::ForwardKinematicsFailed { error, time_s } => {
-                write!(f, "forward kinematics failed at t = {time_s:.4} s: {error}")
-            }
-            StopReason::NonFinite { quantity, time_s } => {
-                write!(
-                    f,
-                    "the {quantity} stopped being finite at t = {time_s:.4} s"
-                )
-            }
-            StopReason::LimitExceeded {
-                limit,
-                value,
-                bound,
-                time_s,
-            } => {
-                write!(
-                    f,
-                    "limit {limit} = {bound} passed at t = {time_s:.4} s (value {value:.6})"
-                )
-            }
-            StopReason::RecordingFailed { message, time_s } => {
-                write!(f, "recording failed at t = {time_s:.4} s: {message}")
-            }
-        }
-    }
-}
+pub use crate::stop::StopReason;
 
 /// Where the wall time of a run went [s].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -246,19 +109,6 @@ pub struct Outcome {
     pub columns: Vec<String>,
 }
 
-/// The commanded wrench `Jᵀ·F` on the platform, per axis of {B}, as columns
-/// name it (force about the {P} origin) — the "control action per axis".
-pub const WRENCH: [&str; 6] = ["fx_n", "fy_n", "fz_n", "mx_n_m", "my_n_m", "mz_n_m"];
-
-/// Names of the pose coordinates, with units, as they appear in columns.
-pub const AXES: [&str; 6] = ["x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"];
-
-fn coordinates(pose: &Pose) -> Vector6<f64> {
-    let r = pose.rpy_rad();
-    let p = pose.position_m;
-    Vector6::new(p.x, p.y, p.z, r.x, r.y, r.z)
-}
-
 /// Seconds since `clock`, which moves to now.
 #[inline]
 fn lap(clock: &mut Instant) -> f64 {
@@ -275,20 +125,6 @@ fn finite_state(s: &PlantState) -> bool {
         && s.drive_n.iter().all(|x| x.is_finite())
 }
 
-/// Column names of a run whose controller exposes `signals`.
-pub fn columns(signals: &[String]) -> Vec<String> {
-    let mut c = vec!["time_s".to_string()];
-    c.extend(AXES.iter().map(|a| format!("ref_{a}")));
-    c.extend(AXES.iter().map(|a| a.to_string()));
-    c.extend(AXES.iter().map(|a| format!("err_{a}")));
-    c.extend((1..=6).map(|i| format!("q_leg{i}_m")));
-    c.extend((1..=6).map(|i| format!("force_cmd_leg{i}_n")));
-    c.extend((1..=6).map(|i| format!("force_leg{i}_n")));
-    c.extend(WRENCH.iter().map(|w| format!("wrench_cmd_{w}")));
-    c.extend(signals.iter().cloned());
-    c
-}
-
 /// Run `scenario` with `controller`, handing every tick's row to `sink`.
 /// `progress(done, total)` is called about a hundred times.
 pub fn run(
@@ -297,298 +133,388 @@ pub fn run(
     sink: &mut dyn Sink,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Outcome {
-    let period = scenario.period_s();
-    let h = period / scenario.substeps as f64;
-    let ticks = scenario.ticks();
-    let model = &scenario.model;
-    let mut plant = scenario.plant();
-    let mut ref_data = model.make_data();
-    let mut sensors = Sensors::new(scenario.sensors, model, scenario.seed);
-    let lag = plant.actuator.lag_s > 0.0;
     controller.reset();
-
-    // initial state: on the reference (plus the offset), drives holding it
-    // (the scenario's validation checked that the start is reachable)
-    let (x0, v0, a0) = scenario.trajectory.evaluate(0.0);
-    let start = Reference::from_coordinates(
-        model,
-        &mut ref_data,
-        0.0,
-        &(x0 + scenario.initial_offset),
-        &v0,
-        &a0,
-    )
-    .expect("validated scenarios start where every leg reaches");
-    let twist0 = if scenario.initial_at_rest {
-        TaskVector::zeros()
-    } else {
-        start.twist
-    };
-    let accel0 = if scenario.initial_at_rest {
-        TaskVector::zeros()
-    } else {
-        start.accel
-    };
-    let drive0 = {
-        let true_model = plant.model().clone();
-        let mut d = true_model.make_data();
-        *dynamics::inverse(
-            &true_model,
-            &mut d,
-            &start.pose,
-            &twist0,
-            &accel0,
-            &TaskVector::zeros(),
-            FrictionMode::Excluded,
-        )
-        .expect("validated scenarios start at a state with forces")
-    };
-    let mut state = PlantState {
-        pose: start.pose,
-        twist: twist0,
-        drive_n: drive0,
-    };
-    let initial_state = state;
-
-    let signal_names = controller.signal_names();
-    let columns = columns(&signal_names);
-    let mut row = vec![0.0; columns.len()];
-    let mut signals = vec![0.0; signal_names.len()];
-    let mut timing = Timing::default();
+    let ticks = scenario.ticks();
+    let mut run = Loop::start(scenario, &controller.signal_names());
     let mut stop = sink
-        .begin(&columns)
+        .begin(run.columns.names())
         .err()
         .map(|e| StopReason::RecordingFailed {
             message: e.to_string(),
             time_s: 0.0,
         });
-    let mut tracking = Tracking::default();
-    let (mut peak, mut saturated_ticks, mut variation) = (0.0_f64, 0usize, 0.0_f64);
-    let mut previous_cmd: Option<Vector6<f64>> = None;
-    let mut done = 0;
     let report_every = (ticks / 100).max(1);
     let loop_start = Instant::now();
-    // true joint coordinates and rates of the current state, kept from the range check
-    let (mut q, mut qd) = plant
-        .joints(&state)
+    if stop.is_none() {
+        for k in 0..ticks {
+            if let Err(reason) = run.tick(k, controller, sink) {
+                stop = Some(reason);
+                break;
+            }
+            if k % report_every == 0 {
+                progress(k, ticks);
+            }
+        }
+    }
+    let total = loop_start.elapsed().as_secs_f64();
+    let period = scenario.period_s();
+    if let Err(e) = sink.finish() {
+        stop.get_or_insert(StopReason::RecordingFailed {
+            message: e.to_string(),
+            time_s: run.recorded as f64 * period,
+        });
+    }
+    progress(run.recorded, ticks);
+    run.outcome(stop, controller.name(), total)
+}
+
+/// The loop's state between ticks: the plant, the sensors, the reference's
+/// scratch, the row being recorded and the running statistics.
+struct Loop<'s> {
+    scenario: &'s Scenario,
+    plant: Plant,
+    sensors: Sensors,
+    ref_data: Data,
+    state: PlantState,
+    initial_state: PlantState,
+    /// True `q` and `q̇` of `state` [m, m/s], kept from the range check.
+    q: Vector6<f64>,
+    qd: Vector6<f64>,
+    columns: Columns,
+    row: Vec<f64>,
+    signals: Vec<f64>,
+    timing: Timing,
+    tracking: Tracking,
+    peak_n: f64,
+    saturated_ticks: usize,
+    variation_n: f64,
+    previous_command: Option<Vector6<f64>>,
+    /// Ticks recorded.
+    recorded: usize,
+}
+
+impl<'s> Loop<'s> {
+    /// The initial state: on the reference (plus the offset), the drives
+    /// holding it. Scenario validation checked that this start is reachable.
+    fn start(scenario: &'s Scenario, signal_names: &[String]) -> Self {
+        let model = &scenario.model;
+        let plant = scenario.plant();
+        let mut ref_data = model.make_data();
+        let (x0, v0, a0) = scenario.trajectory.evaluate(0.0);
+        let start = Reference::from_coordinates(
+            model,
+            &mut ref_data,
+            0.0,
+            &(x0 + scenario.initial_offset),
+            &v0,
+            &a0,
+        )
         .expect("validated scenarios start where every leg reaches");
-
-    for k in 0..ticks {
-        if stop.is_some() {
-            break;
+        let (twist, accel) = if scenario.initial_at_rest {
+            (TaskVector::zeros(), TaskVector::zeros())
+        } else {
+            (start.twist, start.accel)
+        };
+        let drive_n = {
+            let true_model = plant.model();
+            let mut d = true_model.make_data();
+            *dynamics::inverse(
+                true_model,
+                &mut d,
+                &start.pose,
+                &twist,
+                &accel,
+                &TaskVector::zeros(),
+                FrictionMode::Excluded,
+            )
+            .expect("validated scenarios start at a state with forces")
+        };
+        let state = PlantState {
+            pose: start.pose,
+            twist,
+            drive_n,
+        };
+        let mut plant = plant;
+        let (q, qd) = plant
+            .joints(&state)
+            .expect("validated scenarios start where every leg reaches");
+        let columns = Columns::new(signal_names);
+        Self {
+            scenario,
+            sensors: Sensors::new(scenario.sensors, model, scenario.seed),
+            plant,
+            ref_data,
+            state,
+            initial_state: state,
+            q,
+            qd,
+            row: vec![0.0; columns.names().len()],
+            signals: vec![0.0; signal_names.len()],
+            columns,
+            timing: Timing::default(),
+            tracking: Tracking::default(),
+            peak_n: 0.0,
+            saturated_ticks: 0,
+            variation_n: 0.0,
+            previous_command: None,
+            recorded: 0,
         }
-        let t = k as f64 * period;
-        if plant.advance_to(t) {
-            match plant.joints(&state) {
-                Ok(j) => (q, qd) = j,
-                Err(error) => {
-                    stop = Some(StopReason::LegUnreachable { error, time_s: t });
-                    break;
-                }
-            }
-        }
+    }
 
-        // sensors (each phase is timed from the previous phase's end)
+    /// One control tick `k`: sensors, reference, controller, recording,
+    /// limits, then the plant's substeps with the command held. Each phase is
+    /// timed from the previous phase's end.
+    fn tick(
+        &mut self,
+        k: usize,
+        controller: &mut dyn Controller,
+        sink: &mut dyn Sink,
+    ) -> Result<(), StopReason> {
+        let t = k as f64 * self.scenario.period_s();
+        self.payload_phase(t)?;
         let mut clock = Instant::now();
-        let measured = match sensors.measure(&state.pose, &state.twist, &q, &qd, period) {
-            Ok(m) => m,
-            Err(error) => {
-                stop = Some(StopReason::ForwardKinematicsFailed { error, time_s: t });
-                break;
-            }
-        };
-        timing.sensors_s += lap(&mut clock);
+        let measured = self.measure(t)?;
+        self.timing.sensors_s += lap(&mut clock);
+        let (reference, reference_mid) = self.references(t)?;
+        self.timing.reference_s += lap(&mut clock);
+        let (command, target) =
+            self.control(controller, t, &measured, &reference, &reference_mid)?;
+        self.timing.controller_s += lap(&mut clock);
+        let errors = self.record(t, &reference, &command, &target, sink);
+        self.timing.recording_s += lap(&mut clock);
+        let (position_error, rotation_error) = errors?;
+        self.check_limits(t, position_error, rotation_error, &command)?;
+        let integrated = self.integrate(t, &target);
+        self.timing.dynamics_s += lap(&mut clock);
+        integrated
+    }
 
-        // reference now and at the middle of the hold
-        let mid = t + 0.5 * period;
-        let (x, xd, xdd) = scenario.trajectory.evaluate(t);
-        let reference = Reference::from_coordinates(model, &mut ref_data, t, &x, &xd, &xdd)
-            .map_err(|error| (error, t));
-        let (x, xd, xdd) = scenario.trajectory.evaluate(mid);
-        let reference_mid = Reference::from_coordinates(model, &mut ref_data, mid, &x, &xd, &xdd)
-            .map_err(|error| (error, mid));
-        let (reference, reference_mid) = match (reference, reference_mid) {
-            (Ok(r), Ok(m)) => (r, m),
-            (Err((error, time_s)), _) | (_, Err((error, time_s))) => {
-                stop = Some(StopReason::ReferenceUnreachable { error, time_s });
-                break;
-            }
-        };
-        timing.reference_s += lap(&mut clock);
+    /// Move the plant to the payload phase of `t_s` [s], with fresh kinematics on a change.
+    fn payload_phase(&mut self, t_s: f64) -> Result<(), StopReason> {
+        if self.plant.advance_to(t_s) {
+            (self.q, self.qd) = self
+                .plant
+                .joints(&self.state)
+                .map_err(|error| StopReason::LegUnreachable { error, time_s: t_s })?;
+        }
+        Ok(())
+    }
 
-        // controller (chokepoint 1: its output must be finite)
+    /// What the sensors give of the true state.
+    fn measure(&mut self, t_s: f64) -> Result<Measurement, StopReason> {
+        let s = &self.state;
+        self.sensors
+            .measure(
+                &s.pose,
+                &s.twist,
+                &self.q,
+                &self.qd,
+                self.scenario.period_s(),
+            )
+            .map_err(|error| StopReason::ForwardKinematicsFailed { error, time_s: t_s })
+    }
+
+    /// The reference now and at the middle of the hold.
+    fn references(&mut self, t_s: f64) -> Result<(Reference, Reference), StopReason> {
+        let model = &self.scenario.model;
+        let trajectory = &self.scenario.trajectory;
+        let mut at = |time_s: f64| {
+            let (x, xd, xdd) = trajectory.evaluate(time_s);
+            Reference::from_coordinates(model, &mut self.ref_data, time_s, &x, &xd, &xdd)
+                .map_err(|error| StopReason::ReferenceUnreachable { error, time_s })
+        };
+        let now = at(t_s)?;
+        let mid = at(t_s + 0.5 * self.scenario.period_s())?;
+        Ok((now, mid))
+    }
+
+    /// The controller's command (chokepoint 1: it must be finite) and the
+    /// drive target it gives after the force limits.
+    fn control(
+        &mut self,
+        controller: &mut dyn Controller,
+        t_s: f64,
+        measured: &Measurement,
+        reference: &Reference,
+        reference_mid: &Reference,
+    ) -> Result<(Vector6<f64>, Vector6<f64>), StopReason> {
         let input = ControlInput {
-            time_s: t,
-            period_s: period,
-            measured: &measured,
-            reference: &reference,
-            reference_mid: &reference_mid,
+            time_s: t_s,
+            period_s: self.scenario.period_s(),
+            measured,
+            reference,
+            reference_mid,
         };
-        let command = match controller.step(&input) {
-            Ok(c) => c,
-            Err(error) => {
-                stop = Some(StopReason::ControllerFailed { error, time_s: t });
-                break;
-            }
-        };
-        controller.signals(&mut signals);
-        timing.controller_s += lap(&mut clock);
+        let command = controller
+            .step(&input)
+            .map_err(|error| StopReason::ControllerFailed { error, time_s: t_s })?;
+        controller.signals(&mut self.signals);
         if !command.iter().all(|f| f.is_finite()) {
-            stop = Some(StopReason::NonFinite {
+            return Err(StopReason::NonFinite {
                 quantity: "controller output",
-                time_s: t,
+                time_s: t_s,
             });
-            break;
         }
-        let (target, clamped) = plant.actuator.saturate(&command);
-        saturated_ticks += clamped as usize;
-        peak = peak.max(command.amax());
-        if let Some(prev) = previous_cmd {
-            variation += (command - prev).abs().sum();
+        let (target, clamped) = self.plant.actuator.saturate(&command);
+        self.saturated_ticks += clamped as usize;
+        self.peak_n = self.peak_n.max(command.amax());
+        if let Some(previous) = self.previous_command {
+            self.variation_n += (command - previous).abs().sum();
         }
-        previous_cmd = Some(command);
+        self.previous_command = Some(command);
+        Ok((command, target))
+    }
 
-        // tracking errors of the true state
-        let actual = coordinates(&state.pose);
-        let mut err = reference.coordinates - actual;
-        for e in err.iter_mut().skip(3) {
+    /// The tracking statistics of the true state and the tick's row; returns
+    /// the position and rotation errors [m, rad].
+    fn record(
+        &mut self,
+        t_s: f64,
+        reference: &Reference,
+        command: &Vector6<f64>,
+        target: &Vector6<f64>,
+        sink: &mut dyn Sink,
+    ) -> Result<(f64, f64), StopReason> {
+        let actual = self.state.pose.coordinates();
+        let mut error = reference.coordinates - actual;
+        for e in error.iter_mut().skip(3) {
             *e = wrap_angle(*e);
         }
-        let pos_err = Vector3::new(err[0], err[1], err[2]).norm();
-        let rot_err = reference.pose.rotation.angle_to(&state.pose.rotation);
-        tracking.position_m.add(pos_err);
-        tracking.orientation_rad.add(rot_err);
-        for (i, s) in tracking.per_axis.iter_mut().enumerate() {
-            s.add(err[i]);
+        let position_error = Vector3::new(error[0], error[1], error[2]).norm();
+        let rotation_error = reference.pose.rotation.angle_to(&self.state.pose.rotation);
+        self.tracking.position_m.add(position_error);
+        self.tracking.orientation_rad.add(rotation_error);
+        for (i, s) in self.tracking.per_axis.iter_mut().enumerate() {
+            s.add(error[i]);
         }
-
-        // record the tick (the error bookkeeping above counts as recording)
-        row[0] = t;
-        for i in 0..6 {
-            row[1 + i] = reference.coordinates[i];
-            row[7 + i] = actual[i];
-            row[13 + i] = err[i];
-            row[19 + i] = q[i];
-            row[25 + i] = command[i];
-            row[31 + i] = if lag { state.drive_n[i] } else { target[i] };
-        }
-        // the plant's kinematics are those of `state` (from `legs` above)
-        let wrench = plant.jacobian().transpose() * command;
-        row[37..43].copy_from_slice(wrench.as_slice());
-        row[43..].copy_from_slice(&signals);
-        if let Err(e) = sink.record(&row) {
-            stop = Some(StopReason::RecordingFailed {
+        let applied = if self.plant.actuator.lag_s > 0.0 {
+            self.state.drive_n
+        } else {
+            *target
+        };
+        // the plant's kinematics are those of `state` (from `joints` before)
+        let wrench = self.plant.jacobian().transpose() * command;
+        let tick = Tick {
+            time_s: t_s,
+            reference: &reference.coordinates,
+            actual: &actual,
+            error: &error,
+            q_m: &self.q,
+            command_n: command,
+            applied_n: &applied,
+            wrench: &wrench,
+            signals: &self.signals,
+        };
+        self.columns.fill(&tick, &mut self.row);
+        sink.record(&self.row)
+            .map_err(|e| StopReason::RecordingFailed {
                 message: e.to_string(),
-                time_s: t,
-            });
-        }
-        timing.recording_s += lap(&mut clock);
-        done = k + 1;
+                time_s: t_s,
+            })?;
+        self.recorded += 1;
+        Ok((position_error, rotation_error))
+    }
 
-        // scenario limits
-        let limits = &scenario.limits;
+    /// The scenario's `[limits]`.
+    fn check_limits(
+        &self,
+        t_s: f64,
+        position_error: f64,
+        rotation_error: f64,
+        command: &Vector6<f64>,
+    ) -> Result<(), StopReason> {
+        let limits = &self.scenario.limits;
         let checks = [
-            ("max_position_error_m", limits.max_position_error_m, pos_err),
+            (
+                "max_position_error_m",
+                limits.max_position_error_m,
+                position_error,
+            ),
             (
                 "max_orientation_error_rad",
                 limits.max_orientation_error_rad,
-                rot_err,
+                rotation_error,
             ),
             ("max_force_n", limits.max_force_n, command.amax()),
         ];
         for (limit, bound, value) in checks {
             if let Some(bound) = bound {
-                if value > bound && stop.is_none() {
-                    stop = Some(StopReason::LimitExceeded {
+                if value > bound {
+                    return Err(StopReason::LimitExceeded {
                         limit,
                         value,
                         bound,
-                        time_s: t,
+                        time_s: t_s,
                     });
                 }
             }
         }
-        if stop.is_some() {
-            break;
-        }
+        Ok(())
+    }
 
-        // plant: RK4 substeps with the command held (chokepoint 2 after each)
-        for s in 0..scenario.substeps {
-            let ts = t + s as f64 * h;
-            state = match rk4_step(&mut plant, &state, ts, h, &target) {
-                Ok(next) => next,
-                Err(DynamicsError::Kinematics(error)) => {
-                    stop = Some(StopReason::LegUnreachable { error, time_s: ts });
-                    break;
-                }
-                Err(error) => {
-                    stop = Some(StopReason::PlantFailed { error, time_s: ts });
-                    break;
-                }
-            };
+    /// The plant's RK4 substeps with `target` held (chokepoint 2 after each:
+    /// a finite state, every leg reaching, every joint in its range).
+    fn integrate(&mut self, t_s: f64, target: &Vector6<f64>) -> Result<(), StopReason> {
+        let substeps = self.scenario.substeps;
+        let h = self.scenario.period_s() / substeps as f64;
+        let lag = self.plant.actuator.lag_s > 0.0;
+        for s in 0..substeps {
+            let ts = t_s + s as f64 * h;
+            self.state =
+                rk4_step(&mut self.plant, &self.state, ts, h, target).map_err(|e| match e {
+                    DynamicsError::Kinematics(error) => {
+                        StopReason::LegUnreachable { error, time_s: ts }
+                    }
+                    error => StopReason::PlantFailed { error, time_s: ts },
+                })?;
             if !lag {
-                state.drive_n = target;
+                self.state.drive_n = *target;
             }
-            if !finite_state(&state) {
-                stop = Some(StopReason::NonFinite {
+            let time_s = ts + h;
+            if !finite_state(&self.state) {
+                return Err(StopReason::NonFinite {
                     quantity: "plant state",
-                    time_s: ts + h,
+                    time_s,
                 });
-                break;
             }
-            match plant.joints(&state) {
-                Ok(j) => (q, qd) = j,
-                Err(error) => {
-                    stop = Some(StopReason::LegUnreachable {
-                        error,
-                        time_s: ts + h,
-                    });
-                    break;
-                }
-            }
-            let legs = plant.model().legs();
-            if let Some(leg) = (0..6).find(|&i| !legs[i].range.contains(q[i])) {
-                let range = legs[leg].range;
-                stop = Some(StopReason::JointOutOfRange {
+            (self.q, self.qd) = self
+                .plant
+                .joints(&self.state)
+                .map_err(|error| StopReason::LegUnreachable { error, time_s })?;
+            if let Some((leg, q_m)) = first_out_of_range(self.plant.model(), &self.q) {
+                let range = self.plant.model().legs()[leg].range;
+                return Err(StopReason::JointOutOfRange {
                     leg,
-                    q_m: q[leg],
+                    q_m,
                     range_m: [range.min_m, range.max_m],
-                    time_s: ts + h,
+                    time_s,
                 });
-                break;
             }
         }
-        timing.dynamics_s += lap(&mut clock);
-        if k % report_every == 0 {
-            progress(k, ticks);
+        Ok(())
+    }
+
+    /// What the run gives back.
+    fn outcome(self, stop: Option<StopReason>, controller: &str, total_s: f64) -> Outcome {
+        let simulated_s = self.recorded as f64 * self.scenario.period_s();
+        Outcome {
+            stop,
+            controller: controller.to_string(),
+            ticks: self.recorded,
+            simulated_s,
+            wall_time_s: total_s - self.timing.recording_s,
+            timing: self.timing,
+            tracking: self.tracking,
+            peak_force_n: self.peak_n,
+            saturation_time_s: self.saturated_ticks as f64 * self.scenario.period_s(),
+            chattering_per_s: if simulated_s > 0.0 {
+                self.variation_n / simulated_s
+            } else {
+                0.0
+            },
+            initial_state: self.initial_state,
+            final_state: self.state,
+            columns: self.columns.names().to_vec(),
         }
-    }
-    let total = loop_start.elapsed().as_secs_f64();
-    if let Err(e) = sink.finish() {
-        stop.get_or_insert(StopReason::RecordingFailed {
-            message: e.to_string(),
-            time_s: done as f64 * period,
-        });
-    }
-    progress(done, ticks);
-    let simulated_s = done as f64 * period;
-    Outcome {
-        stop,
-        controller: controller.name().to_string(),
-        ticks: done,
-        simulated_s,
-        wall_time_s: total - timing.recording_s,
-        timing,
-        tracking,
-        peak_force_n: peak,
-        saturation_time_s: saturated_ticks as f64 * period,
-        chattering_per_s: if simulated_s > 0.0 {
-            variation / simulated_s
-        } else {
-            0.0
-        },
-        initial_state,
-        final_state: state,
-        columns,
     }
 }

@@ -1,13 +1,15 @@
 //! The `summary.json` of a run: serde structs with units in the key names.
-//! Controllers of later work add their own keys through `extra`.
+//! Beside the figures every run has, `extra` holds those that depend on the
+//! scenario (settling, disturbance rejection, a payload switch) and what the
+//! controller exposes: its parameter estimates against the truth and the
+//! paper, and figures of its own (`Controller::figures`).
 
 use std::collections::BTreeMap;
 
+use hexapod_control::{Controller, Estimate, RunRecord};
+use hexapod_core::Model;
+use nalgebra::Vector6;
 use serde::Serialize;
-
-use hexapod_control::adaptive_sliding::{
-    payload_parameters, ESTIMATE_SIGNALS, PAPER_TABLE_1, PAYLOAD_NAMES, SLIDING_SIGNALS,
-};
 
 use crate::record::MemorySink;
 use crate::run::{ErrorStats, Outcome};
@@ -91,52 +93,13 @@ pub struct Summary {
     pub integration_step_s: f64,
     /// Seed of the sensor noise.
     pub seed: u64,
+    /// Whether the report compares this scenario's runs side by side.
+    pub comparison: bool,
     /// Where the time went.
     pub timing: TimingSummary,
     /// Keys added by particular controllers or scenarios.
     #[serde(flatten)]
     pub extra: BTreeMap<String, serde_json::Value>,
-}
-
-/// One identified parameter beside its true value and the paper's.
-#[derive(Debug, Clone, Serialize)]
-pub struct ParameterReport {
-    /// Name (`m`, `Ixx`, `Iyy`, `Izz`, `m_rz`, `m_rz2` for Wu & Gu's payload).
-    pub name: String,
-    /// The plant's value at the end of the run.
-    #[serde(rename = "true")]
-    pub truth: f64,
-    /// The controller's estimate at the end of the run.
-    pub estimate: f64,
-    /// The paper's identified value, where it gives one.
-    pub paper: Option<f64>,
-}
-
-/// Eigenvalues, ascending, of the information matrix `∫Y_aᵀY_a dt` of Wu &
-/// Gu's payload regressor along the scenario's reference, at 1 ms.
-fn information_eigenvalues(scenario: &Scenario) -> [f64; 6] {
-    use hexapod_core::dynamics::regressor;
-    let model = &scenario.model;
-    let mut data = model.make_data();
-    let mut info = nalgebra::Matrix6::<f64>::zeros();
-    let dt = 1e-3;
-    let steps = (scenario.duration_s / dt).round() as usize;
-    for k in 0..steps {
-        let t = k as f64 * dt;
-        let (x, xd, xdd) = scenario.trajectory.evaluate(t);
-        // the reference's own kinematics are those the regressor needs
-        let Ok(r) =
-            hexapod_control::Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd)
-        else {
-            continue; // validation checked every millisecond of it
-        };
-        regressor::regressor(model, &mut data, &r.twist, &r.accel);
-        let ya = regressor::wu_gu_payload_regressor(&data);
-        info += ya.transpose() * ya * dt;
-    }
-    let mut e: Vec<f64> = info.symmetric_eigenvalues().iter().copied().collect();
-    e.sort_by(f64::total_cmp);
-    [e[0], e[1], e[2], e[3], e[4], e[5]]
 }
 
 fn rms_max(v: &[f64]) -> (f64, f64) {
@@ -154,12 +117,109 @@ fn axis(s: &ErrorStats) -> AxisErrors {
     }
 }
 
+/// A finished run as a controller's summary figures see it.
+pub struct Recorded<'a> {
+    /// The scenario run.
+    pub scenario: &'a Scenario,
+    /// Its recorded rows.
+    pub sink: &'a MemorySink,
+}
+
+impl RunRecord for Recorded<'_> {
+    fn column(&self, name: &str) -> Option<Vec<f64>> {
+        self.sink.column(name)
+    }
+
+    fn period_s(&self) -> f64 {
+        self.scenario.period_s()
+    }
+
+    fn duration_s(&self) -> f64 {
+        self.sink.rows() as f64 * self.scenario.period_s()
+    }
+
+    fn reference(&self, t_s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
+        self.scenario.trajectory.evaluate(t_s)
+    }
+
+    fn plant_at(&self, t_s: f64) -> &Model {
+        plant_at(self.scenario, t_s)
+    }
+}
+
+/// The plant's true model at `t_s` [s].
+fn plant_at(scenario: &Scenario, t_s: f64) -> &Model {
+    let phases = &scenario.plant_phases;
+    let k = phases.iter().rposition(|(at, _)| *at <= t_s).unwrap_or(0);
+    &phases[k].1
+}
+
+/// One estimated parameter beside its true value and the paper's.
+#[derive(Debug, Clone, Serialize)]
+pub struct ParameterReport {
+    /// Its name.
+    pub name: String,
+    /// The plant's value at the end of the run.
+    #[serde(rename = "true")]
+    pub truth: Option<f64>,
+    /// The controller's estimate at the end of the run.
+    pub estimate: f64,
+    /// The paper's value, where it gives one.
+    pub paper: Option<f64>,
+    /// Unit.
+    pub unit: String,
+    /// The recorded signal of the estimate.
+    pub column: String,
+    /// Whether the data can determine it.
+    pub identifiable: bool,
+}
+
+/// From when on (a time [s]) every identifiable estimate with a truth stays
+/// within `tolerance` of it, over the ticks `from..` of `t`; `None` if not at
+/// the end. Also the first time they all are.
+fn settle_times(
+    t: &[f64],
+    estimates: &[Estimate],
+    series: &[Vec<f64>],
+    from: usize,
+    tolerance: f64,
+) -> (Option<f64>, Option<f64>) {
+    let scored: Vec<usize> = (0..estimates.len())
+        .filter(|&k| estimates[k].identifiable && estimates[k].truth.is_some())
+        .collect();
+    let n = series.iter().map(Vec::len).min().unwrap_or(0).min(t.len());
+    if scored.is_empty() || from >= n {
+        return (None, None);
+    }
+    let inside = |i: usize| {
+        scored.iter().all(|&k| {
+            let truth = estimates[k].truth.unwrap_or(f64::NAN);
+            (series[k][i] - truth).abs() <= tolerance * truth.abs()
+        })
+    };
+    let first = (from..n).find(|&i| inside(i)).map(|i| t[i]);
+    let stays = match (from..n).rev().find(|&i| !inside(i)) {
+        None => Some(t[from]),
+        Some(i) if i + 1 < n => Some(t[i + 1]),
+        _ => None,
+    };
+    (first, stays)
+}
+
 impl Summary {
-    /// Add the keys that depend on the scenario and the controller, from the
-    /// recorded run in `sink`: `"parameters"` for adaptive controllers,
-    /// `"regulation"` (settling time, final errors) for runs that start
-    /// displaced, `"after_disturbance"` for scenarios with external wrenches.
-    pub fn add_extras(&mut self, scenario: &Scenario, entry: &ControllerEntry, sink: &MemorySink) {
+    /// Add the keys that depend on the scenario and on what `controller`
+    /// (the run's, after it) exposes, from the recorded run in `sink`:
+    /// `"parameters"` and when they settled for controllers that estimate,
+    /// `"payload_switch"` where the plant changes, the controller's own
+    /// figures, `"regulation"` (settling time, final errors) for runs that
+    /// start displaced, `"after_disturbance"` for scenarios with external
+    /// wrenches.
+    pub fn add_extras(
+        &mut self,
+        scenario: &Scenario,
+        controller: &dyn Controller,
+        sink: &MemorySink,
+    ) {
         let col = |name: &str| sink.column(name).unwrap_or_default();
         let t = col("time_s");
         let position: Vec<f64> = {
@@ -168,68 +228,57 @@ impl Summary {
                 .map(|k| (x[k] * x[k] + y[k] * y[k] + z[k] * z[k]).sqrt())
                 .collect()
         };
+        let record = Recorded { scenario, sink };
+        let end_s = t.last().copied().unwrap_or(0.0);
 
-        if let crate::scenario::ControllerSpec::AdaptiveSliding(..) = entry.spec {
-            let truth = payload_parameters(
-                scenario
-                    .plant_phases
-                    .last()
-                    .expect("a plant has a phase")
-                    .1
-                    .platform(),
-            );
-            let names = ESTIMATE_SIGNALS;
-            let list: Vec<ParameterReport> = PAYLOAD_NAMES
+        // the controller's estimates against the truth at the end
+        let estimates = controller.estimates(plant_at(scenario, end_s));
+        if !estimates.is_empty() {
+            let series: Vec<Vec<f64>> = estimates.iter().map(|e| col(&e.column)).collect();
+            let list: Vec<ParameterReport> = estimates
                 .iter()
-                .zip(names)
-                .enumerate()
-                .map(|(k, (name, column))| ParameterReport {
-                    name: name.to_string(),
-                    truth: truth[k],
-                    estimate: col(column).last().copied().unwrap_or(f64::NAN),
-                    paper: PAPER_TABLE_1[k],
+                .zip(&series)
+                .map(|(e, s)| ParameterReport {
+                    name: e.name.clone(),
+                    truth: e.truth,
+                    estimate: s.last().copied().unwrap_or(f64::NAN),
+                    paper: e.paper,
+                    unit: e.unit.clone(),
+                    column: e.column.clone(),
+                    identifiable: e.identifiable,
                 })
                 .collect();
             self.extra.insert(
                 "parameters".into(),
                 serde_json::to_value(list).expect("plain numbers serialize"),
             );
-
-            // how fast: when every parameter of Table 1 is first within 1 % of
-            // the truth, and from when on it stays there to the end of the run
-            let series: Vec<Vec<f64>> = names[..5].iter().map(|c| col(c)).collect();
-            let n = t.len().min(series[0].len());
-            let inside =
-                |k: usize| (0..5).all(|p| (series[p][k] - truth[p]).abs() <= 0.01 * truth[p].abs());
-            let first = (0..n).find(|&k| inside(k)).map(|k| t[k]);
-            let stays = match (0..n).rev().find(|&k| !inside(k)) {
-                None if n > 0 => Some(t[0]),
-                Some(k) if k + 1 < n => Some(t[k + 1]),
-                _ => None,
-            };
+            // how fast: every identifiable one first within 1 % of the
+            // truth, and from when on it stays there to the end of the run
+            let (first, stays) = settle_times(&t, &estimates, &series, 0, 0.01);
             self.extra.insert(
                 "parameters_within_1_percent".into(),
                 serde_json::json!({ "first_s": first, "from_s_to_the_end": stays }),
             );
 
-            // the two obstacles of the paper's identification, measured on this run
-            if let crate::scenario::ControllerSpec::AdaptiveSliding(gains, _) = &entry.spec {
-                let eig = information_eigenvalues(scenario);
-                let s_cols: Vec<Vec<f64>> = SLIDING_SIGNALS.iter().map(|c| col(c)).collect();
-                let inside = (0..n)
-                    .filter(|&k| s_cols.iter().all(|c| c[k].abs() <= gains.boundary_layer))
-                    .count();
+            // a change of the plant: from when after it every identifiable
+            // estimate stays within 1 % of the new truth
+            if let Some((at_s, model)) = scenario.plant_phases.get(1) {
+                let after = controller.estimates(model);
+                let from = t.iter().position(|&x| x >= *at_s).unwrap_or(t.len());
+                let (_, stays) = settle_times(&t, &after, &series, from, 0.01);
                 self.extra.insert(
-                    "identification_obstacles".into(),
+                    "payload_switch".into(),
                     serde_json::json!({
-                        "information_eigenvalues": eig,
-                        "information_eigenvalue_ratio": eig[0] / eig[5],
-                        "ticks_inside_boundary_layer": inside as f64 / n.max(1) as f64,
-                        "layer_gain_times_period_over_mass": hexapod_control::adaptive_sliding::layer_gain_product(
-                            &scenario.model, gains, scenario.period_s()),
+                        "at_s": at_s,
+                        "reidentified_after_s": stays.map(|s| s - at_s),
                     }),
                 );
             }
+        }
+
+        // what the controller says of itself
+        for (key, value) in controller.figures(&record) {
+            self.extra.insert(key, value);
         }
 
         if scenario.initial_offset.amax() > 0.0 && !position.is_empty() {
@@ -265,27 +314,38 @@ impl Summary {
         }
 
         if let Some(start) = scenario.wrenches.iter().map(|w| w.start_s).reduce(f64::min) {
-            let from = t.iter().position(|&x| x >= start).unwrap_or(t.len());
-            let ex = col("err_x_m");
-            let (rms_x, max_x) = rms_max(&ex[from.min(ex.len())..]);
-            let (rms_p, max_p) = rms_max(&position[from..]);
-            self.extra.insert(
-                "after_disturbance".into(),
-                serde_json::json!({
+            let from = t.iter().position(|&x| x >= start);
+            let value = match from {
+                // nothing to say of a disturbance the run never reached
+                None => serde_json::json!({
                     "start_s": start,
-                    "rms_x_error_m": rms_x,
-                    "max_x_error_m": max_x,
-                    "rms_position_error_m": rms_p,
-                    "max_position_error_m": max_p,
+                    "rms_x_error_m": null,
+                    "max_x_error_m": null,
+                    "rms_position_error_m": null,
+                    "max_position_error_m": null,
+                    "note": "the run ended before the disturbance started",
                 }),
-            );
+                Some(from) => {
+                    let ex = col("err_x_m");
+                    let (rms_x, max_x) = rms_max(&ex[from.min(ex.len())..]);
+                    let (rms_p, max_p) = rms_max(&position[from..]);
+                    serde_json::json!({
+                        "start_s": start,
+                        "rms_x_error_m": rms_x,
+                        "max_x_error_m": max_x,
+                        "rms_position_error_m": rms_p,
+                        "max_position_error_m": max_p,
+                    })
+                }
+            };
+            self.extra.insert("after_disturbance".into(), value);
         }
     }
 
     /// The summary of `outcome`, the run of `entry` in `scenario`.
     pub fn new(scenario: &Scenario, entry: &ControllerEntry, outcome: &Outcome) -> Self {
         let t = &outcome.tracking;
-        let per_axis = crate::run::AXES
+        let per_axis = crate::columns::AXES
             .iter()
             .zip(t.per_axis.iter())
             .map(|(name, s)| (name.to_string(), axis(s)))
@@ -296,7 +356,7 @@ impl Summary {
             scenario: scenario.name.clone(),
             description: scenario.description.clone(),
             controller: entry.label.clone(),
-            controller_kind: entry.spec.kind().to_string(),
+            controller_kind: entry.kind().to_string(),
             model: scenario.model.name().to_string(),
             duration_s: outcome.simulated_s,
             requested_duration_s: scenario.duration_s,
@@ -315,6 +375,7 @@ impl Summary {
             control_hz: scenario.control_hz,
             integration_step_s: scenario.period_s() / scenario.substeps as f64,
             seed: scenario.seed,
+            comparison: scenario.comparison,
             timing: TimingSummary {
                 dynamics_s: outcome.timing.dynamics_s,
                 controller_s: outcome.timing.controller_s,

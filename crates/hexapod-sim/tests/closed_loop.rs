@@ -6,7 +6,6 @@ mod common;
 
 use common::{inline, shipped, simulate};
 use hexapod_core::kinematics::inverse_position;
-use hexapod_sim::ControllerSpec;
 use nalgebra::Vector6;
 
 /// With the exact model, exact sensors and the hold accounted for, the only
@@ -34,10 +33,11 @@ fn computed_torque_tracks_below_a_micrometre_on_every_machine() {
 /// three axes — so the compensation is what brings the error under 1e-6 m.
 #[test]
 fn computed_torque_without_hold_compensation_lags_half_a_tick() {
-    let mut s = shipped("flight-sim-computed-torque-sine");
-    if let ControllerSpec::ComputedTorque(g) = s.controller_mut() {
-        g.hold_compensation = false;
-    }
+    let s = common::variant(
+        "flight-sim-computed-torque-sine",
+        "damping_ratio = 1.0",
+        "damping_ratio = 1.0\nhold_compensation = false",
+    );
     let (out, _) = simulate(&s);
     let rms = out.tracking.position_m.rms();
     assert!(rms > 1.5e-6 && rms < 4e-6, "RMS position error {rms:e} m");

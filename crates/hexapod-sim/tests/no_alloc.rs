@@ -122,7 +122,7 @@ fn every_controller_steps_without_allocating() {
     let model = &s.model;
     let mut data = model.make_data();
     for entry in &entries {
-        let mut c = entry.spec.build(model);
+        let mut c = entry.build(model);
         let mut step = |k: usize| {
             let t = 0.3 + k as f64 * 1e-3;
             let (x, xd, xdd) = s.trajectory.evaluate(t);

@@ -15,7 +15,7 @@ fn run_all(s: &Scenario) -> Vec<(String, Outcome, MemorySink)> {
     s.controllers
         .iter()
         .map(|e| {
-            let mut c = e.spec.build(&s.model);
+            let mut c = e.build(&s.model);
             let mut sink = MemorySink::with_capacity(s.ticks());
             let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
             (e.label.clone(), out, sink)

@@ -72,22 +72,33 @@ fn controllers_are_checked() {
     expect(
         "unknown_controller",
         &[
-            "key `controller.kind` = \"fuzzy\"",
-            "\"computed-torque\", \"direct-sliding-mode\" or \"adaptive-sliding\"",
+            "key `controller.kind` (line 15) = \"fuzzy\"",
+            "\"joint-pd\", \"computed-torque\", \"direct-sliding-mode\", \"adaptive-sliding\"",
         ],
     );
     expect(
         "gain_of_another_controller",
         &[
-            "key `controller.stiffness_n_m`",
-            "no such key for a computed-torque controller",
+            "key `controller.stiffness_n_m`: line 17",
+            "unknown field `stiffness_n_m`, expected one of `natural_frequency_hz`",
         ],
     );
     expect(
         "missing_gain",
         &[
-            "key `controller.natural_frequency_hz` = missing",
+            "key `controller.natural_frequency_hz` (line 14) = missing",
             "computed-torque controller needs it",
+        ],
+    );
+    expect(
+        "bad_belief",
+        &["key `controllers[1].belief.mass_scale` = -0.3", ">= 0"],
+    );
+    expect(
+        "bad_dead_zone",
+        &[
+            "key `controllers[0].dead_zone` (line 16) = \"sometimes\"",
+            "\"boundary-layer\" or \"none\" or \"s-delta\"",
         ],
     );
 }

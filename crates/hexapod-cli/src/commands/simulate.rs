@@ -37,7 +37,7 @@ pub fn run_into(
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create '{}'", dir.display()))?;
         let mut memory = MemorySink::with_capacity(scenario.ticks());
-        let mut controller = entry.spec.build(&scenario.model);
+        let mut controller = entry.build(&scenario.model);
         let mut last = 0;
         let outcome = hexapod_sim::run(
             scenario,
@@ -53,7 +53,7 @@ pub fn run_into(
             .write_csv(&csv_path)
             .with_context(|| format!("cannot write '{}'", csv_path.display()))?;
         let mut summary = Summary::new(scenario, entry, &outcome);
-        summary.add_extras(scenario, entry, &memory);
+        summary.add_extras(scenario, controller.as_ref(), &memory);
         let report = hexapod_report::write_run(&dir, &folder, &summary, &memory)?;
         runs.push((outcome, report));
     }

@@ -9,8 +9,11 @@
 //! acceleration of {P}, both in {B}; `F` the actuator forces, `f(q̇)` the
 //! friction forces, `W` an external wrench `[force; moment about the {P}
 //! origin]` in {B}. The left side is computed two independent ways
-//! ([`newton_euler`], [`lagrange`]) and in linear form ([`regressor`]).
+//! ([`newton_euler`], [`lagrange`]), in linear form ([`regressor`]), in
+//! momentum form ([`momentum`]) and in Slotine–Li form `M ẍ + C ẋ + G` with
+//! `Ṁ − 2C` skew ([`coriolis`]).
 
+pub mod coriolis;
 mod energy;
 mod forward;
 mod inverse;
@@ -19,6 +22,7 @@ pub mod momentum;
 pub mod newton_euler;
 pub mod regressor;
 
+pub use coriolis::{coriolis, coriolis_matrix, gravity, slotine_li};
 pub use energy::{kinetic_energy, potential_energy, power, Power};
 pub use forward::{forward, forward_at_current_pose, mass_matrix};
 pub use inverse::{inverse, static_forces};

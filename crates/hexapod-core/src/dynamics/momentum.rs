@@ -24,6 +24,7 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 use crate::data::Data;
 use crate::kinematics::inverse_velocity;
 use crate::leg;
+use crate::math::inertia_map;
 use crate::math::so3::skew;
 use crate::model::inertia::RIGID_BODY_PARAMETERS;
 use crate::model::Model;
@@ -95,12 +96,8 @@ pub fn platform_regressor(
     b.fixed_view_mut::<3, 3>(3, 1).copy_from(&moment_h);
 
     // inertia about the origin: I_o ω = R I_P Rᵀ ω
-    let l = SMatrix::<f64, 3, 6>::new(
-        wb.x, 0.0, 0.0, wb.y, wb.z, 0.0, //
-        0.0, wb.y, 0.0, wb.x, 0.0, wb.z, //
-        0.0, 0.0, wb.z, 0.0, wb.x, wb.y,
-    );
-    a.fixed_view_mut::<3, 6>(3, 4).copy_from(&(r * l));
+    a.fixed_view_mut::<3, 6>(3, 4)
+        .copy_from(&(r * inertia_map(&wb)));
     (a, b)
 }
 

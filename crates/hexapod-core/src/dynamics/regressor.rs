@@ -8,12 +8,14 @@
 //! `Iyy_o = Iyy + m·r_z²`, `Izz_o = Izz` ([`wu_gu_payload_regressor`]), and
 //! their `f_b1..f_b6` are the Coulomb columns.
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector};
 
 use crate::data::Data;
 use crate::kinematics::{inverse_acceleration, inverse_velocity};
 use crate::leg;
+use crate::math::inertia_map;
 use crate::math::so3::skew;
+use crate::model::inertia::RIGID_BODY_PARAMETERS;
 use crate::model::{Model, LEGS};
 use crate::pose::{split, TaskVector};
 
@@ -69,16 +71,6 @@ pub fn parameter_names(model: &Model) -> Vec<String> {
         names.push(format!("leg{}_viscous_n_s_m", i + 1));
     }
     names
-}
-
-/// `I·w = L(w)·[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` for a symmetric tensor `I`.
-#[inline]
-fn inertia_map(w: &Vector3<f64>) -> SMatrix<f64, 3, 6> {
-    SMatrix::<f64, 3, 6>::new(
-        w.x, 0.0, 0.0, w.y, w.z, 0.0, //
-        0.0, w.y, 0.0, w.x, 0.0, w.z, //
-        0.0, 0.0, w.z, 0.0, w.x, w.y,
-    )
 }
 
 /// The regressor `Y(x, ẋ, ẍ)` at the pose of the last position kinematics.
@@ -147,13 +139,67 @@ pub fn regressor<'d>(
     &data.regressor
 }
 
-/// Wu & Gu's payload regressor `Y_a` (their eq. 5), columns for
+/// The platform's ten columns of the dynamics in Slotine–Li form
+/// (`dynamics::coriolis`): `Y_p·θ_p = M_p Ẍ_r + C_p(x, ẋ) Ẋ_r + G_p` with `θ_p`
+/// the platform's ten parameters in this module's order, at the pose of the
+/// last position kinematics, moving with `twist = ẋ`, for the reference
+/// velocity `ref_twist = Ẋ_r` and acceleration `ref_accel = Ẍ_r`. Allocates
+/// nothing and needs no velocity kinematics.
+///
+/// ```text
+/// mass:          force Ẍ_r,v − g
+/// first moment:  force ([α_r]× + [ω_r]×[ω]×)·R,   moment −[a_r − g]×·R
+/// inertia:       moment R·(L(A_r) + ½([Ω]× L(Ω_r) − L(Ω × Ω_r) + [Ω_r]× L(Ω)))
+/// ```
+///
+/// (body-frame `Ω = Rᵀω`, `Ω_r = Rᵀω_r`, `A_r = Rᵀα_r`, `L` = `math::inertia_map`).
+pub fn platform_slotine_li_regressor(
+    model: &Model,
+    data: &Data,
+    twist: &TaskVector,
+    ref_twist: &TaskVector,
+    ref_accel: &TaskVector,
+) -> SMatrix<f64, 6, RIGID_BODY_PARAMETERS> {
+    let g = model.gravity_b_m_s2();
+    let r = data.rotation_bp;
+    let rt = r.transpose();
+    let (_, omega) = split(twist);
+    let (_, wr) = split(ref_twist);
+    let (ar, alr) = split(ref_accel);
+    let mut y = SMatrix::<f64, 6, RIGID_BODY_PARAMETERS>::zeros();
+
+    // mass: force m(a_r − g)
+    let rel = ar - g;
+    y.fixed_view_mut::<3, 1>(0, PLATFORM_MASS).copy_from(&rel);
+
+    // first moment h = R·(m c)
+    let force_h: Matrix3<f64> = (skew(&alr) + skew(&wr) * skew(&omega)) * r;
+    y.fixed_view_mut::<3, 3>(0, PLATFORM_FIRST_MOMENT)
+        .copy_from(&force_h);
+    y.fixed_view_mut::<3, 3>(3, PLATFORM_FIRST_MOMENT)
+        .copy_from(&(-skew(&rel) * r));
+
+    // inertia about the origin, in the body frame
+    let (wb, wrb, alb) = (rt * omega, rt * wr, rt * alr);
+    let moment_i = r
+        * (inertia_map(&alb)
+            + (skew(&wb) * inertia_map(&wrb) - inertia_map(&wb.cross(&wrb))
+                + skew(&wrb) * inertia_map(&wb))
+                * 0.5);
+    y.fixed_view_mut::<3, 6>(3, PLATFORM_INERTIA)
+        .copy_from(&moment_i);
+    y
+}
+
+/// Wu & Gu's payload columns `Y_a` (their eq. 5) for
 /// `p_a = [m, Ixx, Iyy, Izz, m·r_z, m·r_z²]` with the platform's centre of mass
-/// on the z axis of {P} and inertia about the centre of mass, from the full
-/// regressor in `data.regressor`: `Y_a·p_a` equals the platform part of `Y·p`
-/// for such a platform.
-pub fn wu_gu_payload_regressor(data: &Data) -> SMatrix<f64, 6, 6> {
-    let y = &data.regressor;
+/// on the z axis of {P} and inertia about the centre of mass, from the ten
+/// platform columns of any regressor (`columns`: 6 × 10 in this module's
+/// order): `Y_a·p_a` equals `columns·θ_p` for such a platform.
+pub fn wu_gu_payload_columns(
+    columns: &SMatrix<f64, 6, RIGID_BODY_PARAMETERS>,
+) -> SMatrix<f64, 6, 6> {
+    let y = columns;
     let mut ya = SMatrix::<f64, 6, 6>::zeros();
     let ixx = PLATFORM_INERTIA;
     let (iyy, izz) = (ixx + 1, ixx + 2);
@@ -165,4 +211,16 @@ pub fn wu_gu_payload_regressor(data: &Data) -> SMatrix<f64, 6, 6> {
     // m·r_z² enters only through the parallel-axis shift of Ixx and Iyy
     ya.set_column(5, &(y.column(ixx) + y.column(iyy)));
     ya
+}
+
+/// Wu & Gu's payload regressor `Y_a` from the full regressor in
+/// `data.regressor` (`M ẍ + h` read: [`wu_gu_payload_columns`] of its platform
+/// columns).
+pub fn wu_gu_payload_regressor(data: &Data) -> SMatrix<f64, 6, 6> {
+    wu_gu_payload_columns(
+        &data
+            .regressor
+            .fixed_columns::<RIGID_BODY_PARAMETERS>(0)
+            .into_owned(),
+    )
 }

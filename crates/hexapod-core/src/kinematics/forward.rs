@@ -10,10 +10,10 @@
 //! step is halved until it does not.
 
 use crate::data::Data;
-use crate::model::{Model, LEGS};
+use crate::model::Model;
 use crate::pose::{Pose, TaskVector};
 
-use super::{inverse_position, IkError};
+use super::{first_out_of_range, inverse_position, IkError};
 
 /// How many times a Newton step may be halved to stay where every leg reaches.
 const MAX_HALVINGS: usize = 12;
@@ -101,16 +101,14 @@ pub fn forward(
 ) -> Result<FkSolution, FkError> {
     debug_assert!(data.belongs_to(model));
     // no admissible pose has a coordinate outside its range
-    for (i, leg) in model.legs().iter().enumerate().take(LEGS) {
-        let q = q_m[i];
-        if !(q.is_finite() && leg.range.contains(q)) {
-            return Err(FkError::OutOfRange {
-                leg: i,
-                q_m: q,
-                min_m: leg.range.min_m,
-                max_m: leg.range.max_m,
-            });
-        }
+    if let Some((leg, q)) = first_out_of_range(model, q_m) {
+        let range = model.legs()[leg].range;
+        return Err(FkError::OutOfRange {
+            leg,
+            q_m: q,
+            min_m: range.min_m,
+            max_m: range.max_m,
+        });
     }
 
     let mut pose = *guess;

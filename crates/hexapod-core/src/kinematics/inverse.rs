@@ -104,10 +104,16 @@ pub fn inverse(
 /// The first leg whose coordinate in `data.q_m` is outside its range, with
 /// that coordinate [m].
 pub fn out_of_range(model: &Model, data: &Data) -> Option<(usize, f64)> {
+    first_out_of_range(model, &data.q_m)
+}
+
+/// The first leg whose coordinate in `q_m` [m] is outside its range (NaN
+/// included), with that coordinate.
+pub fn first_out_of_range(model: &Model, q_m: &TaskVector) -> Option<(usize, f64)> {
     model
         .legs()
         .iter()
         .enumerate()
-        .find(|(i, leg)| !leg.range.contains(data.q_m[*i]))
-        .map(|(i, _)| (i, data.q_m[i]))
+        .find(|(i, leg)| !leg.range.contains(q_m[*i]))
+        .map(|(i, _)| (i, q_m[i]))
 }

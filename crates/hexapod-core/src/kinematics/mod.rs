@@ -6,6 +6,7 @@ mod jacobian;
 
 pub use forward::{forward, FkError, FkOptions, FkSolution};
 pub use inverse::{
-    inverse, inverse_acceleration, inverse_position, inverse_velocity, out_of_range, IkError,
+    first_out_of_range, inverse, inverse_acceleration, inverse_position, inverse_velocity,
+    out_of_range, IkError,
 };
 pub use jacobian::{condition_number, jacobian};

@@ -226,6 +226,28 @@ pub fn parameter_names(kind: &LegKind) -> &'static [&'static str] {
     }
 }
 
+/// The force of gravity on the leg's bodies at its platform joint, `∂V/∂aᵢ` [N]
+/// (the joint force at rest); needs position kinematics only.
+#[inline]
+pub fn gravity_force(kind: &LegKind, ld: &LegData, gravity: &Vector3<f64>) -> Vector3<f64> {
+    match kind {
+        LegKind::Ups(ups) => ups::gravity_force(ups, ld, gravity),
+        LegKind::Pus(pus) => pus::gravity_force(pus, ld, gravity),
+    }
+}
+
+/// The Christoffel form `Γ(ȧᵢ, v)` [N] of the leg's inertia in the
+/// coordinates `aᵢ`: `C_l(aᵢ, ȧᵢ)·v` for a Christoffel matrix (so that
+/// `Ṁ_l − 2C_l` is skew-symmetric), with `Γ(ȧᵢ, ȧᵢ)` the leg's velocity terms;
+/// `qd` is `q̇` [m/s]. Needs position and velocity kinematics.
+#[inline]
+pub fn christoffel(kind: &LegKind, ld: &LegData, qd: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    match kind {
+        LegKind::Ups(ups) => ups::christoffel(ups, ld, qd, v),
+        LegKind::Pus(pus) => pus::christoffel(pus, ld, v),
+    }
+}
+
 /// Effective inertia `∂fᵢ/∂äᵢ` [kg], 3×3 in {B}.
 #[inline]
 pub fn effective_inertia(kind: &LegKind, ld: &LegData) -> Matrix3<f64> {
@@ -258,6 +280,14 @@ pub fn moving_mass_kg(kind: &LegKind) -> f64 {
     match kind {
         LegKind::Ups(ups) => ups.lower.mass_kg + ups.upper.mass_kg,
         LegKind::Pus(pus) => pus.slider_mass_kg + pus.link.mass_kg,
+    }
+}
+
+/// The same leg with every mass and inertia (the drive's included) scaled by `s` [-].
+pub fn with_inertia_scaled(kind: &LegKind, s: f64) -> LegKind {
+    match kind {
+        LegKind::Ups(ups) => LegKind::Ups(ups.with_inertia_scaled(s)),
+        LegKind::Pus(pus) => LegKind::Pus(pus.with_inertia_scaled(s)),
     }
 }
 

@@ -135,6 +135,23 @@ impl PusLeg {
         &self.parameters
     }
 
+    /// The same leg with every mass and inertia (the drive's included) scaled by `s` [-].
+    pub fn with_inertia_scaled(&self, s: f64) -> Self {
+        Self::new(
+            self.rail,
+            self.link_length_m,
+            self.branch,
+            self.slider_mass_kg * s,
+            LinkBody {
+                mass_kg: self.link.mass_kg * s,
+                transverse_inertia_kg_m2: self.link.transverse_inertia_kg_m2 * s,
+                ..self.link
+            },
+            self.reflected_mass_kg * s,
+            self.singularity_margin_rad,
+        )
+    }
+
     /// The slider joint `A = A₀ + q a` in {B} [m] for the coordinate `q_m` [m].
     pub fn slider_joint_b_m(&self, q_m: f64) -> Vector3<f64> {
         self.rail.start_b_m + self.rail.direction_b * q_m
@@ -298,6 +315,30 @@ pub fn joint_regressor(
     y.set_column(3, &((g * (ga + aa - 2.0 * qdd) + a * qdd - gravity) * inv));
     y.set_column(4, &((g * (qdd - aa) - a * qdd + xdd) * (inv * inv)));
     y
+}
+
+/// The force of gravity on the leg's bodies as seen at the platform joint,
+/// `∂V/∂x = −(γ·a)(m_s + m_l − β/l) g − (β/l) γ` [N], from eq. (6).
+pub fn gravity_force(pus: &PusLeg, ld: &LegData, gravity: &Vector3<f64>) -> Vector3<f64> {
+    let [ms, _, ml, beta, _] = pus.parameters;
+    let inv = pus.inverse_link_length_1_m;
+    ld.gradient_b * (-pus.rail.direction_b.dot(gravity) * (ms + ml - beta * inv))
+        - gravity * (beta * inv)
+}
+
+/// The Christoffel form `Γ(ẋ, v)` of the leg's inertia [N]: symmetric in
+/// `ẋ` and `v`, `C_l(x, ẋ)·v` for the Christoffel matrix `C_l` (so that
+/// `Ṁ_l − 2C_l` is skew), and `Γ(ẋ, ẋ)` the velocity terms of eq. (7). With
+/// `M_l = A₁ g gᵀ + B₁ (g aᵀ + a gᵀ) + C₁ E`, constant coefficients and
+/// `∂g/∂x = ∇²q` symmetric, the three parts of the Christoffel symbols
+/// reduce to one term:
+///
+/// ```text
+/// (10) Γ(ẋ, v) = (A₁ g + B₁ a) (ġ·v),   ġ·v = vᵀ ∇²q ẋ
+/// ```
+pub fn christoffel(pus: &PusLeg, ld: &LegData, v: &Vector3<f64>) -> Vector3<f64> {
+    let Coefficients { a1, b1, .. } = Coefficients::new(pus);
+    (ld.gradient_b * a1 + pus.rail.direction_b * b1) * ld.gradient_rate_b.dot(v)
 }
 
 /// Effective inertia `A₁ g gᵀ + B₁ (g aᵀ + a gᵀ) + C₁ E` [kg], from eq. (5).

@@ -96,6 +96,21 @@ impl UpsLeg {
     pub fn parameters(&self) -> &[f64] {
         &self.parameters
     }
+
+    /// The same leg with every mass and inertia (the drive's included) scaled by `s` [-].
+    pub fn with_inertia_scaled(&self, s: f64) -> Self {
+        let scale = |b: &LegBody| LegBody {
+            mass_kg: b.mass_kg * s,
+            transverse_inertia_kg_m2: b.transverse_inertia_kg_m2 * s,
+            ..*b
+        };
+        Self::new(
+            self.base_joint_b_m,
+            scale(&self.lower),
+            scale(&self.upper),
+            self.reflected_mass_kg * s,
+        )
+    }
 }
 
 /// The coefficients of eqs. (4)–(6) at leg length `l`.
@@ -257,6 +272,36 @@ pub fn joint_regressor(
     y.set_column(4, &(-across(&u, gravity) * inv));
     y.set_column(5, &(u * qdd));
     y
+}
+
+/// The force of gravity on the leg's bodies as seen at the platform joint,
+/// `∂V/∂a = −γ g − γ' (g·L) u` [N], eq. (6) at rest.
+pub fn gravity_force(ups: &UpsLeg, ld: &LegData, gravity: &Vector3<f64>) -> Vector3<f64> {
+    let Coefficients {
+        gamma, gamma_prime, ..
+    } = Coefficients::new(ups, ld);
+    -(gravity * gamma) - ld.axis_b * (gamma_prime * gravity.dot(&ld.link_b_m))
+}
+
+/// The Christoffel form `Γ(ȧ, v)` of the leg's inertia [N]: symmetric in
+/// `ȧ` and `v`, `C_l(a, ȧ)·v` for the Christoffel matrix `C_l` (so that
+/// `Ṁ_l − 2C_l` is skew), and `Γ(ȧ, ȧ)` the velocity terms of eq. (6). With
+/// `M_l = β E + (α − β) u uᵀ` and `β = β(l)`, `∂l/∂a = u`, `∂u/∂a = P⊥/l`:
+///
+/// ```text
+/// (9) Γ(ȧ, v) = (α − β) u (u̇·v) − ½ β' l̇ (u·v) u + ½ β' (l̇ v + (u·v) ȧ − (v·ȧ) u)
+/// ```
+pub fn christoffel(ups: &UpsLeg, ld: &LegData, qd: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    let (u, ud, ad) = (ld.axis_b, ld.axis_rate_b, ld.joint_velocity_b_m_s);
+    let Coefficients {
+        alpha,
+        beta,
+        beta_prime,
+        ..
+    } = Coefficients::new(ups, ld);
+    let uv = u.dot(v);
+    u * ((alpha - beta) * ud.dot(v) - 0.5 * beta_prime * (qd * uv + v.dot(&ad)))
+        + (v * qd + ad * uv) * (0.5 * beta_prime)
 }
 
 /// Effective inertia `α u uᵀ + β P⊥` [kg], eq. (4).

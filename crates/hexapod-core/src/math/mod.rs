@@ -4,6 +4,20 @@
 
 pub mod so3;
 
+use nalgebra::{SMatrix, Vector3};
+
+/// `I·w = inertia_map(w)·[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` for a symmetric tensor
+/// `I`: the linear map from the six entries of an inertia tensor to its
+/// product with `w`.
+#[inline]
+pub fn inertia_map(w: &Vector3<f64>) -> SMatrix<f64, 3, 6> {
+    SMatrix::<f64, 3, 6>::new(
+        w.x, 0.0, 0.0, w.y, w.z, 0.0, //
+        0.0, w.y, 0.0, w.x, 0.0, w.z, //
+        0.0, 0.0, w.z, 0.0, w.x, w.y,
+    )
+}
+
 /// `sgn` with `sgn(0) = 0`.
 #[inline]
 pub fn sign(x: f64) -> f64 {

@@ -100,6 +100,111 @@ pub fn rotation_matrix_zyx(rpy: &Vector3<f64>) -> Matrix3<f64> {
     (rz * ry * rx).into_inner()
 }
 
+/// A convention of Euler angles `η = [η₁, η₂, η₃]` [rad] for laws written in
+/// pose coordinates: hexapod's Z-Y-X (`R = Rz(η₃)·Ry(η₂)·Rx(η₁)`, roll, pitch,
+/// yaw; Wu & Gu's eq. 1) or X-Y-Z (`R = Rx(η₁)·Ry(η₂)·Rz(η₃)`, the convention of
+/// Iqbal & Bhatti's appendix). Both are singular where `cos η₂ = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Euler {
+    /// `R = Rz(η₃)·Ry(η₂)·Rx(η₁)`.
+    Zyx,
+    /// `R = Rx(η₁)·Ry(η₂)·Rz(η₃)`.
+    Xyz,
+}
+
+impl Euler {
+    /// The rotation of angles `eta` [rad].
+    pub fn rotation(self, eta: &Vector3<f64>) -> UnitQuaternion<f64> {
+        match self {
+            Euler::Zyx => rotation_from_rpy(eta),
+            Euler::Xyz => {
+                let rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), eta.x);
+                let ry = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), eta.y);
+                let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), eta.z);
+                rx * ry * rz
+            }
+        }
+    }
+
+    /// The angles [rad] of a rotation, `η₂` in [−π/2, π/2].
+    pub fn angles(self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        match self {
+            Euler::Zyx => rpy_from_rotation(q),
+            Euler::Xyz => {
+                // R = [[cβcγ, −cβsγ, sβ], [·, ·, −sαcβ], [·, ·, cαcβ]]
+                let r = q.to_rotation_matrix().into_inner();
+                Vector3::new(
+                    (-r[(1, 2)]).atan2(r[(2, 2)]),
+                    r[(0, 2)].clamp(-1.0, 1.0).asin(),
+                    (-r[(0, 1)]).atan2(r[(0, 0)]),
+                )
+            }
+        }
+    }
+
+    /// The matrix `E(η)` with `ω = E·η̇` (ω of {P} in {B}, in {B}).
+    pub fn rate_matrix(self, eta: &Vector3<f64>) -> Matrix3<f64> {
+        match self {
+            Euler::Zyx => euler_rate_matrix(eta),
+            Euler::Xyz => {
+                // ω = x̂ α̇ + Rx(α) ŷ β̇ + Rx(α)Ry(β) ẑ γ̇
+                let (sa, ca) = eta.x.sin_cos();
+                let (sb, cb) = eta.y.sin_cos();
+                Matrix3::new(1.0, 0.0, sb, 0.0, ca, -sa * cb, 0.0, sa, ca * cb)
+            }
+        }
+    }
+
+    /// The time derivative `Ė` along the rates `rates` [rad/s].
+    pub fn rate_matrix_derivative(self, eta: &Vector3<f64>, rates: &Vector3<f64>) -> Matrix3<f64> {
+        match self {
+            Euler::Zyx => euler_rate_matrix_derivative(eta, rates),
+            Euler::Xyz => {
+                let (sa, ca) = eta.x.sin_cos();
+                let (sb, cb) = eta.y.sin_cos();
+                let (da, db) = (rates.x, rates.y);
+                Matrix3::new(
+                    0.0,
+                    0.0,
+                    cb * db,
+                    0.0,
+                    -sa * da,
+                    -ca * cb * da + sa * sb * db,
+                    0.0,
+                    ca * da,
+                    -sa * cb * da - ca * sb * db,
+                )
+            }
+        }
+    }
+
+    /// The rates `η̇` [rad/s] of the angular velocity `omega_bp_b` [rad/s], or
+    /// the singularity where `cos η₂` vanishes.
+    pub fn rates_from_angular_velocity(
+        self,
+        eta: &Vector3<f64>,
+        omega_bp_b: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, EulerSingularity> {
+        match self {
+            Euler::Zyx => euler_rates_from_angular_velocity(eta, omega_bp_b),
+            Euler::Xyz => {
+                let (sa, ca) = eta.x.sin_cos();
+                let (sb, cb) = eta.y.sin_cos();
+                if cb.abs() < EULER_SINGULARITY_COS {
+                    return Err(EulerSingularity { pitch_rad: eta.y });
+                }
+                let w = omega_bp_b;
+                let gamma_rate = (-sa * w.y + ca * w.z) / cb;
+                Ok(Vector3::new(
+                    w.x - sb * gamma_rate,
+                    ca * w.y + sa * w.z,
+                    gamma_rate,
+                ))
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -142,6 +247,40 @@ mod tests {
         let fd = (euler_rate_matrix(&(rpy + rate * h)) - euler_rate_matrix(&(rpy - rate * h)))
             / (2.0 * h);
         assert!((fd - euler_rate_matrix_derivative(&rpy, &rate)).amax() < 1e-9);
+    }
+
+    /// The X-Y-Z convention: its rotation is the product `Rx·Ry·Rz`, its
+    /// angles invert it, and its rate matrix, derivative and inverse match
+    /// differences as the Z-Y-X ones do (same tolerances).
+    #[test]
+    fn xyz_convention_is_consistent() {
+        let eta = Vector3::new(0.3, -0.6, 1.1);
+        let rate = Vector3::new(0.5, -0.8, 0.4);
+        let rx = Rotation3::from_axis_angle(&Vector3::x_axis(), eta.x);
+        let ry = Rotation3::from_axis_angle(&Vector3::y_axis(), eta.y);
+        let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), eta.z);
+        let q = Euler::Xyz.rotation(&eta);
+        assert!((q.to_rotation_matrix().into_inner() - (rx * ry * rz).into_inner()).amax() < TOL);
+        assert!((Euler::Xyz.angles(&q) - eta).amax() < TOL);
+        let h = 1e-6;
+        let mat = |e: &Vector3<f64>| Euler::Xyz.rotation(e).to_rotation_matrix().into_inner();
+        let w =
+            (mat(&(eta + rate * h)) - mat(&(eta - rate * h))) / (2.0 * h) * mat(&eta).transpose();
+        let omega_fd = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+        let omega = Euler::Xyz.rate_matrix(&eta) * rate;
+        assert!((omega - omega_fd).amax() < 1e-9);
+        let back = Euler::Xyz
+            .rates_from_angular_velocity(&eta, &omega)
+            .unwrap();
+        assert!((back - rate).amax() < TOL);
+        let fd = (Euler::Xyz.rate_matrix(&(eta + rate * h))
+            - Euler::Xyz.rate_matrix(&(eta - rate * h)))
+            / (2.0 * h);
+        assert!((fd - Euler::Xyz.rate_matrix_derivative(&eta, &rate)).amax() < 1e-9);
+        let singular = Vector3::new(0.2, std::f64::consts::FRAC_PI_2, 0.1);
+        assert!(Euler::Xyz
+            .rates_from_angular_velocity(&singular, &Vector3::x())
+            .is_err());
     }
 
     #[test]

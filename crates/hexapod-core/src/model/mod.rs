@@ -1,8 +1,8 @@
 //! The mechanism model: immutable, validated, made only from a model file.
 //!
 //! A [`Model`] holds geometry, inertia, limits, drives and friction. Everything
-//! a computation writes goes into a [`crate::Data`] made by `Model::make_data`.
-//! Reading a file end to end (`Model::load`) lives in `crate::load`, above the
+//! a computation writes goes into a `Data` made by `Model::make_data`.
+//! Reading a file end to end (`Model::load`) lives in `load.rs`, above the
 //! kinematics it needs to check the home pose; this module needs none of them.
 
 mod error;
@@ -26,6 +26,40 @@ use crate::pose::Pose;
 
 /// Number of legs of every mechanism hexapod models.
 pub const LEGS: usize = 6;
+
+/// How a model believed by a controller differs from the real one: factors
+/// on the platform's mass, on its centre of mass (its distance from the {P}
+/// origin), on its inertia about the centre of mass, and on every leg body's
+/// mass and inertia (the drives' reflected masses included). All 1: the model itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Belief {
+    /// Factor on the platform's mass [-].
+    pub mass_scale: f64,
+    /// Factor on the platform's centre of mass [-] (0: at the {P} origin).
+    pub com_scale: f64,
+    /// Factor on the platform's inertia about its centre of mass [-].
+    pub inertia_scale: f64,
+    /// Factor on every leg's masses and inertias [-] (0: massless legs).
+    pub legs_scale: f64,
+}
+
+impl Default for Belief {
+    fn default() -> Self {
+        Self {
+            mass_scale: 1.0,
+            com_scale: 1.0,
+            inertia_scale: 1.0,
+            legs_scale: 1.0,
+        }
+    }
+}
+
+impl Belief {
+    /// Whether this belief is the model itself.
+    pub fn is_exact(&self) -> bool {
+        *self == Self::default()
+    }
+}
 
 static NEXT_MODEL_ID: AtomicU64 = AtomicU64::new(1);
 
@@ -61,6 +95,23 @@ impl Model {
         let mut model = self.clone();
         for (leg, f) in model.legs.iter_mut().zip(friction) {
             leg.friction = f;
+        }
+        model.id = NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed);
+        model
+    }
+
+    /// A copy of this model as a controller may believe it to be
+    /// (`belief`): the platform's mass, centre of mass and inertia and every
+    /// leg's masses scaled. Not validated — a belief may be a point mass, or
+    /// massless legs — so it is for controllers' models, never for a plant.
+    pub fn believed(&self, belief: &Belief) -> Model {
+        let mut model = self.clone();
+        let p = &mut model.platform;
+        p.mass_kg *= belief.mass_scale;
+        p.com_m *= belief.com_scale;
+        p.inertia_com_kg_m2 *= belief.inertia_scale;
+        for leg in model.legs.iter_mut() {
+            leg.kind = crate::leg::with_inertia_scaled(&leg.kind, belief.legs_scale);
         }
         model.id = NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed);
         model

@@ -1,6 +1,6 @@
 //! Raw model file → [`Model`]: the only place a `Model` is made. Every check
 //! names the file, the key path, the value found and what was expected. The
-//! checks that need the kinematics (the home pose) follow in `crate::load`.
+//! checks that need the kinematics (the home pose) follow in `load.rs`.
 
 use std::path::Path;
 
@@ -101,7 +101,7 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<ModelFile, ModelError> {
     })
 }
 
-/// Raw file → validated model (its home pose not yet checked: `crate::load`).
+/// Raw file → validated model (its home pose not yet checked: `load.rs`).
 pub(crate) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelError> {
     let ck = Checker::new(path);
     if file.name.trim().is_empty() {

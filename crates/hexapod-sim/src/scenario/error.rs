@@ -26,12 +26,14 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value is out of range or inconsistent.
-    #[error("scenario file '{path}': key `{key}` = {value}: expected {expected}")]
+    #[error("scenario file '{path}': key `{key}`{} = {value}: expected {expected}", line.map(|l| format!(" (line {l})")).unwrap_or_default())]
     Invalid {
         /// The file.
         path: PathBuf,
         /// The key path.
         key: String,
+        /// The line of the key, where it is known.
+        line: Option<usize>,
         /// The value found.
         value: String,
         /// What it must be.

@@ -2,6 +2,7 @@
 //! exactly. Every key is documented in `docs/scenario-format.md`.
 
 use serde::Deserialize;
+use toml::Spanned;
 
 /// The whole scenario file.
 #[derive(Debug, Clone, Deserialize)]
@@ -24,10 +25,15 @@ pub struct ScenarioFile {
     pub rates: RatesFile,
     /// The reference motion.
     pub trajectory: TrajectoryFile,
-    /// The controller and its gains (or give `[[controllers]]`).
-    pub controller: Option<ControllerFile>,
+    /// The controller and its gains (or give `[[controllers]]`): `kind`,
+    /// `label`, `belief` and the kind's own keys, read by the controller
+    /// (`hexapod_control::registry`); the span gives error lines.
+    pub controller: Option<Spanned<toml::Table>>,
     /// Several controllers, each run on the same plant and reference.
-    pub controllers: Option<Vec<ControllerFile>>,
+    pub controllers: Option<Vec<Spanned<toml::Table>>>,
+    /// Put this scenario's runs in the report's comparison of controllers.
+    #[serde(default)]
+    pub comparison: bool,
     /// What the controller does not know.
     #[serde(default)]
     pub plant: PlantFile,
@@ -120,62 +126,19 @@ pub struct ConstantFile {
     pub offset: [f64; 6],
 }
 
-/// `[controller]`: `kind` selects the law; the other keys are its gains.
-#[derive(Debug, Clone, Deserialize)]
+/// `[belief]` of a controller: how the model it believes in differs from
+/// the scenario's (factors, each default 1).
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ControllerFile {
-    /// `"joint-pd"` or `"computed-torque"`.
-    pub kind: String,
-    /// Name of this run in outputs; default the controller's own name.
-    pub label: Option<String>,
-    /// joint-pd: stiffness [N/m].
-    pub stiffness_n_m: Option<f64>,
-    /// joint-pd: damping [N·s/m].
-    pub damping_n_s_m: Option<f64>,
-    /// joint-pd: add gravity compensation; default true.
-    pub gravity_compensation: Option<bool>,
-    /// computed-torque: closed-loop natural frequency [Hz].
-    pub natural_frequency_hz: Option<f64>,
-    /// computed-torque: damping ratio; default 1.
-    pub damping_ratio: Option<f64>,
-    /// computed-torque: evaluate at the middle of the hold; default true.
-    pub hold_compensation: Option<bool>,
-    /// computed-torque: compensate the model's friction; default true.
-    pub friction_compensation: Option<bool>,
-    /// direct-sliding-mode, adaptive-sliding: `Λ = λ·E₆` [1/s].
-    pub lambda_per_s: Option<f64>,
-    /// direct-sliding-mode: `K_d` [m/s², rad/s²].
-    pub switching_gain: Option<f64>,
-    /// direct-sliding-mode: `"sign"` or `"sat"`.
-    pub switching: Option<String>,
-    /// direct-sliding-mode (with sat), adaptive-sliding: the layer `δ` or `Φ`.
-    pub boundary_layer: Option<f64>,
-    /// adaptive-sliding: bound on the friction error `p̃_r` [N].
-    pub friction_bound_n: Option<f64>,
-    /// adaptive-sliding: bound on the disturbance `D̃`.
-    pub disturbance_bound: Option<f64>,
-    /// adaptive-sliding: reaching speed `η`.
-    pub reaching: Option<f64>,
-    /// adaptive-sliding: `K_D`.
-    pub damping: Option<f64>,
-    /// adaptive-sliding: `Γ`.
-    pub adaptation_gain: Option<f64>,
-    /// adaptive-sliding: σ-modification.
-    pub sigma: Option<f64>,
-    /// adaptive-sliding: include the sliding term `F_s`; default true.
-    pub robust: Option<bool>,
-    /// adaptive-sliding: `K_D` during the initial identification.
-    pub identification_damping: Option<f64>,
-    /// adaptive-sliding: how long the initial identification lasts [s].
-    pub identification_duration_s: Option<f64>,
-    /// adaptive-sliding: `p̂_a0 = [m, Ixx, Iyy, Izz, m·r_z, m·r_z²]`; default zero.
-    pub initial_estimates: Option<[f64; 6]>,
-    /// adaptive-sliding: `"paper"` (11) or `"least-squares"` (ours); default paper.
-    pub adaptation: Option<String>,
-    /// adaptive-sliding with least squares: filter cut-off [Hz]; default 2.
-    pub identification_filter_hz: Option<f64>,
-    /// adaptive-sliding with least squares: initial covariance; default 1e4.
-    pub initial_covariance: Option<f64>,
+pub struct BeliefFile {
+    /// Factor on the platform's mass.
+    pub mass_scale: Option<f64>,
+    /// Factor on the platform's centre of mass (0: at the {P} origin).
+    pub com_scale: Option<f64>,
+    /// Factor on the platform's inertia about its centre of mass.
+    pub inertia_scale: Option<f64>,
+    /// Factor on every leg's masses and inertias (0: massless legs).
+    pub legs_scale: Option<f64>,
 }
 
 /// `[plant]`.

@@ -8,11 +8,10 @@ mod validate;
 
 use std::path::{Path, PathBuf};
 
-use hexapod_control::{
-    AdaptiveSliding, AdaptiveSlidingGains, ComputedTorque, ComputedTorqueGains, Controller,
-    DirectSlidingMode, DirectSlidingModeGains, JointPd, JointPdGains,
-};
-use hexapod_core::Model;
+use std::sync::Arc;
+
+use hexapod_control::{Controller, ControllerConfig};
+use hexapod_core::{Belief, Model};
 use nalgebra::Vector6;
 
 pub use error::ScenarioError;
@@ -23,53 +22,34 @@ use crate::plant::{Plant, WrenchEvent};
 use crate::sensor::SensorSpec;
 use crate::trajectory::Trajectory;
 
-/// Which controller a scenario runs, with its gains.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ControllerSpec {
-    /// `kind = "joint-pd"`.
-    JointPd(JointPdGains),
-    /// `kind = "computed-torque"`.
-    ComputedTorque(ComputedTorqueGains),
-    /// `kind = "direct-sliding-mode"` (Iqbal & Bhatti).
-    DirectSlidingMode(DirectSlidingModeGains),
-    /// `kind = "adaptive-sliding"` (Wu & Gu), with the initial estimates.
-    AdaptiveSliding(AdaptiveSlidingGains, Vector6<f64>),
-}
-
-impl ControllerSpec {
-    /// A fresh controller that knows `model` (the scenario's nominal model).
-    pub fn build(&self, model: &Model) -> Box<dyn Controller> {
-        match self {
-            ControllerSpec::JointPd(g) => Box::new(JointPd::new(model, *g)),
-            ControllerSpec::ComputedTorque(g) => Box::new(ComputedTorque::new(model, *g)),
-            ControllerSpec::DirectSlidingMode(g) => Box::new(DirectSlidingMode::new(model, *g)),
-            ControllerSpec::AdaptiveSliding(g, p0) => {
-                Box::new(AdaptiveSliding::new(model, *g, *p0))
-            }
-        }
-    }
-
-    /// The `kind` key of this controller.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            ControllerSpec::JointPd(_) => "joint-pd",
-            ControllerSpec::ComputedTorque(_) => "computed-torque",
-            ControllerSpec::DirectSlidingMode(_) => "direct-sliding-mode",
-            ControllerSpec::AdaptiveSliding(..) => "adaptive-sliding",
-        }
-    }
-}
-
-/// One controller of a scenario, with the name its run goes by.
-#[derive(Debug, Clone, PartialEq)]
+/// One controller of a scenario: what it is (its validated configuration,
+/// from `hexapod_control::registry`), what it believes the mechanism is, and
+/// the name its run goes by.
+#[derive(Debug, Clone)]
 pub struct ControllerEntry {
     /// Name of the run in outputs (the `label` key, else the controller's name).
     pub label: String,
-    /// The controller and its gains.
-    pub spec: ControllerSpec,
+    /// The controller's settings; they build it.
+    pub config: Arc<dyn ControllerConfig>,
+    /// How the model the controller believes in differs from the scenario's.
+    pub belief: Belief,
 }
 
 impl ControllerEntry {
+    /// A fresh controller believing in `model` as `belief` changes it.
+    pub fn build(&self, model: &Model) -> Box<dyn Controller> {
+        if self.belief.is_exact() {
+            self.config.build(model)
+        } else {
+            self.config.build(&model.believed(&self.belief))
+        }
+    }
+
+    /// The `kind` key of the controller.
+    pub fn kind(&self) -> &'static str {
+        self.config.kind()
+    }
+
     /// A folder name for this run: the label in lowercase with every run of
     /// other characters than letters and digits turned into one `-`.
     pub fn slug(&self) -> String {
@@ -119,6 +99,8 @@ pub struct Scenario {
     pub trajectory: Trajectory,
     /// The controllers to run, each on its own copy of the plant.
     pub controllers: Vec<ControllerEntry>,
+    /// Whether the report compares this scenario's runs side by side.
+    pub comparison: bool,
     /// The plant's true model from each time on [s], the first from 0.
     pub plant_phases: Vec<(f64, Model)>,
     /// Plant friction.
@@ -152,17 +134,12 @@ impl Scenario {
     pub fn from_toml_str(text: &str, path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
         let path = path.as_ref();
         let file = validate::parse(text, path)?;
-        validate::validate(&file, path)
+        validate::validate(&file, path, text)
     }
 
     /// The first (often the only) controller.
-    pub fn controller(&self) -> &ControllerSpec {
-        &self.controllers[0].spec
-    }
-
-    /// The first controller, to change its gains.
-    pub fn controller_mut(&mut self) -> &mut ControllerSpec {
-        &mut self.controllers[0].spec
+    pub fn controller(&self) -> &ControllerEntry {
+        &self.controllers[0]
     }
 
     /// Control period [s].

@@ -3,20 +3,19 @@
 
 use std::path::Path;
 
-use hexapod_control::adaptive_sliding::Adaptation;
-use hexapod_control::identification::LeastSquaresSettings;
-use hexapod_control::{
-    AdaptiveSlidingGains, ComputedTorqueGains, DirectSlidingModeGains, JointPdGains, Switching,
-};
-use hexapod_core::dynamics::{self, FrictionMode};
+use std::ops::Range;
+use std::sync::Arc;
+
+use hexapod_control::{registry, ConfigError};
+use hexapod_core::dynamics;
 use hexapod_core::input::{parse_toml, Checker, InvalidInput};
 use hexapod_core::kinematics::{inverse_position, out_of_range};
 use hexapod_core::model::{JointFriction, RigidInertia};
 use hexapod_core::Model;
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use super::file::{ControllerFile, ScenarioFile, TrajectoryFile};
-use super::{ControllerSpec, Limits, Scenario, ScenarioError};
+use super::file::{BeliefFile, ScenarioFile, TrajectoryFile};
+use super::{ControllerEntry, Limits, Scenario, ScenarioError};
 use crate::actuator::ActuatorModel;
 use crate::friction::PlantFriction;
 use crate::plant::WrenchEvent;
@@ -37,6 +36,7 @@ impl InvalidInput for ScenarioError {
         ScenarioError::Invalid {
             path: path.to_path_buf(),
             key: key.to_string(),
+            line: None,
             value,
             expected: expected.to_string(),
         }
@@ -51,19 +51,11 @@ impl InvalidInput for ScenarioError {
     }
 }
 
-/// A gain a controller kind cannot do without.
-fn required(ck: &Ck, key: &str, v: Option<f64>, kind: &str) -> Result<f64, ScenarioError> {
-    let x = v.ok_or_else(|| {
-        ck.invalid(
-            key,
-            "missing",
-            &format!("a value: a {kind} controller needs it"),
-        )
-    })?;
-    ck.positive(key, x)
-}
-
-pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, ScenarioError> {
+pub(super) fn validate(
+    file: &ScenarioFile,
+    path: &Path,
+    text: &str,
+) -> Result<Scenario, ScenarioError> {
     let ck = Ck::new(path);
     let name = match &file.name {
         Some(n) if !n.trim().is_empty() => n.clone(),
@@ -93,7 +85,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
 
     let trajectory = trajectory(&ck, &file.trajectory, &model)?;
     check_reference_in_range(&ck, &model, &trajectory, duration_s)?;
-    let raw_controllers: Vec<(String, &ControllerFile)> =
+    let tables: Vec<(String, &toml::Spanned<toml::Table>)> =
         match (&file.controller, &file.controllers) {
             (Some(c), None) => vec![("controller".to_string(), c)],
             (None, Some(list)) if !list.is_empty() => list
@@ -109,27 +101,17 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
                 ))
             }
         };
-    let mut controllers = Vec::new();
-    for (key, c) in raw_controllers {
-        let spec = controller(&ck, &key, c)?;
-        let label = match &c.label {
-            Some(l) if !l.trim().is_empty() => l.clone(),
-            Some(_) => {
-                return Err(ck.invalid(&format!("{key}.label"), "\"\"", "a non-empty label"))
-            }
-            None => spec.build(&model).name().to_string(),
-        };
-        if controllers
-            .iter()
-            .any(|e: &super::ControllerEntry| e.label == label)
-        {
+    let mut controllers: Vec<ControllerEntry> = Vec::new();
+    for (key, table) in tables {
+        let entry = controller(path, text, &key, table)?;
+        if controllers.iter().any(|e| e.label == entry.label) {
             return Err(ck.invalid(
                 &format!("{key}.label"),
-                format!("\"{label}\""),
+                format!("\"{}\"", entry.label),
                 "a label no other controller has",
             ));
         }
-        controllers.push(super::ControllerEntry { label, spec });
+        controllers.push(entry);
     }
     let plant_phases = payloads(&ck, file, &model)?;
 
@@ -254,6 +236,7 @@ pub(super) fn validate(file: &ScenarioFile, path: &Path) -> Result<Scenario, Sce
         substeps: substeps as usize,
         trajectory,
         controllers,
+        comparison: file.comparison,
         plant_phases,
         friction,
         actuator,
@@ -328,14 +311,6 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
     })
 }
 
-/// The pose of pose coordinates `x = [p; rpy]`.
-fn pose_of(x: &Vector6<f64>) -> hexapod_core::Pose {
-    hexapod_core::Pose::from_rpy(
-        Vector3::new(x[0], x[1], x[2]),
-        Vector3::new(x[3], x[4], x[5]),
-    )
-}
-
 /// The reference must be reachable by every leg and keep every joint inside
 /// its range for the whole run.
 fn check_reference_in_range(
@@ -349,7 +324,9 @@ fn check_reference_in_range(
     for k in 0..=steps {
         let t = (k as f64 * RANGE_CHECK_STEP_S).min(duration_s);
         let (x, _, _) = traj.evaluate(t);
-        if let Err(e) = inverse_position(model, &mut data, &pose_of(&x)) {
+        if let Err(e) =
+            inverse_position(model, &mut data, &hexapod_core::Pose::from_coordinates(&x))
+        {
             return Err(ck.invalid(
                 "trajectory",
                 format!("a pose at t = {t:.3} s where {e}"),
@@ -380,7 +357,7 @@ fn check_start(
     offset: &Vector6<f64>,
 ) -> Result<(), ScenarioError> {
     let (x0, _, _) = traj.evaluate(0.0);
-    let pose = pose_of(&(x0 + offset));
+    let pose = hexapod_core::Pose::from_coordinates(&(x0 + offset));
     let mut data = plant.make_data();
     if let Err(e) = dynamics::static_forces(plant, &mut data, &pose) {
         return Err(ck.invalid(
@@ -399,233 +376,134 @@ fn check_start(
     Ok(())
 }
 
-/// The keys a controller table may hold beside `kind` and `label`, and
-/// whether each is set.
-fn given_keys(c: &ControllerFile) -> [(&'static str, bool); 24] {
-    [
-        ("stiffness_n_m", c.stiffness_n_m.is_some()),
-        ("damping_n_s_m", c.damping_n_s_m.is_some()),
-        ("gravity_compensation", c.gravity_compensation.is_some()),
-        ("natural_frequency_hz", c.natural_frequency_hz.is_some()),
-        ("damping_ratio", c.damping_ratio.is_some()),
-        ("hold_compensation", c.hold_compensation.is_some()),
-        ("friction_compensation", c.friction_compensation.is_some()),
-        ("lambda_per_s", c.lambda_per_s.is_some()),
-        ("switching_gain", c.switching_gain.is_some()),
-        ("switching", c.switching.is_some()),
-        ("boundary_layer", c.boundary_layer.is_some()),
-        ("friction_bound_n", c.friction_bound_n.is_some()),
-        ("disturbance_bound", c.disturbance_bound.is_some()),
-        ("reaching", c.reaching.is_some()),
-        ("damping", c.damping.is_some()),
-        ("adaptation_gain", c.adaptation_gain.is_some()),
-        ("sigma", c.sigma.is_some()),
-        ("robust", c.robust.is_some()),
-        ("identification_damping", c.identification_damping.is_some()),
-        (
-            "identification_duration_s",
-            c.identification_duration_s.is_some(),
-        ),
-        ("initial_estimates", c.initial_estimates.is_some()),
-        ("adaptation", c.adaptation.is_some()),
-        (
-            "identification_filter_hz",
-            c.identification_filter_hz.is_some(),
-        ),
-        ("initial_covariance", c.initial_covariance.is_some()),
-    ]
+/// The line (1-based) of `key` in the table whose header spans `span` of
+/// `text` (its keys run to the next header), or the header's line.
+fn key_line(text: &str, span: &Range<usize>, key: &str) -> usize {
+    let start = span.start.min(text.len());
+    let header_line = text[..start].matches('\n').count() + 1;
+    let name = key.split(['.', '[']).next().unwrap_or("");
+    text[start..]
+        .lines()
+        .enumerate()
+        .skip(1)
+        .take_while(|(_, l)| !l.trim_start().starts_with('['))
+        .find(|(_, l)| {
+            l.trim_start()
+                .strip_prefix(name)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+        })
+        .map(|(k, _)| header_line + k)
+        .unwrap_or(header_line)
 }
 
-fn controller(ck: &Ck, key: &str, c: &ControllerFile) -> Result<ControllerSpec, ScenarioError> {
-    let k = |name: &str| format!("{key}.{name}");
-    let allowed: &[&str] = match c.kind.as_str() {
-        "joint-pd" => &["stiffness_n_m", "damping_n_s_m", "gravity_compensation"],
-        "computed-torque" => &[
-            "natural_frequency_hz",
-            "damping_ratio",
-            "hold_compensation",
-            "friction_compensation",
-        ],
-        "direct-sliding-mode" => &[
-            "lambda_per_s",
-            "switching_gain",
-            "switching",
-            "boundary_layer",
-        ],
-        "adaptive-sliding" => &[
-            "lambda_per_s",
-            "boundary_layer",
-            "friction_bound_n",
-            "disturbance_bound",
-            "reaching",
-            "damping",
-            "adaptation_gain",
-            "sigma",
-            "robust",
-            "identification_damping",
-            "identification_duration_s",
-            "initial_estimates",
-            "adaptation",
-            "identification_filter_hz",
-            "initial_covariance",
-        ],
-        other => return Err(ck.invalid(
-            &k("kind"),
-            format!("\"{other}\""),
-            "\"joint-pd\", \"computed-torque\", \"direct-sliding-mode\" or \"adaptive-sliding\"",
-        )),
+/// One controller table: `kind` and `label`, its `[belief]`, and the rest
+/// read by the controller itself. Errors name `key.` and the line.
+fn controller(
+    path: &Path,
+    text: &str,
+    key: &str,
+    spanned: &toml::Spanned<toml::Table>,
+) -> Result<ControllerEntry, ScenarioError> {
+    let span = spanned.span();
+    let mut table = spanned.get_ref().clone();
+    let at = |inner: &str, value: String, expected: String| ScenarioError::Invalid {
+        path: path.to_path_buf(),
+        key: format!("{key}.{inner}"),
+        line: Some(key_line(text, &span, inner)),
+        value,
+        expected,
     };
-    let kind = c.kind.as_str();
-    for (name, set) in given_keys(c) {
-        if set && !allowed.contains(&name) {
-            return Err(ck.invalid(
-                &k(name),
-                "given",
-                &format!("no such key for a {kind} controller"),
-            ));
+    let kind = match table.remove("kind") {
+        Some(toml::Value::String(k)) => k,
+        Some(other) => {
+            return Err(at(
+                "kind",
+                other.to_string(),
+                "a string naming the controller".into(),
+            ))
         }
-    }
-    let opt =
-        |name: &str, v: Option<f64>, default: f64| ck.positive(&k(name), v.unwrap_or(default));
-    let spec = match kind {
-        "joint-pd" => ControllerSpec::JointPd(JointPdGains {
-            stiffness_n_m: required(ck, &k("stiffness_n_m"), c.stiffness_n_m, kind)?,
-            damping_n_s_m: ck.non_negative(
-                &k("damping_n_s_m"),
-                c.damping_n_s_m.ok_or_else(|| {
-                    ck.invalid(
-                        &k("damping_n_s_m"),
-                        "missing",
-                        "a value: a joint-pd controller needs it",
-                    )
-                })?,
-            )?,
-            gravity_compensation: c.gravity_compensation.unwrap_or(true),
-        }),
-        "computed-torque" => ControllerSpec::ComputedTorque(ComputedTorqueGains {
-            natural_frequency_hz: required(
-                ck,
-                &k("natural_frequency_hz"),
-                c.natural_frequency_hz,
-                kind,
-            )?,
-            damping_ratio: opt("damping_ratio", c.damping_ratio, 1.0)?,
-            hold_compensation: c.hold_compensation.unwrap_or(true),
-            friction: if c.friction_compensation.unwrap_or(true) {
-                FrictionMode::Included
-            } else {
-                FrictionMode::Excluded
-            },
-        }),
-        "direct-sliding-mode" => {
-            let switching = match c.switching.as_deref().unwrap_or("sat") {
-                "sign" => {
-                    if c.boundary_layer.is_some() {
-                        return Err(ck.invalid(
-                            &k("boundary_layer"),
-                            "given",
-                            "no boundary layer with switching = \"sign\"",
-                        ));
-                    }
-                    Switching::Sign
-                }
-                "sat" => Switching::Saturation {
-                    boundary_layer: opt("boundary_layer", c.boundary_layer, 0.01)?,
-                },
-                other => {
-                    return Err(ck.invalid(
-                        &k("switching"),
-                        format!("\"{other}\""),
-                        "\"sign\" or \"sat\"",
-                    ))
-                }
-            };
-            ControllerSpec::DirectSlidingMode(DirectSlidingModeGains {
-                lambda: required(ck, &k("lambda_per_s"), c.lambda_per_s, kind)?,
-                switching_gain: required(ck, &k("switching_gain"), c.switching_gain, kind)?,
-                switching,
-            })
-        }
-        _ => {
-            let paper = AdaptiveSlidingGains::paper();
-            let identification = match (c.identification_damping, c.identification_duration_s) {
-                (Some(d), Some(t)) => Some((
-                    ck.positive(&k("identification_damping"), d)?,
-                    ck.positive(&k("identification_duration_s"), t)?,
-                )),
-                (None, None) => None,
-                _ => {
-                    return Err(ck.invalid(
-                        &k("identification_damping"),
-                        "one of the pair",
-                        "both identification_damping and identification_duration_s, or neither",
-                    ))
-                }
-            };
-            let p0 = ck.vector6(
-                &k("initial_estimates"),
-                c.initial_estimates.unwrap_or([0.0; 6]),
-            )?;
-            let adaptation = match c.adaptation.as_deref().unwrap_or("paper") {
-                "paper" => {
-                    for (name, set) in [
-                        (
-                            "identification_filter_hz",
-                            c.identification_filter_hz.is_some(),
-                        ),
-                        ("initial_covariance", c.initial_covariance.is_some()),
-                    ] {
-                        if set {
-                            return Err(ck.invalid(
-                                &k(name),
-                                "given",
-                                "only with adaptation = \"least-squares\"",
-                            ));
-                        }
-                    }
-                    Adaptation::Paper
-                }
-                "least-squares" => Adaptation::LeastSquares(LeastSquaresSettings {
-                    filter_hz: opt("identification_filter_hz", c.identification_filter_hz, 2.0)?,
-                    initial_covariance: opt("initial_covariance", c.initial_covariance, 1e4)?,
-                }),
-                other => {
-                    return Err(ck.invalid(
-                        &k("adaptation"),
-                        format!("\"{other}\""),
-                        "\"paper\" or \"least-squares\"",
-                    ))
-                }
-            };
-            ControllerSpec::AdaptiveSliding(
-                AdaptiveSlidingGains {
-                    lambda: opt("lambda_per_s", c.lambda_per_s, paper.lambda)?,
-                    boundary_layer: opt("boundary_layer", c.boundary_layer, paper.boundary_layer)?,
-                    friction_bound_n: ck.non_negative(
-                        &k("friction_bound_n"),
-                        c.friction_bound_n.unwrap_or(paper.friction_bound_n),
-                    )?,
-                    disturbance_bound: ck.non_negative(
-                        &k("disturbance_bound"),
-                        c.disturbance_bound.unwrap_or(paper.disturbance_bound),
-                    )?,
-                    reaching: ck
-                        .non_negative(&k("reaching"), c.reaching.unwrap_or(paper.reaching))?,
-                    damping: opt("damping", c.damping, paper.damping)?,
-                    adaptation_gain: ck.non_negative(
-                        &k("adaptation_gain"),
-                        c.adaptation_gain.unwrap_or(paper.adaptation_gain),
-                    )?,
-                    sigma: ck.non_negative(&k("sigma"), c.sigma.unwrap_or(paper.sigma))?,
-                    robust: c.robust.unwrap_or(true),
-                    identification,
-                    adaptation,
-                },
-                p0,
-            )
+        None => {
+            return Err(at(
+                "kind",
+                "missing".into(),
+                "the kind of controller".into(),
+            ))
         }
     };
-    Ok(spec)
+    let label = match table.remove("label") {
+        Some(toml::Value::String(l)) if !l.trim().is_empty() => Some(l),
+        Some(other) => return Err(at("label", other.to_string(), "a non-empty label".into())),
+        None => None,
+    };
+    let belief = match table.remove("belief") {
+        Some(value) => belief(path, text, key, &span, value)?,
+        None => hexapod_core::Belief::default(),
+    };
+    let config = registry::configure(&kind, &table).map_err(|e| match e {
+        ConfigError::Invalid {
+            key: inner,
+            value,
+            expected,
+        } => at(&inner, value, expected),
+        ConfigError::Parse {
+            key: inner,
+            message,
+        } => ScenarioError::Parse {
+            path: path.to_path_buf(),
+            key: format!("{key}.{inner}").trim_end_matches('.').to_string(),
+            message: format!(
+                "line {}: {}",
+                key_line(text, &span, &inner),
+                message.split_whitespace().collect::<Vec<_>>().join(" ")
+            ),
+        },
+    })?;
+    Ok(ControllerEntry {
+        label: label.unwrap_or_else(|| config.name()),
+        config: Arc::from(config),
+        belief,
+    })
+}
+
+/// A controller's `[belief]`: factors in [0, 10] on what its model holds.
+fn belief(
+    path: &Path,
+    text: &str,
+    key: &str,
+    span: &Range<usize>,
+    value: toml::Value,
+) -> Result<hexapod_core::Belief, ScenarioError> {
+    let raw: BeliefFile =
+        serde_path_to_error::deserialize(value).map_err(|e| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            key: format!("{key}.belief.{}", e.path())
+                .trim_end_matches(".")
+                .to_string(),
+            message: format!(
+                "line {}: {}",
+                key_line(text, span, "belief"),
+                e.inner()
+                    .to_string()
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ),
+        })?;
+    let ck = Ck::new(path);
+    let factor = |name: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
+        let k = format!("{key}.belief.{name}");
+        let x = ck.non_negative(&k, v.unwrap_or(1.0))?;
+        if x > 10.0 {
+            return Err(ck.invalid(&k, x, "a factor from 0 to 10"));
+        }
+        Ok(x)
+    };
+    Ok(hexapod_core::Belief {
+        mass_scale: factor("mass_scale", raw.mass_scale)?,
+        com_scale: factor("com_scale", raw.com_scale)?,
+        inertia_scale: factor("inertia_scale", raw.inertia_scale)?,
+        legs_scale: factor("legs_scale", raw.legs_scale)?,
+    })
 }
 
 fn payloads(

@@ -13,6 +13,15 @@ pub fn shipped(name: &str) -> Scenario {
     Scenario::load(scenario_path(&format!("{name}.toml"))).unwrap()
 }
 
+/// A shipped scenario with `old` replaced by `new` in its text (to change a
+/// gain, say); `old` must be there.
+pub fn variant(name: &str, old: &str, new: &str) -> Scenario {
+    let path = scenario_path(&format!("{name}.toml"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains(old), "`{old}` not in {name}");
+    Scenario::from_toml_str(&text.replace(old, new), &path).unwrap()
+}
+
 /// A scenario from TOML text, as if it were a file in `scenarios/`.
 pub fn inline(text: &str) -> Scenario {
     Scenario::from_toml_str(text, scenario_path("inline-test.toml")).unwrap()
