@@ -9,7 +9,10 @@
 //! dp̂_a/dt = −Γ (Y_aᵀ s + σ (p̂_a − p̂_a0)),  zero while every |s_i| ≤ Φ         (11)
 //! ```
 //!
-//! `X ⊖ X_d` is `[p − p_d; log(R R_dᵀ)]` in {B}; `Ẍ_r = Ẍ_d − Λ(Ẋ − Ẋ_d)`.
+//! `X ⊖ X_d` is `[p − p_d; θ]`, `θ = log(R R_dᵀ)`, in {B}; its rate is
+//! `[v − v_d; J_l⁻¹(θ)(ω − R R_dᵀ ω_d)]` (`math::so3::left_jacobian_inverse`),
+//! not `Ẋ − Ẋ_d`, so `Ẍ_r = Ẍ_d − Λ·d/dt(X ⊖ X_d)` is the exact derivative of
+//! `Ẋ_r` — what `ṡ = Ẍ − Ẍ_r` in the proof takes it to be.
 //!
 //! The regressor. The paper's proof (its §3.2) differentiates
 //! `V = ½ sᵀ M s + ½ p̃ᵀ Γ⁻¹ p̃` and cancels `½ sᵀ Ṁ s` with `sᵀ C s` through the
@@ -373,6 +376,9 @@ pub const ESTIMATE_SIGNALS: [&str; 6] = [
 /// The recorded signal that says whether the gradient law ran at a tick (1) or not (0).
 pub const ADAPTING_SIGNAL: &str = "adapting";
 
+/// The recorded count of the least-squares identifier's covariance resets.
+pub const RESETS_SIGNAL: &str = "identifier_resets";
+
 /// Names of Wu & Gu's payload parameters, in the order of `p_a`.
 pub const PAYLOAD_NAMES: [&str; 6] = ["m", "Ixx", "Iyy", "Izz", "m_rz", "m_rz2"];
 
@@ -467,6 +473,39 @@ pub fn layer_gain_product(model: &Model, gains: &AdaptiveSlidingGains, period_s:
     dynamics::mass_matrix(model, &mut data);
     let mu_min = data.mass_matrix.symmetric_eigenvalues().min();
     (gains.damping + k_max / gains.boundary_layer) * period_s / mu_min
+}
+
+/// The reference velocity `Ẋ_r = Ẋ_d − Λ X̃` and its exact derivative
+/// `Ẍ_r = Ẍ_d − Λ·d/dt X̃` for the pose `pose` moving with `twist` and the
+/// reference `(ref_pose, ref_twist, ref_accel)`, with `X̃ = [p − p_d; θ]`,
+/// `θ = log(R R_dᵀ)`, `d/dt X̃ = [v − v_d; J_l⁻¹(θ)(ω − R R_dᵀ ω_d)]`.
+pub fn reference_motion(
+    ref_pose: &hexapod_core::Pose,
+    ref_twist: &TaskVector,
+    ref_accel: &TaskVector,
+    pose: &hexapod_core::Pose,
+    twist: &TaskVector,
+    lambda: f64,
+) -> (TaskVector, TaskVector) {
+    let x_tilde = -pose_error(ref_pose, pose);
+    let theta = x_tilde.fixed_rows::<3>(3).into_owned();
+    let e = (pose.rotation * ref_pose.rotation.inverse()).to_rotation_matrix();
+    let omega = twist.fixed_rows::<3>(3).into_owned();
+    let omega_d = ref_twist.fixed_rows::<3>(3).into_owned();
+    let theta_rate = hexapod_core::math::so3::left_jacobian_inverse(&theta) * (omega - e * omega_d);
+    let lin = twist.fixed_rows::<3>(0) - ref_twist.fixed_rows::<3>(0);
+    let x_tilde_rate = TaskVector::new(
+        lin.x,
+        lin.y,
+        lin.z,
+        theta_rate.x,
+        theta_rate.y,
+        theta_rate.z,
+    );
+    (
+        ref_twist - x_tilde * lambda,
+        ref_accel - x_tilde_rate * lambda,
+    )
 }
 
 /// The parts of law (7) at one state.
@@ -640,9 +679,8 @@ impl Controller for AdaptiveSliding {
         let g = self.gains;
 
         // reference velocity and acceleration, sliding variable
-        let x_tilde = -pose_error(&r.pose, &m.pose);
-        let xd_r = r.twist - x_tilde * g.lambda;
-        let xdd_r = r.accel - (m.twist - r.twist) * g.lambda;
+        let (xd_r, xdd_r) =
+            reference_motion(&r.pose, &r.twist, &r.accel, &m.pose, &m.twist, g.lambda);
         self.s = m.twist - xd_r;
 
         // the regressor's parts at the measured state
@@ -696,18 +734,25 @@ impl Controller for AdaptiveSliding {
     }
 
     fn signal_names(&self) -> Vec<String> {
-        SLIDING_SIGNALS
+        let mut names: Vec<String> = SLIDING_SIGNALS
             .iter()
             .chain(ESTIMATE_SIGNALS.iter())
             .chain(std::iter::once(&ADAPTING_SIGNAL))
             .map(|s| s.to_string())
-            .collect()
+            .collect();
+        if self.identifier.is_some() {
+            names.push(RESETS_SIGNAL.to_string());
+        }
+        names
     }
 
     fn signals(&self, out: &mut [f64]) {
         out[..6].copy_from_slice(self.s.as_slice());
         out[6..12].copy_from_slice(self.p_hat.as_slice());
         out[12] = if self.adapting { 1.0 } else { 0.0 };
+        if let Some(id) = &self.identifier {
+            out[13] = id.resets() as f64;
+        }
     }
 
     fn estimates(&self, plant: &Model) -> Vec<Estimate> {
@@ -755,6 +800,7 @@ impl Controller for AdaptiveSliding {
                 "information_eigenvalue_ratio": eig[0] / eig[5],
                 "ticks_inside_boundary_layer": inside as f64 / n.max(1) as f64,
                 "layer_gain_times_period_over_mass": layer_gain_product(&self.model, g, run.period_s()),
+                "sampled_layer_limit": crate::laws::sampled_layer_limit(run.period_s(), run.drive_lag_s()),
                 "switching_gain_min_per_axis": k_min.as_slice(),
                 "payload_force_max_per_axis": payload_max.as_slice(),
             }),

@@ -165,6 +165,8 @@ pub trait RunRecord {
     fn reference(&self, t_s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>);
     /// The plant's true model at `t_s` [s].
     fn plant_at(&self, t_s: f64) -> &Model;
+    /// The time constant of the plant's drives [s] (0 for none).
+    fn drive_lag_s(&self) -> f64;
 }
 
 /// A controller: immutable gains from the scenario, its own state, six forces

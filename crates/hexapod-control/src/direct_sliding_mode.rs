@@ -190,12 +190,15 @@ impl DirectSlidingMode {
         &self.s
     }
 
-    /// The largest factor `λ` by which this controller's mass matrix in pose
-    /// coordinates exceeds `truth`'s at `truth`'s home: `M̂ v = λ M v`. Inside
-    /// the boundary layer the closed loop's gain on `s` is `λ·K_d/δ`, so the
-    /// sampled layer holds while `λ·K_d·T/δ < 2`. Both mass matrices are taken
-    /// in the law's own coordinates (`M_q = HᵀMH`).
-    pub fn belief_factor(&self, truth: &Model) -> f64 {
+    /// The smallest and largest factors `λ` by which this controller's mass
+    /// matrix in pose coordinates exceeds `truth`'s at `truth`'s home:
+    /// `M̂ v = λ M v`. Inside the boundary layer the closed loop's gain on `s`
+    /// is between `λ_min·K_d/δ` and `λ_max·K_d/δ`, so the sampled layer holds
+    /// while `λ_max·K_d·T/δ` stays below its limit (`laws::sampled_layer_limit`),
+    /// and the switching term rejects what the model leaves out only while
+    /// `λ_min·K_d` exceeds it. Both mass matrices are taken in the law's own
+    /// coordinates (`M_q = HᵀMH`).
+    pub fn belief_factors(&self, truth: &Model) -> (f64, f64) {
         let m_q = |model: &Model| -> Option<Matrix6<f64>> {
             let mut data = model.make_data();
             let home = *truth.home();
@@ -210,14 +213,14 @@ impl DirectSlidingMode {
             Some(h.transpose() * m * h)
         };
         let (Some(real), Some(believed)) = (m_q(truth), m_q(&self.model)) else {
-            return f64::NAN;
+            return (f64::NAN, f64::NAN);
         };
         let Some(chol) = real.cholesky() else {
-            return f64::NAN;
+            return (f64::NAN, f64::NAN);
         };
         let l_inv = chol.l().try_inverse().unwrap_or(Matrix6::repeat(f64::NAN));
-        let a = l_inv * believed * l_inv.transpose();
-        a.symmetric_eigenvalues().max()
+        let eig = (l_inv * believed * l_inv.transpose()).symmetric_eigenvalues();
+        (eig.min(), eig.max())
     }
 }
 
@@ -316,18 +319,24 @@ impl Controller for DirectSlidingMode {
 
     fn figures(&self, run: &dyn RunRecord) -> Vec<(String, serde_json::Value)> {
         // the sampled boundary layer's loop gain, with the model's error in it
-        let factor = self.belief_factor(run.plant_at(0.0));
+        let (least, most) = self.belief_factors(run.plant_at(0.0));
         let layer = match self.gains.switching {
             Switching::Saturation { boundary_layer } => {
                 let product = self.gains.switching_gain * run.period_s() / boundary_layer;
                 serde_json::json!({
                     "gain_times_period_over_layer": product,
-                    "belief_factor": factor,
-                    "effective_product": product * factor,
-                    "limit": 2.0,
+                    "belief_factor_min": least,
+                    "belief_factor_max": most,
+                    "effective_product": product * most,
+                    "limit": crate::laws::sampled_layer_limit(run.period_s(), run.drive_lag_s()),
+                    "effective_switching_gain_min": self.gains.switching_gain * least,
                 })
             }
-            Switching::Sign => serde_json::json!({ "belief_factor": factor }),
+            Switching::Sign => serde_json::json!({
+                "belief_factor_min": least,
+                "belief_factor_max": most,
+                "effective_switching_gain_min": self.gains.switching_gain * least,
+            }),
         };
         vec![("sampled_layer".to_string(), layer)]
     }

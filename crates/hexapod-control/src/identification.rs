@@ -33,6 +33,8 @@
 //! and, where it jumps far above its running level (the plant changed, not
 //! the noise), resets the covariance to `P₀` and so learns afresh from the
 //! current estimate; in between it keeps the full memory of least squares.
+//! The reset waits three time constants of the filter after the jump, so that
+//! what the filter still holds of the old plant is not learned anew.
 
 use hexapod_core::dynamics::momentum;
 use hexapod_core::kinematics::{inverse_position, inverse_velocity};
@@ -96,6 +98,8 @@ pub struct MomentumLeastSquares {
     residual_ms: f64,
     /// Time since the start or the last reset [s].
     since_reset_s: f64,
+    /// Time left until a detected change resets the covariance [s].
+    reset_in_s: Option<f64>,
     /// Covariance resets so far.
     resets: usize,
 }
@@ -122,6 +126,7 @@ impl MomentumLeastSquares {
             initial: x0,
             residual_ms: 0.0,
             since_reset_s: 0.0,
+            reset_in_s: None,
             resets: 0,
         }
     }
@@ -239,11 +244,20 @@ impl MomentumLeastSquares {
             (self.filtered_target - self.filtered_regressor * self.estimate).norm_squared();
         self.since_reset_s += t;
         if let Some(change) = self.settings.change_detection {
-            let settled = self.since_reset_s > change.holdoff_s;
+            let settled = self.since_reset_s > change.holdoff_s && self.reset_in_s.is_none();
             if settled && residual > change.threshold.powi(2) * self.residual_ms {
-                self.covariance = SMatrix::identity() * self.settings.initial_covariance;
-                self.since_reset_s = 0.0;
-                self.resets += 1;
+                // once the filter has forgotten the old plant
+                let tau = 1.0 / (std::f64::consts::TAU * self.settings.filter_hz);
+                self.reset_in_s = Some(3.0 * tau);
+            }
+            if let Some(left) = self.reset_in_s.as_mut() {
+                *left -= t;
+                if *left <= 0.0 {
+                    self.covariance = SMatrix::identity() * self.settings.initial_covariance;
+                    self.since_reset_s = 0.0;
+                    self.reset_in_s = None;
+                    self.resets += 1;
+                }
             }
         }
         let w = t / RESIDUAL_MEMORY_S;

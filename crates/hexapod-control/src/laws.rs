@@ -56,6 +56,43 @@ pub fn sat(x: f64) -> f64 {
     x.clamp(-1.0, 1.0)
 }
 
+/// The largest loop gain `g·T` [-] for which a sampled boundary layer stays
+/// stable: inside the layer a sliding law is the proportional loop
+/// `ṡ = a, τ ȧ = u − a, u_k = −g·s_k`, the command held over the period `T`
+/// (`period_s`) and reaching the plant through a first-order drive lag `τ`
+/// (`lag_s`; 0 for none). Exactly discretized, with `ρ = e^{−T/τ}`,
+///
+/// ```text
+/// s_{k+1} = (1 − g b) s_k + τ(1 − ρ) a_k,   a_{k+1} = −g(1 − ρ) s_k + ρ a_k,   b = T − τ(1 − ρ)
+/// ```
+///
+/// whose characteristic polynomial `z² − (1 + ρ − g b) z + ρ + g c`,
+/// `c = τ(1 − ρ)² − ρ b`, has both roots inside the unit circle (Jury) while
+/// `ρ + g c < 1`, `ρ + g c > −1` and `2(1 + ρ) − g(b − c) > 0`. Without lag this
+/// is `g·T < 2`; a lag of twice the period moves it to about 2.18, with the
+/// roots leaving the circle as a complex pair (an oscillation of about six
+/// periods) instead of at −1.
+pub fn sampled_layer_limit(period_s: f64, lag_s: f64) -> f64 {
+    let t = period_s;
+    if lag_s <= 0.0 {
+        return 2.0;
+    }
+    let rho = (-t / lag_s).exp();
+    let b = t - lag_s * (1.0 - rho);
+    let c = lag_s * (1.0 - rho).powi(2) - rho * b;
+    let mut g_max = f64::INFINITY;
+    if c > 0.0 {
+        g_max = g_max.min((1.0 - rho) / c);
+    }
+    if c < 0.0 {
+        g_max = g_max.min((1.0 + rho) / -c);
+    }
+    if b - c > 0.0 {
+        g_max = g_max.min(2.0 * (1.0 + rho) / (b - c));
+    }
+    g_max * t
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,6 +129,40 @@ mod tests {
             let closed = hold_average_friction_n(&fr, v0, a, t);
             assert!((closed - quad).abs() < 1e-6, "{v0} {a}: {closed} vs {quad}");
         }
+    }
+
+    /// The sampled layer's limit against the loop itself, integrated in
+    /// continuous time (RK4, 50 steps per period, the command held): just
+    /// below it a disturbance of `s` decays, just above it grows; without lag
+    /// the limit is `g·T = 2`.
+    #[test]
+    fn sampled_layer_limit_separates_decay_from_growth() {
+        assert_eq!(sampled_layer_limit(1e-3, 0.0), 2.0);
+        for lag in [5e-4, 2e-3, 5e-3] {
+            let t = 1e-3;
+            let limit = sampled_layer_limit(t, lag);
+            let grow = |gt: f64| {
+                let g = gt / t;
+                let (mut s, mut a) = (1.0_f64, 0.0_f64);
+                let h = t / 50.0;
+                let f = |a: f64, u: f64| (a, (u - a) / lag);
+                for _ in 0..4000 {
+                    let u = -g * s;
+                    for _ in 0..50 {
+                        let k1 = f(a, u);
+                        let k2 = f(a + 0.5 * h * k1.1, u);
+                        let k3 = f(a + 0.5 * h * k2.1, u);
+                        let k4 = f(a + h * k3.1, u);
+                        s += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+                        a += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+                    }
+                }
+                s.abs() + a.abs() * t
+            };
+            assert!(grow(0.98 * limit) < 1e-3, "{lag}: {limit}");
+            assert!(grow(1.02 * limit) > 1e3, "{lag}: {limit}");
+        }
+        assert!((sampled_layer_limit(1e-3, 2e-3) - 2.18).abs() < 0.01);
     }
 
     /// Without regularization a reversal at the middle of the hold averages to

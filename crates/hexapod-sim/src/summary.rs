@@ -145,6 +145,10 @@ impl RunRecord for Recorded<'_> {
     fn plant_at(&self, t_s: f64) -> &Model {
         plant_at(self.scenario, t_s)
     }
+
+    fn drive_lag_s(&self) -> f64 {
+        self.scenario.actuator.lag_s
+    }
 }
 
 /// The plant's true model at `t_s` [s].

@@ -1,26 +1,56 @@
-//! What the papers' controllers do here, asserted: Iqbal & Bhatti's boundary
-//! layer against sign, Wu & Gu's sliding term against adaptation alone, and
-//! the two obstacles in Wu & Gu's identification (an unidentifiable payload
-//! vector, and a dead zone that the robust term keeps the state in).
+//! What the papers' laws do here, each checked by its mechanism: the
+//! quantity the explanation names is measured, bounds are derived from the
+//! gains, and where a law fails the test shows that removing the cause
+//! removes the failure.
 
 mod common;
 
-use common::shipped;
-use hexapod_control::{AdaptiveSlidingGains, Reference};
-use hexapod_core::dynamics::regressor;
-use hexapod_sim::{run, MemorySink, Outcome, Scenario};
-use nalgebra::{Matrix6, SymmetricEigen, Vector6};
+use common::{inline, shipped, variant};
+use hexapod_control::adaptive_sliding::{
+    self, gradient_limit, null_direction, payload_parameters, ESTIMATE_SIGNALS, SLIDING_SIGNALS,
+};
+use hexapod_control::AdaptiveSlidingGains;
+use hexapod_core::dynamics::{self, regressor};
+use hexapod_core::kinematics::inverse_position;
+use hexapod_core::{Pose, TaskVector};
+use hexapod_sim::{run, MemorySink, Outcome, Scenario, Summary};
+use nalgebra::{SymmetricEigen, Vector6};
 
-fn run_all(s: &Scenario) -> Vec<(String, Outcome, MemorySink)> {
+/// One run of a scenario, with its summary and records.
+struct Run {
+    out: Outcome,
+    sink: MemorySink,
+    summary: Summary,
+}
+
+/// Every controller of `s`, by label.
+fn run_all(s: &Scenario) -> Vec<(String, Run)> {
     s.controllers
         .iter()
         .map(|e| {
             let mut c = e.build(&s.model);
             let mut sink = MemorySink::with_capacity(s.ticks());
             let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
-            (e.label.clone(), out, sink)
+            let mut summary = Summary::new(s, e, &out);
+            summary.add_extras(s, c.as_ref(), &sink);
+            (e.label.clone(), Run { out, sink, summary })
         })
         .collect()
+}
+
+fn find<'a>(runs: &'a [(String, Run)], label: &str) -> &'a Run {
+    &runs
+        .iter()
+        .find(|(l, _)| l == label)
+        .unwrap_or_else(|| panic!("no run labelled {label}"))
+        .1
+}
+
+/// A summary figure by path, as a number.
+fn figure(run: &Run, key: &str, field: &str) -> f64 {
+    run.summary.extra[key][field]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key}.{field} missing"))
 }
 
 /// RMS and maximum of a column from `from_s` on.
@@ -37,62 +67,133 @@ fn window(sink: &MemorySink, column: &str, from_s: f64) -> (f64, f64) {
     (rms, w.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
 }
 
-/// The boundary layer cuts the chattering (total variation of the forces per
-/// second) at least tenfold while the tracking error grows by less than 20 %;
-/// with K_d·T/δ = 3 > 2 the sampled layer chatters like sign again.
-#[test]
-fn boundary_layer_cuts_chattering_without_losing_tracking() {
-    let runs = run_all(&shipped("iqbal-bhatti-tracking"));
-    let find = |label: &str| runs.iter().find(|(l, _, _)| l.starts_with(label)).unwrap();
-    let (_, sign, _) = find("sign");
-    let (_, sat, _) = find("sat");
-    let (_, fast, _) = find("sat, K_d = 30");
-    assert!(sign.stop.is_none() && sat.stop.is_none());
-    assert!(
-        sign.chattering_per_s > 10.0 * sat.chattering_per_s,
-        "{} vs {}",
-        sign.chattering_per_s,
-        sat.chattering_per_s
-    );
-    let (e_sign, e_sat) = (
-        sign.tracking.position_m.rms(),
-        sat.tracking.position_m.rms(),
-    );
-    assert!(e_sat < 1.2 * e_sign, "sat {e_sat:e} vs sign {e_sign:e}");
-    assert!(fast.chattering_per_s > 100.0 * sat.chattering_per_s);
+/// The total variation per second of the forces that the reference alone
+/// needs (inverse dynamics along it, friction included): what a law that does
+/// not chatter varies by.
+fn smooth_variation(s: &Scenario) -> f64 {
+    let model = &s.model;
+    let mut data = model.make_data();
+    let mut previous: Option<TaskVector> = None;
+    let mut variation = 0.0;
+    for k in 0..s.ticks() {
+        let t = k as f64 * s.period_s();
+        let (x, xd, xdd) = s.trajectory.evaluate(t);
+        let r = hexapod_control::Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd)
+            .unwrap();
+        let f = *dynamics::inverse(
+            model,
+            &mut data,
+            &r.pose,
+            &r.twist,
+            &r.accel,
+            &TaskVector::zeros(),
+            dynamics::FrictionMode::Included,
+        )
+        .unwrap();
+        if let Some(p) = previous {
+            variation += (f - p).abs().sum();
+        }
+        previous = Some(f);
+    }
+    variation / s.duration_s
 }
 
-/// The regulator brings the platform home; with sat it settles to round-off.
+/// Iqbal & Bhatti with the boundary layer, `K_d·T/δ = 1.5 < 2`: the sampled
+/// layer is a stable loop, so the forces vary no more than three times what
+/// the reference alone needs, and inside it `|s_i| ≤ δ` holds the errors to
+/// `δ/λ` per coordinate once the platform has caught up. With sign, and with
+/// `K_d·T/δ = 3 > 2`, the forces chatter at over a hundred times that.
+#[test]
+fn boundary_layer_holds_the_sliding_variable_without_chattering() {
+    let s = shipped("iqbal-bhatti-tracking");
+    let runs = run_all(&s);
+    let smooth = smooth_variation(&s);
+    let sign = find(&runs, "sign");
+    let sat = find(&runs, "sat");
+    let fast = find(&runs, "sat, K_d = 30 (K_d T / delta = 3)");
+    assert!(sign.out.stop.is_none() && sat.out.stop.is_none());
+    println!(
+        "smooth {smooth:.3e}, sat {:.3e}, sign {:.3e}, K_d = 30 {:.3e} N/s",
+        sat.out.chattering_per_s, sign.out.chattering_per_s, fast.out.chattering_per_s
+    );
+    assert!(sat.out.chattering_per_s < 3.0 * smooth);
+    assert!(sign.out.chattering_per_s > 100.0 * smooth);
+    assert!(fast.out.chattering_per_s > 100.0 * smooth);
+    assert!((figure(sat, "sampled_layer", "effective_product") - 1.5).abs() < 1e-9);
+    assert!((figure(fast, "sampled_layer", "effective_product") - 3.0).abs() < 1e-9);
+    // after 2 s the layer holds s, and s holds e
+    let (delta, lambda) = (0.01, 5.0);
+    let t = sat.sink.column("time_s").unwrap();
+    let s_cols: Vec<Vec<f64>> = hexapod_control::direct_sliding_mode::SLIDING_SIGNALS
+        .iter()
+        .map(|c| sat.sink.column(c).unwrap())
+        .collect();
+    let later: Vec<usize> = (0..t.len()).filter(|&k| t[k] >= 2.0).collect();
+    let inside = later
+        .iter()
+        .filter(|&&k| s_cols.iter().all(|c| c[k].abs() <= delta))
+        .count();
+    assert!(
+        inside as f64 > 0.99 * later.len() as f64,
+        "{inside} of {}",
+        later.len()
+    );
+    for axis in ["err_x_m", "err_y_m", "err_z_m"] {
+        let (_, max) = window(&sat.sink, axis, 2.0);
+        assert!(max < delta / lambda, "{axis}: {max}");
+    }
+}
+
+/// The regulator brings the platform home; with sat the layer's exponential
+/// convergence takes the error to round-off, with sign it chatters at the
+/// size of `K_d·T²`.
 #[test]
 fn regulator_returns_home() {
     let runs = run_all(&shipped("iqbal-bhatti-regulation"));
-    for (label, out, sink) in &runs {
-        assert!(out.stop.is_none(), "{label}: {:?}", out.stop);
-        let last = sink.rows() - 1;
-        let err: f64 = (13..19)
-            .map(|c| sink.row(last)[c].abs())
-            .fold(0.0, f64::max);
-        assert!(err < 5e-3, "{label}: final error {err}");
+    let last_error = |r: &Run| {
+        let cols = [
+            "err_x_m",
+            "err_y_m",
+            "err_z_m",
+            "err_roll_rad",
+            "err_pitch_rad",
+            "err_yaw_rad",
+        ];
+        cols.iter()
+            .map(|c| r.sink.column(c).unwrap().last().unwrap().abs())
+            .fold(0.0, f64::max)
+    };
+    for label in ["sign", "sat"] {
+        let r = find(&runs, label);
+        assert!(r.out.stop.is_none(), "{label}: {:?}", r.out.stop);
+        assert!(last_error(r) < 5e-3, "{label}: {}", last_error(r));
     }
-    let (_, _, sat) = runs.iter().find(|(l, _, _)| l == "sat").unwrap();
-    let last = sat.rows() - 1;
-    assert!((13..19).all(|c| sat.row(last)[c].abs() < 1e-9));
+    assert!(last_error(find(&runs, "sat")) < 1e-9);
 }
 
-/// On the circle with 500 N from 5 s, the sliding term keeps the x error far
-/// below what adaptation alone leaves.
+/// On the circle with 500 N along x from 5 s: adaptation alone resists the
+/// push only by `K_D s` with `s ≈ λ e`, so `e_x → D/(K_D·λ) = 500/(3000·10)`
+/// = 16.7 mm; the sliding term adds `k/Φ` inside the layer, so `e_x` is at
+/// most `D/((K_D + k_min/Φ)·λ)` with `k_min` ≥ 1000 N: under 1.4 mm.
 #[test]
-fn sliding_term_rejects_the_disturbance() {
+fn sliding_term_rejects_the_disturbance_as_its_gain_predicts() {
     let runs = run_all(&shipped("wu-gu-disturbance"));
-    let (_, robust, rs) = &runs[0];
-    let (_, plain, ps) = &runs[1];
-    assert!(robust.stop.is_none() && plain.stop.is_none());
-    let (rms_r, max_r) = window(rs, "err_x_m", 5.0);
-    let (rms_p, max_p) = window(ps, "err_x_m", 5.0);
+    let robust = find(&runs, "paper: F_a + F_s");
+    let plain = find(&runs, "paper: F_a");
+    assert!(robust.out.stop.is_none() && plain.out.stop.is_none());
+    let g = AdaptiveSlidingGains::paper();
+    let d = 500.0;
+    // the last second, once each has settled against the push
+    let (_, max_r) = window(&robust.sink, "err_x_m", 9.0);
+    let (rms_p, _) = window(&plain.sink, "err_x_m", 9.0);
+    let predicted_plain = d / (g.damping * g.lambda);
     assert!(
-        rms_p > 5.0 * rms_r && max_p > 5.0 * max_r,
-        "F_a+F_s {rms_r:e}/{max_r:e}, F_a {rms_p:e}/{max_p:e}"
+        (rms_p - predicted_plain).abs() < 0.15 * predicted_plain,
+        "F_a: {rms_p:e} vs {predicted_plain:e}"
     );
+    let k_min = 1000.0;
+    let bound = d / ((g.damping + k_min / g.boundary_layer) * g.lambda);
+    assert!(max_r < bound, "F_a + F_s: {max_r:e} vs {bound:e}");
 }
 
 /// In the regressor the m·r_z² column is the sum of the Ixx and Iyy columns,
@@ -102,107 +203,404 @@ fn sliding_term_rejects_the_disturbance() {
 #[test]
 fn wu_gu_payload_vector_is_not_identifiable() {
     let s = shipped("wu-gu-identification");
-    let model = &s.model;
-    let mut data = model.make_data();
-    let mut info = Matrix6::<f64>::zeros();
-    for k in 0..2000 {
-        let t = k as f64 * 1e-3;
-        let (x, xd, xdd) = s.trajectory.evaluate(t);
-        let r = Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd).unwrap();
-        regressor::regressor(model, &mut data, &r.twist, &r.accel);
-        let ya = regressor::wu_gu_payload_regressor(&data);
-        info += ya.transpose() * ya * 1e-3;
-    }
+    let reference = |t: f64| s.trajectory.evaluate(t);
+    let info = adaptive_sliding::information_matrix(&s.model, &reference, 2.0, 1e-3);
     let eig = SymmetricEigen::new(info);
     let (imin, _) = eig.eigenvalues.argmin();
-    let sorted = {
-        let mut v: Vec<f64> = eig.eigenvalues.iter().copied().collect();
-        v.sort_by(f64::total_cmp);
-        v
-    };
+    let mut sorted: Vec<f64> = eig.eigenvalues.iter().copied().collect();
+    sorted.sort_by(f64::total_cmp);
     println!("information eigenvalues {sorted:?}");
-    assert!(sorted[0] < 1e-12 * sorted[5], "{sorted:?}");
+    assert!(sorted[0].abs() < 1e-12 * sorted[5], "{sorted:?}");
     assert!(
-        sorted[1] > 1e-6 * sorted[5],
+        sorted[1] > 1e-2 * sorted[5],
         "five combinations are learnable: {sorted:?}"
     );
     let v = eig.eigenvectors.column(imin).into_owned();
-    let expected = Vector6::new(0.0, 1.0, 1.0, 0.0, 0.0, -1.0).normalize();
-    assert!((v.dot(&expected).abs() - 1.0).abs() < 1e-9, "{v}");
-}
-
-/// Sampled at 1 kHz, the paper's robust term holds |s| inside the boundary
-/// layer nearly all the time, so the dead zone stops the learning: from zero,
-/// the estimated mass is still far from 45.2 kg after 20 s.
-#[test]
-fn wu_gu_dead_zone_stops_the_learning() {
-    let s = shipped("wu-gu-identification");
-    let runs = run_all(&s);
-    let (_, out, sink) = &runs[0];
-    assert!(out.stop.is_none(), "{:?}", out.stop);
-    let phi = AdaptiveSlidingGains::paper().boundary_layer;
-    let names = hexapod_control::adaptive_sliding::SLIDING_SIGNALS;
-    let cols: Vec<Vec<f64>> = names.iter().map(|n| sink.column(n).unwrap()).collect();
-    let outside = (0..sink.rows())
-        .filter(|&k| cols.iter().any(|c| c[k].abs() > phi))
-        .count();
     assert!(
-        (outside as f64) < 0.2 * sink.rows() as f64,
-        "{outside} of {} ticks outside",
-        sink.rows()
+        (v.dot(&null_direction().normalize()).abs() - 1.0).abs() < 1e-9,
+        "{v}"
     );
-    let m_hat = *sink.column("m_hat_kg").unwrap().last().unwrap();
-    println!(
-        "{outside} of {} ticks outside the layer; m̂ = {m_hat:.3} kg",
-        sink.rows()
-    );
-    assert!(m_hat < 0.5 * 45.2, "m̂ = {m_hat} kg");
 }
 
-/// Inside the layer the paper's law is a velocity loop of gain K_D + k/Φ on
-/// s; sampled at T it is stable only while (K_D + k/Φ)·T/μ < 2 for every
-/// effective mass μ of M. With the paper's gains at 1 kHz the product is
-/// about 2.4: at (past) the limit, hence the chattering of every run.
+/// Why the paper's law does not learn here, and that removing the cause
+/// lets it learn. The dead zone stops (11) while every `|s_i| ≤ Φ`; every
+/// switching gain (8) along the sine (at least `D̃ + η` = 1000.1 N) exceeds the
+/// whole payload's force `|Y_a p_a|` on every axis (at most ~660 N), so
+/// inside the layer `k/Φ` holds `|s|` below Φ whatever the sampling: (11)
+/// runs on few ticks and `m̂` stays near zero. With the dead zone off and
+/// σ = 0 (`wu-gu-gradient-law`), the same law learns the mass.
 #[test]
-fn wu_gu_layer_gain_sits_at_the_sampling_limit() {
-    let s = shipped("wu-gu-identification");
-    let product = hexapod_control::adaptive_sliding::layer_gain_product(
-        &s.model,
-        &AdaptiveSlidingGains::paper(),
-        1e-3,
+fn wu_gu_dead_zone_stops_the_learning_and_removing_it_restores_it() {
+    let runs = run_all(&shipped("wu-gu-identification"));
+    let paper = find(&runs, "paper: F_a + F_s");
+    assert!(paper.out.stop.is_none(), "{:?}", paper.out.stop);
+    let obstacles = &paper.summary.extra["identification_obstacles"];
+    let axes = |k: &str| -> Vec<f64> {
+        obstacles[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let (k_min, payload) = (
+        axes("switching_gain_min_per_axis"),
+        axes("payload_force_max_per_axis"),
     );
-    println!("(K_D + k/Φ)·T/μ_min = {product:.3}");
-    assert!(product > 1.5 && product < 4.0, "{product}");
-    let (_, out, _) = &run_all(&s)[0];
-    assert!(out.chattering_per_s > 1e5, "{}", out.chattering_per_s);
+    for i in 0..6 {
+        assert!(
+            k_min[i] > payload[i],
+            "axis {i}: k {} vs payload {}",
+            k_min[i],
+            payload[i]
+        );
+    }
+    let adapting = paper.sink.column("adapting").unwrap();
+    let fraction = adapting.iter().sum::<f64>() / adapting.len() as f64;
+    assert!(fraction < 0.2, "adapting on {fraction} of the ticks");
+    let m_hat = *paper.sink.column("m_hat_kg").unwrap().last().unwrap();
+    assert!(m_hat < 0.1 * 45.2, "m̂ = {m_hat} kg");
+
+    let open = run_all(&shipped("wu-gu-gradient-law"));
+    let learning = find(&open, "F_a, no dead zone, σ = 0");
+    let m_hat = *learning.sink.column("m_hat_kg").unwrap().last().unwrap();
+    assert!(
+        (m_hat - 45.2).abs() < 0.01 * 45.2,
+        "without the dead zone m̂ = {m_hat} kg"
+    );
+}
+
+/// The gradient law (11) without dead zone and σ keeps `nᵀp̂` constant for the
+/// null direction `n` (to round-off over 60 000 steps), so from zero it can
+/// only go to the truth plus a multiple of `n`,
+/// `[45.2, 4.675, 5.375, 11.3, 11.3, 10.05]`: the run ends within 0.2 of that
+/// limit (in the units of `p_a`) and closer than halfway through, while its
+/// distance to the truth stays that of the limit, 12.5. A converged run of the
+/// paper's own law would have Izz and m·r_z exact and Ixx, Iyy shifted by the
+/// same amount; Table 1 has neither.
+#[test]
+fn gradient_law_converges_to_the_truth_plus_its_null_direction() {
+    let s = shipped("wu-gu-gradient-law");
+    let runs = run_all(&s);
+    let r = find(&runs, "F_a, no dead zone, σ = 0");
+    assert!(r.out.stop.is_none());
+    let truth = payload_parameters(s.model.platform());
+    let limit = gradient_limit(&truth, &Vector6::zeros());
+    let expected = Vector6::new(45.2, 4.675, 5.375, 11.3, 11.3, 10.05);
+    assert!((limit - expected).amax() < 1e-12, "{limit}");
+    let series: Vec<Vec<f64>> = ESTIMATE_SIGNALS
+        .iter()
+        .map(|c| r.sink.column(c).unwrap())
+        .collect();
+    let at = |k: usize| Vector6::from_fn(|p, _| series[p][k]);
+    let n = series[0].len();
+    let invariant = (0..n)
+        .map(|k| null_direction().dot(&at(k)).abs())
+        .fold(0.0, f64::max);
+    assert!(invariant < 1e-9, "nᵀp̂ drifted to {invariant}");
+    let (mid, end) = ((at(n / 2) - limit).norm(), (at(n - 1) - limit).norm());
+    assert!(
+        end < 0.2 && end < mid,
+        "distance to the limit {mid} → {end}"
+    );
+    assert!(((at(n - 1) - truth).norm() - (limit - truth).norm()).abs() < 0.2);
+    // Table 1's errors are not those of a converged run
+    let table = Vector6::new(45.1, 12.9, 14.7, 13.4, 11.3, f64::NAN);
+    assert!((table[1] - truth[1] - (table[2] - truth[2])).abs() > 1.0);
+    assert!((table[3] - truth[3]).abs() > 1.0);
+}
+
+/// Law (7) in Slotine–Li form makes `V = ½ sᵀM s + ½ p̃ᵀΓ⁻¹p̃` fall at least as
+/// fast as `sᵀK_D s` along a run: F_a with `K_D` = 30 (small, so that `Ṁ`
+/// matters), no dead zone, σ = 0, exact frictionless plant and model, ideal
+/// sensors at 20 kHz. `V̇ + sᵀK_D s` never exceeds 1 % of `sᵀK_D s` plus
+/// 5 mW — the explicit update of `p̂` lags `s` by a tick, which leaves
+/// `|Y_a p̃|·|ṡ|·T ≈ 90 N · 1 m/s² · 50 µs ≈ 4.5 mW`. The printed reading
+/// leaves `½ sᵀṀ s` in `V̇`: the same run with it exceeds the bound, by what
+/// `½ sᵀṀ s` predicts.
+#[test]
+fn lyapunov_function_falls_along_a_fine_step_run() {
+    let text = |coriolis: &str| {
+        format!(
+            r#"
+            model = "../crates/hexapod-sim/tests/data/flight-sim-frictionless.toml"
+            duration_s = 0.4
+            [rates]
+            control_hz = 20000.0
+            [[trajectory.sine]]
+            amplitude = [0.1, 0.1, 0.1, 0.2, 0.2, 0.2]
+            period_s = 1.0
+            [controller]
+            kind = "adaptive-sliding"
+            robust = false
+            dead_zone = "none"
+            sigma = 0.0
+            damping = 30.0
+            coriolis = "{coriolis}"
+            initial_estimates = [36.0, 9.5, 10.0, 9.0, 9.0, 2.3]
+            "#
+        )
+    };
+    let g = AdaptiveSlidingGains {
+        damping: 30.0,
+        ..AdaptiveSlidingGains::paper()
+    };
+    let truth = Vector6::new(45.2, 11.9, 12.6, 11.3, 11.3, 2.825);
+    let initial = Vector6::new(36.0, 9.5, 10.0, 9.0, 9.0, 2.3);
+    let mut worst = Vec::new();
+    for coriolis in ["slotine-li", "bias"] {
+        let s = inline(&text(coriolis));
+        let runs = run_all(&s);
+        let r = &runs[0].1;
+        assert!(r.out.stop.is_none());
+        let model = &s.model;
+        let mut data = model.make_data();
+        let col = |c: &str| r.sink.column(c).unwrap();
+        let pose_cols: Vec<Vec<f64>> = ["x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"]
+            .iter()
+            .map(|c| col(c))
+            .collect();
+        let s_cols: Vec<Vec<f64>> = SLIDING_SIGNALS.iter().map(|c| col(c)).collect();
+        let p_cols: Vec<Vec<f64>> = ESTIMATE_SIGNALS.iter().map(|c| col(c)).collect();
+        let n = s_cols[0].len();
+        let mut mass = Vec::with_capacity(n);
+        let v: Vec<f64> = (0..n)
+            .map(|k| {
+                let pose = Pose::from_coordinates(&Vector6::from_fn(|i, _| pose_cols[i][k]));
+                inverse_position(model, &mut data, &pose).unwrap();
+                let m = *dynamics::mass_matrix(model, &mut data);
+                mass.push(m);
+                let sv = Vector6::from_fn(|i, _| s_cols[i][k]);
+                // the estimates recorded at a tick are those after its update
+                let kp = k.saturating_sub(1);
+                let pt = Vector6::from_fn(|i, _| if k == 0 { initial[i] } else { p_cols[i][kp] })
+                    - truth;
+                0.5 * sv.dot(&(m * sv)) + 0.5 * pt.dot(&pt) / g.adaptation_gain
+            })
+            .collect();
+        let dt = s.period_s();
+        let mut excess: f64 = f64::NEG_INFINITY;
+        let mut predicted_at_worst = 0.0;
+        for k in 1..n - 1 {
+            let sv = Vector6::from_fn(|i, _| s_cols[i][k]);
+            let damping = g.damping * sv.norm_squared();
+            let v_dot = (v[k + 1] - v[k - 1]) / (2.0 * dt);
+            let m_dot = (mass[k + 1] - mass[k - 1]) / (2.0 * dt);
+            let half_sms = 0.5 * sv.dot(&(m_dot * sv));
+            let e = v_dot + damping - 0.01 * damping - 5e-3;
+            if e > excess {
+                excess = e;
+                predicted_at_worst = half_sms;
+            }
+        }
+        println!("{coriolis}: worst V̇ + sᵀK_D s beyond the bound {excess:e} W (½sᵀṀs there {predicted_at_worst:e} W)");
+        worst.push((excess, predicted_at_worst));
+    }
+    assert!(
+        worst[0].0 <= 0.0,
+        "Slotine–Li: V̇ exceeds −sᵀK_D s by {} W",
+        worst[0].0
+    );
+    let (excess, half_sms) = worst[1];
+    assert!(excess > 0.0, "the printed reading should break the bound");
+    assert!(
+        half_sms > 0.5 * excess,
+        "and by ½ sᵀṀ s: {excess} vs {half_sms}"
+    );
+}
+
+/// Inside the layer the law (7) is a velocity loop of gain `K_D + k/Φ`,
+/// sampled at `T`: with the paper's gains `(K_D + k_max/Φ)·T/μ_min` is 2.43 at
+/// home (recomputed here from the Coulomb columns and the mass matrix), past
+/// the sampled limit of 2, and the identification run chatters; with a layer
+/// ten times thicker (0.24) the same run's forces vary over a hundred times less.
+#[test]
+fn wu_gu_layer_gain_is_past_the_sampling_limit() {
+    let s = shipped("wu-gu-identification");
+    let g = AdaptiveSlidingGains::paper();
+    let product = adaptive_sliding::layer_gain_product(&s.model, &g, 1e-3);
+    // the same from the engine's pieces
+    let model = &s.model;
+    let mut data = model.make_data();
+    inverse_position(model, &mut data, model.home()).unwrap();
+    let y = *regressor::regressor(
+        model,
+        &mut data,
+        &TaskVector::new(0.0, 0.0, 0.1, 0.0, 0.0, 0.0),
+        &TaskVector::zeros(),
+    );
+    let k_max = (0..6)
+        .map(|i| {
+            (0..6)
+                .map(|j| y[(i, model.layout().coulomb(j))].abs())
+                .sum::<f64>()
+                * g.friction_bound_n
+                + g.disturbance_bound
+                + g.reaching
+        })
+        .fold(0.0, f64::max);
+    let mu = dynamics::mass_matrix(model, &mut data)
+        .symmetric_eigenvalues()
+        .min();
+    let expected = (g.damping + k_max / g.boundary_layer) * 1e-3 / mu;
+    assert!((product - expected).abs() < 1e-12 * expected);
+    assert!(product > 2.0, "{product}");
+    let paper = run_all(&s);
+    let thick = run_all(&variant(
+        "wu-gu-identification",
+        "identification_duration_s = 10.0",
+        "identification_duration_s = 10.0\nboundary_layer = 0.3",
+    ));
+    let (c_paper, c_thick) = (
+        find(&paper, "paper: F_a + F_s").out.chattering_per_s,
+        find(&thick, "paper: F_a + F_s").out.chattering_per_s,
+    );
+    println!("chattering: paper's layer {c_paper:e}, thick layer {c_thick:e} N/s");
+    assert!(c_paper > 100.0 * c_thick);
 }
 
 /// Ours — the five identifiable combinations by least squares on the filtered
 /// momentum balance, inside the same sliding controller with the same gains —
 /// ends with every Table 1 parameter within 1 % of the truth on the paper's
 /// trajectory (with drifting friction, a push and real sensors), and gets
-/// there within a few seconds. The paper's law, run beside it, does not.
+/// there within a few seconds.
 #[test]
 fn least_squares_identifies_the_payload_within_one_percent() {
     let s = shipped("wu-gu-identification");
     let runs = run_all(&s);
-    let (_, ours, sink) = runs.iter().find(|(l, _, _)| l.starts_with("ours")).unwrap();
-    assert!(ours.stop.is_none(), "{:?}", ours.stop);
-    let truth = [45.2, 11.9, 12.6, 11.3, 11.3];
-    let columns = &hexapod_control::adaptive_sliding::ESTIMATE_SIGNALS[..5];
-    let series: Vec<Vec<f64>> = columns.iter().map(|c| sink.column(c).unwrap()).collect();
-    let last = sink.rows() - 1;
-    for (k, c) in columns.iter().enumerate() {
-        let rel = (series[k][last] - truth[k]) / truth[k];
-        println!("{c}: {:.4} ({:+.3} %)", series[k][last], 100.0 * rel);
-        assert!(rel.abs() < 0.01, "{c}: {} vs {}", series[k][last], truth[k]);
+    let ours = find(&runs, "ours: least squares");
+    assert!(ours.out.stop.is_none(), "{:?}", ours.out.stop);
+    for p in ours.summary.extra["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .take(5)
+    {
+        let (t, e) = (p["true"].as_f64().unwrap(), p["estimate"].as_f64().unwrap());
+        println!("{}: {e:.4} ({:+.3} %)", p["name"], 100.0 * (e - t) / t);
+        assert!((e - t).abs() < 0.01 * t, "{}: {e} vs {t}", p["name"]);
     }
-    let first = (0..sink.rows())
-        .find(|&i| (0..5).all(|k| (series[k][i] - truth[k]).abs() < 0.01 * truth[k]))
-        .map(|i| i as f64 * 1e-3);
-    println!("first within 1 % at {first:?} s");
-    assert!(first.is_some_and(|t| t < 5.0), "{first:?}");
-    let (_, _, paper) = &runs[0];
-    let m_paper = *paper.column("m_hat_kg").unwrap().last().unwrap();
-    assert!((m_paper - 45.2).abs() > 0.1 * 45.2);
+    let first = figure(ours, "parameters_within_1_percent", "first_s");
+    assert!(first < 5.0, "first within 1 % at {first} s");
+}
+
+/// A payload switch at 10 s (45.2 → 80 kg): least squares without forgetting
+/// has a gain that has shrunk like 1/t and is still far off at the end;
+/// resetting its covariance when its residual jumps (once, just after the
+/// switch) re-identifies every identifiable combination within 1 % of the new
+/// truth in under 3 s, and it stays there. The paper's law, stopped in its
+/// layer, does not move.
+#[test]
+fn payload_switch_is_reidentified_within_three_seconds() {
+    let runs = run_all(&shipped("wu-gu-payload-switch"));
+    let reset = find(&runs, "ours: least squares, reset on change");
+    let none = find(&runs, "ours: least squares, no forgetting");
+    let paper = find(&runs, "paper: F_a + F_s");
+    let after = figure(reset, "payload_switch", "reidentified_after_s");
+    assert!(after < 3.0, "re-identified {after} s after the switch");
+    let resets = reset.sink.column("identifier_resets").unwrap();
+    assert_eq!(*resets.last().unwrap(), 1.0);
+    let t = reset.sink.column("time_s").unwrap();
+    let first_reset = t[resets.iter().position(|&r| r > 0.0).unwrap()];
+    assert!(first_reset > 10.0 && first_reset < 10.5, "{first_reset}");
+    assert!(none.summary.extra["payload_switch"]["reidentified_after_s"].is_null());
+    let m_none = *none.sink.column("m_hat_kg").unwrap().last().unwrap();
+    assert!(
+        (m_none - 80.0).abs() > 0.05 * 80.0,
+        "no forgetting: m̂ = {m_none}"
+    );
+    let m_paper = *paper.sink.column("m_hat_kg").unwrap().last().unwrap();
+    assert!((m_paper - 45.2).abs() < 0.05 * 45.2, "paper: m̂ = {m_paper}");
+}
+
+/// Iqbal & Bhatti's claim that the law needs no mass properties, held to it:
+/// with the model 30 % heavier the sampled layer's effective gain is
+/// 1.3 × 1.5 = 1.95, still under 2, and it tracks as well, chattering more;
+/// 30 % lighter it chatters less and tracks worse (less authority against the
+/// friction it leaves out); knowing only the platform's mass (a point mass at
+/// the {P} origin, massless legs) its rotational gain is near zero — the
+/// smallest factor of the believed mass matrix over the true one — and the
+/// orientation error grows over a hundredfold.
+#[test]
+fn direct_sliding_mode_with_a_wrong_model() {
+    let runs = run_all(&shipped("iqbal-bhatti-model-error"));
+    let exact = find(&runs, "sat, exact model");
+    let heavy = find(&runs, "sat, model 30 % heavier");
+    let light = find(&runs, "sat, model 30 % lighter");
+    let mass_only = find(&runs, "sat, platform mass only");
+    for r in [exact, heavy, light, mass_only] {
+        assert!(r.out.stop.is_none());
+    }
+    let product = |r: &Run| figure(r, "sampled_layer", "effective_product");
+    assert!((product(heavy) - 1.95).abs() < 1e-9 && product(heavy) < 2.0);
+    assert!((product(light) - 1.05).abs() < 1e-9);
+    let rms = |r: &Run| r.out.tracking.position_m.rms();
+    assert!(rms(heavy) < 1.1 * rms(exact));
+    assert!(heavy.out.chattering_per_s > exact.out.chattering_per_s);
+    assert!(light.out.chattering_per_s < exact.out.chattering_per_s);
+    assert!(rms(light) > 1.5 * rms(exact));
+    assert!(figure(mass_only, "sampled_layer", "belief_factor_min") < 0.05);
+    let rot = |r: &Run| r.out.tracking.orientation_rad.rms();
+    assert!(
+        rot(mass_only) > 100.0 * rot(exact),
+        "{} vs {}",
+        rot(mass_only),
+        rot(exact)
+    );
+}
+
+/// The appendix's X-Y-Z angles (`R = Rx(α)Ry(β)Rz(γ)`) against hexapod's Z-Y-X:
+/// each makes its own angles' error slide, so both track the same sinusoid
+/// within the layer's bound `δ/λ` per coordinate after 2 s, and they differ
+/// by less than a tenth of that bound in position.
+#[test]
+fn appendix_angles_track_like_roll_pitch_yaw() {
+    let runs = run_all(&shipped("iqbal-bhatti-tracking"));
+    let zyx = find(&runs, "sat");
+    let xyz = find(&runs, "sat, the appendix's X-Y-Z angles");
+    assert!(xyz.out.stop.is_none());
+    let bound = 0.01 / 5.0;
+    for axis in ["err_x_m", "err_y_m", "err_z_m"] {
+        let (_, max) = window(&xyz.sink, axis, 2.0);
+        assert!(max < bound, "{axis}: {max}");
+        let a = zyx.sink.column(axis).unwrap();
+        let b = xyz.sink.column(axis).unwrap();
+        let diff = a
+            .iter()
+            .zip(&b)
+            .skip(2000)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            diff < 0.1 * bound,
+            "{axis}: the conventions differ by {diff}"
+        );
+    }
+}
+
+/// With a 2 ms drive lag the sampled layer's limit moves from `g·T = 2` to
+/// 2.18 (`laws::sampled_layer_limit`): Iqbal & Bhatti at `K_d·T/δ = 2.1`
+/// chatter without the lag and not with it; at 2.5 they chatter with it too.
+#[test]
+fn drive_lag_moves_the_sampled_layers_limit() {
+    let lagged = run_all(&shipped("sliding-laws-drive-lag"));
+    let free = run_all(&variant(
+        "sliding-laws-drive-lag",
+        "lag_s = 0.002",
+        "lag_s = 0.0",
+    ));
+    let chat = |runs: &[(String, Run)], label: &str| find(runs, label).out.chattering_per_s;
+    let smooth = chat(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 1.5");
+    let limit = figure(
+        find(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 2.1"),
+        "sampled_layer",
+        "limit",
+    );
+    assert!((limit - 2.18).abs() < 0.01, "{limit}");
+    assert!(chat(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 2.1") < 20.0 * smooth);
+    assert!(chat(&free, "Iqbal & Bhatti sat, K_d T/δ = 2.1") > 1000.0 * smooth);
+    assert!(chat(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 2.5") > 100.0 * smooth);
+    for (label, r) in lagged.iter() {
+        assert!(r.out.stop.is_none(), "{label}: {:?}", r.out.stop);
+    }
 }

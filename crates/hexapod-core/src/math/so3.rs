@@ -65,6 +65,25 @@ pub fn euler_rate_matrix_derivative(rpy: &Vector3<f64>, rpy_rate: &Vector3<f64>)
     )
 }
 
+/// The inverse of the left Jacobian of SO(3) at `theta` [rad]: for a
+/// rotation `E = exp([θ]×)` moving with `Ė Eᵀ = [w]×`, `θ̇ = J_l⁻¹(θ)·w`.
+///
+/// ```text
+/// J_l⁻¹(θ) = E − ½[θ]× + (1/|θ|² − (1 + cos|θ|)/(2|θ| sin|θ|))·[θ]×²
+/// ```
+///
+/// (the last factor by its series `1/12 + |θ|²/720` below 1e-4 rad).
+pub fn left_jacobian_inverse(theta: &Vector3<f64>) -> Matrix3<f64> {
+    let angle = theta.norm();
+    let k = skew(theta);
+    let c = if angle < 1e-4 {
+        1.0 / 12.0 + angle * angle / 720.0
+    } else {
+        1.0 / (angle * angle) - (1.0 + angle.cos()) / (2.0 * angle * angle.sin())
+    };
+    Matrix3::identity() - k * 0.5 + k * k * c
+}
+
 /// The Euler-angle rate map is singular at this attitude (pitch at ±90°).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("Euler-angle rates are undefined at pitch {pitch_rad} rad (|cos pitch| < {EULER_SINGULARITY_COS})")]
@@ -281,6 +300,23 @@ mod tests {
         assert!(Euler::Xyz
             .rates_from_angular_velocity(&singular, &Vector3::x())
             .is_err());
+    }
+
+    /// `d/dt log(E)` by central differences along `E(t) = exp(t[w]×)·exp([θ]×)`
+    /// (so `Ė Eᵀ = [w]×`) against `J_l⁻¹(θ)·w`, at a large and a tiny angle.
+    #[test]
+    fn left_jacobian_inverse_gives_the_rate_of_the_logarithm() {
+        let w = Vector3::new(0.3, -0.5, 0.7);
+        for theta in [
+            Vector3::new(0.4, -0.9, 1.3),
+            Vector3::new(2e-5, -1e-5, 3e-5),
+        ] {
+            let h = 1e-6;
+            let log_at = |t: f64| (exp(&(w * t)) * exp(&theta)).scaled_axis();
+            let fd = (log_at(h) - log_at(-h)) / (2.0 * h);
+            let analytic = left_jacobian_inverse(&theta) * w;
+            assert!((fd - analytic).amax() < 1e-8, "{fd} vs {analytic}");
+        }
     }
 
     #[test]

@@ -1,0 +1,272 @@
+//! One `step` of every controller at a known state, against the law's value
+//! computed here another way: from the engine's matrices (`M`, `C`, `G`, the
+//! bias, `J`) rather than through the path the controller takes (inverse
+//! dynamics, regressors), or by hand at home.
+
+use hexapod_control::adaptive_sliding::{AdaptiveSliding, AdaptiveSlidingGains, DeadZone};
+use hexapod_control::computed_torque::{ComputedTorque, ComputedTorqueGains};
+use hexapod_control::direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
+use hexapod_control::laws::sat;
+use hexapod_control::pd::{JointPd, JointPdGains};
+use hexapod_control::{ControlInput, Controller, Measurement, Reference};
+use hexapod_core::dynamics::{self, newton_euler, FrictionMode};
+use hexapod_core::kinematics::{inverse_position, inverse_velocity};
+use hexapod_core::math::so3::Euler;
+use hexapod_core::{Model, Pose, TaskVector};
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+fn flight_sim() -> Model {
+    Model::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/flight-sim-6-3.toml"
+    ))
+    .unwrap()
+}
+
+/// A reference on a brisk motion and a measured state off it.
+fn state(model: &Model) -> (Reference, Measurement) {
+    let mut data = model.make_data();
+    let x = Vector6::new(0.03, -0.02, 1.04, 0.05, -0.04, 0.08);
+    let xd = Vector6::new(0.2, -0.1, 0.15, 0.3, -0.2, 0.25);
+    let xdd = Vector6::new(1.0, 0.5, -0.8, 2.0, -1.5, 1.0);
+    let r = Reference::from_coordinates(model, &mut data, 0.4, &x, &xd, &xdd).unwrap();
+    let pose = r
+        .pose
+        .perturbed(&TaskVector::new(2e-3, -1e-3, 1.5e-3, 4e-3, -3e-3, 2e-3));
+    let twist = r.twist + TaskVector::new(0.02, -0.015, 0.01, 0.03, 0.02, -0.025);
+    let q = *inverse_position(model, &mut data, &pose).unwrap();
+    let qd = *inverse_velocity(model, &mut data, &twist);
+    (
+        r,
+        Measurement {
+            q_m: q,
+            qd_m_s: qd,
+            pose,
+            twist,
+        },
+    )
+}
+
+fn input<'a>(r: &'a Reference, m: &'a Measurement) -> ControlInput<'a> {
+    ControlInput {
+        time_s: 0.4,
+        period_s: 1e-3,
+        measured: m,
+        reference: r,
+        reference_mid: r,
+    }
+}
+
+/// Relative size of the difference of two force vectors.
+fn rel(a: &TaskVector, b: &TaskVector) -> f64 {
+    (a - b).amax() / b.amax().max(1.0)
+}
+
+/// Joint PD at home with given errors in q and q̇: `k Δq + d Δq̇` plus the
+/// static force 134.058280307 N per leg (hand statics, `hexapod-core`'s
+/// dynamics tests).
+#[test]
+fn joint_pd_step_is_stiffness_damping_and_the_static_force() {
+    let model = flight_sim();
+    let mut data = model.make_data();
+    let q0 = *inverse_position(&model, &mut data, model.home()).unwrap();
+    let r = Reference::at_rest(&model, &mut data, 0.0, model.home()).unwrap();
+    let dq = Vector6::new(1e-4, -2e-4, 3e-4, 0.0, -1e-4, 5e-5);
+    let dqd = Vector6::new(0.01, 0.0, -0.02, 0.005, 0.0, 0.01);
+    let m = Measurement {
+        q_m: q0 + dq,
+        qd_m_s: dqd,
+        pose: *model.home(),
+        twist: TaskVector::zeros(),
+    };
+    let (k, d) = (2e5, 3e3);
+    let mut pd = JointPd::new(
+        &model,
+        JointPdGains {
+            stiffness_n_m: k,
+            damping_n_s_m: d,
+            gravity_compensation: true,
+        },
+    );
+    let f = pd.step(&input(&r, &m)).unwrap();
+    let expected = -dq * k - dqd * d + Vector6::repeat(134.058_280_307);
+    assert!((f - expected).amax() < 1e-6, "{f} vs {expected}");
+}
+
+/// Computed torque without hold compensation or friction: `J⁻ᵀ(M ẍ_c + h)`
+/// with `ẍ_c = ẍ_d + K_d(ẋ_d − ẋ) + K_p e`, from the mass matrix and the bias.
+#[test]
+fn computed_torque_step_is_mass_matrix_times_commanded_acceleration_plus_bias() {
+    let model = flight_sim();
+    let (r, m) = state(&model);
+    let wn = std::f64::consts::TAU * 12.0;
+    let mut ct = ComputedTorque::new(
+        &model,
+        ComputedTorqueGains {
+            natural_frequency_hz: 12.0,
+            damping_ratio: 0.8,
+            hold_compensation: false,
+            friction: FrictionMode::Excluded,
+        },
+    );
+    let f = ct.step(&input(&r, &m)).unwrap();
+
+    let mut data = model.make_data();
+    inverse_position(&model, &mut data, &m.pose).unwrap();
+    let mass = *dynamics::mass_matrix(&model, &mut data);
+    let h = *newton_euler::generalized_force(&model, &mut data, &m.twist, &TaskVector::zeros());
+    let e = m.pose.displacement_to(&r.pose);
+    let acc = r.accel + (r.twist - m.twist) * (2.0 * 0.8 * wn) + e * (wn * wn);
+    let expected = data
+        .jacobian
+        .transpose()
+        .lu()
+        .solve(&(mass * acc + h))
+        .unwrap();
+    assert!(rel(&f, &expected) < 1e-9, "{f} vs {expected}");
+}
+
+/// Iqbal & Bhatti's tracker (3.26) in matrix form:
+/// `u = J_q⁻ᵀ(M_q q̈_c + C q̇ + G)` with `J_q = J H`, `M_q = HᵀMH`,
+/// `C q̇ + G = Hᵀ(M Ḣ q̇ + h)` and `q̈_c = q̈_d − Λ ė − K_d sat(s/δ)` — for both
+/// conventions of Euler angles, each with its own `H`.
+#[test]
+fn direct_sliding_mode_step_is_the_tracker_in_pose_coordinates() {
+    let model = flight_sim();
+    let (r, m) = state(&model);
+    for euler in [Euler::Zyx, Euler::Xyz] {
+        let (lambda, kd, delta) = (5.0, 15.0, 0.01);
+        let mut dsm = DirectSlidingMode::new(
+            &model,
+            DirectSlidingModeGains {
+                lambda,
+                switching_gain: kd,
+                switching: Switching::Saturation {
+                    boundary_layer: delta,
+                },
+                euler,
+            },
+        );
+        let u = dsm.step(&input(&r, &m)).unwrap();
+
+        // pose coordinates of the state and the reference, in this convention
+        let coords = |pose: &Pose, twist: &TaskVector, accel: Option<&TaskVector>| {
+            let eta = euler.angles(&pose.rotation);
+            let w = Vector3::new(twist[3], twist[4], twist[5]);
+            let rate = euler.rates_from_angular_velocity(&eta, &w).unwrap();
+            let p = pose.position_m;
+            let q = Vector6::new(p.x, p.y, p.z, eta.x, eta.y, eta.z);
+            let qd = Vector6::new(twist[0], twist[1], twist[2], rate.x, rate.y, rate.z);
+            let qdd = accel.map(|a| {
+                let al = Vector3::new(a[3], a[4], a[5]);
+                let ed = euler.rate_matrix_derivative(&eta, &rate);
+                let eta_dd = euler.rate_matrix(&eta).try_inverse().unwrap() * (al - ed * rate);
+                Vector6::new(a[0], a[1], a[2], eta_dd.x, eta_dd.y, eta_dd.z)
+            });
+            (q, qd, qdd, eta, rate)
+        };
+        let (q, qd, _, eta, rate) = coords(&m.pose, &m.twist, None);
+        let (q_d, qd_d, qdd_d, _, _) = coords(&r.pose, &r.twist, Some(&r.accel));
+        let e = q - q_d;
+        let e_dot = qd - qd_d;
+        let s = e * lambda + e_dot;
+        let qdd_c = qdd_d.unwrap() - e_dot * lambda - s.map(|x| kd * sat(x / delta));
+
+        // the model's matrices in pose coordinates
+        let mut data = model.make_data();
+        inverse_position(&model, &mut data, &m.pose).unwrap();
+        let mass = *dynamics::mass_matrix(&model, &mut data);
+        let h = *newton_euler::generalized_force(&model, &mut data, &m.twist, &TaskVector::zeros());
+        let mut hm = Matrix6::identity();
+        hm.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&euler.rate_matrix(&eta));
+        let mut hd = Matrix6::zeros();
+        hd.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&euler.rate_matrix_derivative(&eta, &rate));
+        let m_q = hm.transpose() * mass * hm;
+        let cg = hm.transpose() * (mass * hd * qd + h);
+        let j_q = data.jacobian * hm;
+        let expected = j_q.transpose().lu().solve(&(m_q * qdd_c + cg)).unwrap();
+        assert!(rel(&u, &expected) < 1e-9, "{euler:?}: {u} vs {expected}");
+    }
+}
+
+/// Wu & Gu's law (7) with the true payload in Slotine–Li form:
+/// `J⁻ᵀ(M Ẍ_r + C Ẋ_r + G + Jᵀf(q̇) − K_D s − k ⊙ sat(s/Φ))` with
+/// `k_i = Σ_j |(Jᵀσ)_ij| p̃_r + D̃ + η` (8), from `M`, `C`, `G` as matrices;
+/// and one step of (11) without dead zone: `p̂ ← p̂ − Γ T Y_aᵀ s`, with
+/// `Y_a p_a` the payload's part of `M Ẍ_r + C Ẋ_r + G`.
+#[test]
+fn adaptive_sliding_step_is_law_7_in_slotine_li_form() {
+    let model = flight_sim();
+    let (r, m) = state(&model);
+    let p_a = Vector6::new(45.2, 11.9, 12.6, 11.3, 11.3, 2.825);
+    let gains = AdaptiveSlidingGains {
+        dead_zone: DeadZone::None,
+        sigma: 0.0,
+        ..AdaptiveSlidingGains::paper()
+    };
+    let mut ctl = AdaptiveSliding::new(&model, gains, p_a);
+    let f = ctl.step(&input(&r, &m)).unwrap();
+
+    let g = &gains;
+    // Ẋ_r = Ẋ_d − Λ X̃ and its derivative, with θ̇ = J_l⁻¹(θ)(ω − R R_dᵀ ω_d)
+    let x_tilde = r.pose.displacement_to(&m.pose);
+    let xd_r = r.twist - x_tilde * g.lambda;
+    let theta = x_tilde.fixed_rows::<3>(3).into_owned();
+    let e = (m.pose.rotation * r.pose.rotation.inverse()).to_rotation_matrix();
+    let w_err = m.twist.fixed_rows::<3>(3) - e * r.twist.fixed_rows::<3>(3);
+    let theta_dot = hexapod_core::math::so3::left_jacobian_inverse(&theta) * w_err;
+    let v_err = m.twist.fixed_rows::<3>(0) - r.twist.fixed_rows::<3>(0);
+    let x_tilde_dot = TaskVector::new(
+        v_err.x,
+        v_err.y,
+        v_err.z,
+        theta_dot.x,
+        theta_dot.y,
+        theta_dot.z,
+    );
+    let xdd_r = r.accel - x_tilde_dot * g.lambda;
+    let s = m.twist - xd_r;
+    let mut data = model.make_data();
+    inverse_position(&model, &mut data, &m.pose).unwrap();
+    let mass = *dynamics::mass_matrix(&model, &mut data);
+    let c = dynamics::coriolis_matrix(&model, &mut data, &m.twist);
+    let grav = dynamics::gravity(&model, &data);
+    let jt = data.jacobian.transpose();
+    let mut friction = Vector6::zeros();
+    let mut k = Vector6::repeat(g.disturbance_bound + g.reaching);
+    for (i, leg) in model.legs().iter().enumerate() {
+        let qd = data.qd_m_s[i];
+        friction[i] = leg.friction.force_n(qd);
+        let col = jt.column(i) * leg.friction.sigma(qd);
+        k += col.abs() * g.friction_bound_n;
+    }
+    let wrench = mass * xdd_r + c * xd_r + grav + jt * friction
+        - s * g.damping
+        - Vector6::from_fn(|i, _| k[i] * sat(s[i] / g.boundary_layer));
+    let expected = jt.lu().solve(&wrench).unwrap();
+    assert!(rel(&f, &expected) < 1e-9, "{f} vs {expected}");
+
+    // (11): the payload's columns are the difference of the law with the payload and without
+    let p_hat = *ctl.estimates();
+    let light = model.believed(&hexapod_core::Belief {
+        mass_scale: 1e-9,
+        inertia_scale: 1e-9,
+        ..hexapod_core::Belief::default()
+    });
+    let mut ld = light.make_data();
+    inverse_position(&light, &mut ld, &m.pose).unwrap();
+    let with = dynamics::slotine_li(&model, &mut data, &m.twist, &xd_r, &xdd_r);
+    let without = dynamics::slotine_li(&light, &mut ld, &m.twist, &xd_r, &xdd_r);
+    // Y_a p_a = with − without (the payload's part, up to the 1e-9 left of it)
+    let ya_pa = with - without;
+    let step = p_hat - p_a;
+    // Y_aᵀ s · p_a = (Y_a p_a)ᵀ s: the step projected on p_a is −ΓT (Y_a p_a)·s
+    let expected_projection = -g.adaptation_gain * 1e-3 * ya_pa.dot(&s);
+    assert!(
+        (step.dot(&p_a) - expected_projection).abs() < 1e-6 * expected_projection.abs().max(1e-9),
+        "{} vs {expected_projection}",
+        step.dot(&p_a)
+    );
+}
