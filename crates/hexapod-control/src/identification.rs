@@ -209,11 +209,7 @@ impl MomentumLeastSquares {
 
         // the twist at the middle pose by the fourth-order central difference
         // (x₋₂ − 8x₋₁ + 8x₁ − x₂)/12T, displacements taken from the middle pose
-        let disp = |p: &Pose| {
-            let dp = p.position_m - mid.position_m;
-            let dr = (p.rotation * mid.rotation.inverse()).scaled_axis();
-            TaskVector::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
-        };
+        let disp = |p: &Pose| mid.displacement_to(p);
         let twist = (disp(&p0) - disp(&p1) * 8.0 + disp(&p3) * 8.0 - disp(&p4)) / (12.0 * t);
         let Some(now) = self.sample(&mid, &twist) else {
             return;

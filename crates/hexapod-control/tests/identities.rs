@@ -11,23 +11,19 @@
 use hexapod_control::adaptive_sliding::{AdaptiveSliding, AdaptiveSlidingGains, Coriolis};
 use hexapod_control::direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
 use hexapod_control::laws::sat;
-use hexapod_control::{ControlInput, Controller, Measurement, Reference};
+use hexapod_control::{ControlInput, Controller, Reference};
 use hexapod_core::dynamics::{self, FrictionMode};
-use hexapod_core::kinematics::{inverse_position, inverse_velocity};
+use hexapod_core::kinematics::inverse_velocity;
 use hexapod_core::math::sign;
 use hexapod_core::math::so3::Euler;
-use hexapod_core::{Model, Pose, TaskVector};
+use hexapod_core::{Pose, TaskVector};
 use nalgebra::{Vector3, Vector6};
 use proptest::prelude::*;
-use proptest::test_runner::{FileFailurePersistence, RngSeed};
 
-fn flight_sim() -> Model {
-    Model::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../models/flight-sim-6-3.toml"
-    ))
-    .unwrap()
-}
+mod common;
+
+use common::{flight_sim, measure};
+use proptest::test_runner::{FileFailurePersistence, RngSeed};
 
 fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
@@ -63,19 +59,6 @@ fn states() -> impl Strategy<Value = States> {
         six(0.01, 0.02),
         six(0.05, 0.1),
     )
-}
-
-/// The measurement of the true state `pose`, `twist` (ideal sensors).
-fn measure(model: &Model, pose: Pose, twist: TaskVector) -> Measurement {
-    let mut data = model.make_data();
-    let q = *inverse_position(model, &mut data, &pose).unwrap();
-    let qd = *inverse_velocity(model, &mut data, &twist);
-    Measurement {
-        q_m: q,
-        qd_m_s: qd,
-        pose,
-        twist,
-    }
 }
 
 proptest! {

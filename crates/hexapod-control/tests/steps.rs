@@ -10,18 +10,14 @@ use hexapod_control::laws::sat;
 use hexapod_control::pd::{JointPd, JointPdGains};
 use hexapod_control::{ControlInput, Controller, Measurement, Reference};
 use hexapod_core::dynamics::{self, newton_euler, FrictionMode};
-use hexapod_core::kinematics::{inverse_position, inverse_velocity};
+use hexapod_core::kinematics::inverse_position;
 use hexapod_core::math::so3::Euler;
 use hexapod_core::{Model, Pose, TaskVector};
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-fn flight_sim() -> Model {
-    Model::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../models/flight-sim-6-3.toml"
-    ))
-    .unwrap()
-}
+mod common;
+
+use common::{flight_sim, measure};
 
 /// A reference on a brisk motion and a measured state off it.
 fn state(model: &Model) -> (Reference, Measurement) {
@@ -34,17 +30,7 @@ fn state(model: &Model) -> (Reference, Measurement) {
         .pose
         .perturbed(&TaskVector::new(2e-3, -1e-3, 1.5e-3, 4e-3, -3e-3, 2e-3));
     let twist = r.twist + TaskVector::new(0.02, -0.015, 0.01, 0.03, 0.02, -0.025);
-    let q = *inverse_position(model, &mut data, &pose).unwrap();
-    let qd = *inverse_velocity(model, &mut data, &twist);
-    (
-        r,
-        Measurement {
-            q_m: q,
-            qd_m_s: qd,
-            pose,
-            twist,
-        },
-    )
+    (r, measure(model, pose, twist))
 }
 
 fn input<'a>(r: &'a Reference, m: &'a Measurement) -> ControlInput<'a> {

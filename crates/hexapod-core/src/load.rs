@@ -44,17 +44,16 @@ fn check_home(ck: &Checker, model: &Model) -> Result<(), ModelError> {
             "a pose every leg reaches",
         )
     })?;
-    for (i, leg) in model.legs().iter().enumerate() {
-        if !leg.range.contains(q[i]) {
-            return Err(ck.invalid(
-                "home",
-                format!("leg {} at q = {:.6} m", i + 1, q[i]),
-                &format!(
-                    "every joint inside its range [{}, {}] m",
-                    leg.range.min_m, leg.range.max_m
-                ),
-            ));
-        }
+    if let Some((i, q)) = kinematics::first_out_of_range(model, &q) {
+        let range = model.legs()[i].range;
+        return Err(ck.invalid(
+            "home",
+            format!("leg {} at q = {q:.6} m", i + 1),
+            &format!(
+                "every joint inside its range [{}, {}] m",
+                range.min_m, range.max_m
+            ),
+        ));
     }
     let cond = kinematics::condition_number(model, &data);
     if !(cond.is_finite() && cond < SINGULAR_CONDITION) {
