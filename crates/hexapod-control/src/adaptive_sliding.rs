@@ -177,38 +177,6 @@ struct AdaptiveSlidingFile {
     change_holdoff_s: Option<f64>,
 }
 
-/// An error for a key given where it has no meaning.
-fn only_with(key: &str, with: &str) -> ConfigError {
-    ConfigError::Invalid {
-        key: key.to_string(),
-        value: "given".to_string(),
-        expected: format!("only with {with}"),
-    }
-}
-
-/// One of a key's words, or an error listing them.
-fn choice<T: Copy>(
-    key: &str,
-    given: Option<&str>,
-    default: &str,
-    words: &[(&str, T)],
-) -> Result<T, ConfigError> {
-    let word = given.unwrap_or(default);
-    words
-        .iter()
-        .find(|(w, _)| *w == word)
-        .map(|(_, v)| *v)
-        .ok_or_else(|| ConfigError::Invalid {
-            key: key.to_string(),
-            value: format!("\"{word}\""),
-            expected: words
-                .iter()
-                .map(|(w, _)| format!("\"{w}\""))
-                .collect::<Vec<_>>()
-                .join(" or "),
-        })
-}
-
 /// Read and check the keys of `kind = "adaptive-sliding"` (defaults: the
 /// paper's gains, `docs/scenario-format.md`).
 pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigError> {
@@ -233,21 +201,21 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
     };
     let initial_estimates =
         ck.vector6("initial_estimates", c.initial_estimates.unwrap_or([0.0; 6]))?;
-    let least_squares = choice(
+    let least_squares = config::choice(
         "adaptation",
         c.adaptation.as_deref(),
         "paper",
         &[("paper", false), ("least-squares", true)],
     )?;
     let adaptation = if least_squares {
-        let reset = choice(
+        let reset = config::choice(
             "forgetting",
             c.forgetting.as_deref(),
             "reset-on-change",
             &[("reset-on-change", true), ("none", false)],
         )?;
         if !reset && (c.change_threshold.is_some() || c.change_holdoff_s.is_some()) {
-            return Err(only_with(
+            return Err(config::only_with(
                 if c.change_threshold.is_some() {
                     "change_threshold"
                 } else {
@@ -257,7 +225,7 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
             ));
         }
         if c.dead_zone.is_some() {
-            return Err(only_with("dead_zone", "adaptation = \"paper\""));
+            return Err(config::only_with("dead_zone", "adaptation = \"paper\""));
         }
         Adaptation::LeastSquares(LeastSquaresSettings {
             filter_hz: opt("identification_filter_hz", c.identification_filter_hz, 2.0)?,
@@ -283,7 +251,7 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
             ("change_holdoff_s", c.change_holdoff_s.is_some()),
         ] {
             if given {
-                return Err(only_with(key, "adaptation = \"least-squares\""));
+                return Err(config::only_with(key, "adaptation = \"least-squares\""));
             }
         }
         Adaptation::Paper
@@ -309,7 +277,7 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
         robust: c.robust.unwrap_or(true),
         identification,
         adaptation,
-        coriolis: choice(
+        coriolis: config::choice(
             "coriolis",
             c.coriolis.as_deref(),
             "slotine-li",
@@ -318,7 +286,7 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
                 ("bias", Coriolis::Bias),
             ],
         )?,
-        dead_zone: choice(
+        dead_zone: config::choice(
             "dead_zone",
             c.dead_zone.as_deref(),
             "boundary-layer",
@@ -771,6 +739,7 @@ impl Controller for AdaptiveSliding {
                 truth: Some(truth[k]),
                 paper: PAPER_TABLE_1[k],
                 identifiable: identifiable[k],
+                group: None,
             })
             .collect()
     }

@@ -80,6 +80,38 @@ pub fn required<V>(key: &str, value: Option<V>, kind: &str) -> Result<V, ConfigE
     })
 }
 
+/// An error for a key given where it has no meaning.
+pub fn only_with(key: &str, with: &str) -> ConfigError {
+    ConfigError::Invalid {
+        key: key.to_string(),
+        value: "given".to_string(),
+        expected: format!("only with {with}"),
+    }
+}
+
+/// One of a key's words, or an error listing them.
+pub fn choice<T: Copy>(
+    key: &str,
+    given: Option<&str>,
+    default: &str,
+    words: &[(&str, T)],
+) -> Result<T, ConfigError> {
+    let word = given.unwrap_or(default);
+    words
+        .iter()
+        .find(|(w, _)| *w == word)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| ConfigError::Invalid {
+            key: key.to_string(),
+            value: format!("\"{word}\""),
+            expected: words
+                .iter()
+                .map(|(w, _)| format!("\"{w}\""))
+                .collect::<Vec<_>>()
+                .join(" or "),
+        })
+}
+
 /// A controller's validated settings: immutable, shared by every run that
 /// uses them, and able to build a fresh controller for a model.
 pub trait ControllerConfig: fmt::Debug + Send + Sync {

@@ -151,6 +151,9 @@ pub struct Estimate {
     /// Whether the data can determine it (an unidentifiable combination is
     /// shown, not scored).
     pub identifiable: bool,
+    /// Estimates of one group (one parameter on six axes) share a plot panel;
+    /// `None` gives the estimate a panel of its own.
+    pub group: Option<String>,
 }
 
 /// What a finished run offers a controller's summary figures.
@@ -167,6 +170,10 @@ pub trait RunRecord {
     fn plant_at(&self, t_s: f64) -> &Model;
     /// The time constant of the plant's drives [s] (0 for none).
     fn drive_lag_s(&self) -> f64;
+    /// The part of the run `[from, to)` [s] the scenario's figures measure.
+    fn window_s(&self) -> (f64, f64) {
+        (0.0, self.duration_s())
+    }
 }
 
 /// A controller: immutable gains from the scenario, its own state, six forces

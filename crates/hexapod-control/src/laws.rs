@@ -93,6 +93,95 @@ pub fn sampled_layer_limit(period_s: f64, lag_s: f64) -> f64 {
     g_max * t
 }
 
+/// Crossover and stability margins of a sampled loop.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Margins {
+    /// Gain crossover, `|L| = 1` (the highest) [rad/s].
+    pub crossover_rad_s: f64,
+    /// The same [Hz].
+    pub crossover_hz: f64,
+    /// `180° + ∠L` at the crossover [deg].
+    pub phase_margin_deg: f64,
+    /// Factor by which the gain may rise before instability, at the first
+    /// phase crossover above the gain crossover [dB]; `None` if the phase
+    /// stays above −180° up to the Nyquist frequency.
+    pub gain_margin_db: Option<f64>,
+    /// Factor by which the gain may fall (a conditionally stable loop, as
+    /// any with more than two integrators), at the last phase crossover
+    /// below the gain crossover [dB]; `None` if there is none.
+    pub lower_gain_margin_db: Option<f64>,
+}
+
+/// The margins of the open loop `l(z)` of a system sampled with period
+/// `period_s` [s], evaluated on `z = e^{jωT}` from 1e-4/T to the Nyquist
+/// frequency π/T on a logarithmic grid; `integrators` is the number of poles
+/// at `z = 1`, which fixes the phase branch at low frequency (−90° each).
+/// `None` if `|L|` never crosses 1 there.
+pub fn loop_margins(
+    l: impl Fn(nalgebra::Complex<f64>) -> nalgebra::Complex<f64>,
+    period_s: f64,
+    integrators: u32,
+) -> Option<Margins> {
+    use std::f64::consts::PI;
+    const POINTS: usize = 40_000;
+    let (w0, w1) = (1e-4 / period_s, PI / period_s * (1.0 - 1e-9));
+    let at = |k: usize| w0 * (w1 / w0).powf(k as f64 / (POINTS - 1) as f64);
+    let mut mag = Vec::with_capacity(POINTS);
+    let mut phase: Vec<f64> = Vec::with_capacity(POINTS);
+    for k in 0..POINTS {
+        let v = l(nalgebra::Complex::from_polar(1.0, at(k) * period_s));
+        let raw = v.arg();
+        let p = match phase.last() {
+            // the branch nearest −90° per integrator at the lowest frequency
+            None => {
+                let target = -0.5 * PI * integrators as f64;
+                raw + 2.0 * PI * ((target - raw) / (2.0 * PI)).round()
+            }
+            Some(&prev) => raw + 2.0 * PI * ((prev - raw) / (2.0 * PI)).round(),
+        };
+        mag.push(v.norm());
+        phase.push(p);
+    }
+    let lerp = |k: usize, x0: f64, x1: f64, y: &[f64]| {
+        let f = if x1 != x0 {
+            (1.0 - x0) / (x1 - x0)
+        } else {
+            0.0
+        };
+        (
+            at(k) + f * (at(k + 1) - at(k)),
+            y[k] + f * (y[k + 1] - y[k]),
+        )
+    };
+    let c = (0..POINTS - 1)
+        .rev()
+        .find(|&k| (mag[k] - 1.0) * (mag[k + 1] - 1.0) <= 0.0 && mag[k] != mag[k + 1])?;
+    let (wc, pc) = lerp(c, mag[c], mag[c + 1], &phase);
+    // phase crossovers: ∠L = −180° − 360°·n
+    let mut upper: Option<f64> = None;
+    let mut lower: Option<f64> = None;
+    for k in 0..POINTS - 1 {
+        let turn = |p: f64| ((p + PI) / (2.0 * PI)).floor();
+        if turn(phase[k]) == turn(phase[k + 1]) {
+            continue;
+        }
+        let db = 20.0 * mag[k].log10();
+        if at(k) > wc {
+            upper = Some(upper.map_or(-db, |u: f64| u.min(-db)));
+        } else {
+            lower = Some(db);
+        }
+    }
+    Some(Margins {
+        crossover_rad_s: wc,
+        crossover_hz: wc / (2.0 * PI),
+        phase_margin_deg: (PI + pc).to_degrees()
+            - 360.0 * ((PI + pc).to_degrees() / 360.0 + 0.5).floor(),
+        gain_margin_db: upper,
+        lower_gain_margin_db: lower,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,5 +285,36 @@ mod tests {
             // the shape moves by at most |a|·T·2|v|/vs² ≈ 1e-3 here: 30 N × 1e-3
             assert!((closed - quad).abs() < 0.05, "{v0} {a}: {closed} vs {quad}");
         }
+    }
+
+    /// A sampled integrator `kT/(z − 1)`: crossover where `2 sin(ωT/2) = kT`,
+    /// phase `−90° − ωT/2`, no phase crossover below Nyquist.
+    #[test]
+    fn margins_of_a_sampled_integrator() {
+        let (k, t) = (100.0, 1e-3);
+        let m = loop_margins(|z| nalgebra::Complex::new(k * t, 0.0) / (z - 1.0), t, 1).unwrap();
+        let wc = 2.0 / t * (k * t / 2.0_f64).asin();
+        assert!((m.crossover_rad_s - wc).abs() < 1e-3 * wc, "{m:?}");
+        let pm = 90.0 - (wc * t / 2.0).to_degrees();
+        assert!((m.phase_margin_deg - pm).abs() < 0.01, "{m:?}");
+        assert!(m.gain_margin_db.is_none() && m.lower_gain_margin_db.is_none());
+    }
+
+    /// `K/(z(z − 1))`: phase `−90° − 3ωT/2` reaches −180° at `ωT = π/3`,
+    /// where `|z − 1| = 1`, so the gain margin is `1/K`.
+    #[test]
+    fn margins_of_an_integrator_with_a_delay() {
+        let (gain, t) = (0.1, 1e-3);
+        let m = loop_margins(
+            |z| nalgebra::Complex::new(gain, 0.0) / (z * (z - 1.0)),
+            t,
+            1,
+        )
+        .unwrap();
+        let theta_c = 2.0 * (gain / 2.0_f64).asin();
+        assert!((m.crossover_rad_s * t - theta_c).abs() < 1e-4, "{m:?}");
+        assert!((m.phase_margin_deg - (90.0 - 1.5 * theta_c.to_degrees())).abs() < 0.01);
+        let gm = m.gain_margin_db.unwrap();
+        assert!((gm - 20.0).abs() < 0.01, "{gm}");
     }
 }

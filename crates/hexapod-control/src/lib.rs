@@ -10,6 +10,8 @@
 //! - [`adaptive_sliding`]: Wu & Gu's task-space adaptive sliding control.
 //! - [`direct_sliding_mode`]: Iqbal & Bhatti's direct sliding-mode regulator and
 //!   tracker, with sign or boundary layer.
+//! - [`robust_adaptive_joint`]: Kim, Kim & Ryu's robust adaptive
+//!   independent-joint control, as printed and protected.
 //! - [`identification`]: payload identification by least squares on the
 //!   momentum balance (no measured acceleration).
 //! - [`laws`]: pieces shared by controllers (friction over a hold, sat).
@@ -25,6 +27,7 @@ pub mod identification;
 pub mod laws;
 pub mod pd;
 pub mod registry;
+pub mod robust_adaptive_joint;
 
 pub use adaptive_sliding::{AdaptiveSliding, AdaptiveSlidingGains};
 pub use computed_torque::{ComputedTorque, ComputedTorqueGains};
@@ -34,3 +37,4 @@ pub use controller::{
 };
 pub use direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
 pub use pd::{JointPd, JointPdGains};
+pub use robust_adaptive_joint::{RobustAdaptiveJoint, RobustAdaptiveJointConfig};

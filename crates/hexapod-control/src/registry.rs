@@ -3,7 +3,7 @@
 //! figures) and one line here.
 
 use crate::config::{ConfigError, ControllerConfig};
-use crate::{adaptive_sliding, computed_torque, direct_sliding_mode, pd};
+use crate::{adaptive_sliding, computed_torque, direct_sliding_mode, pd, robust_adaptive_joint};
 
 /// A kind of controller: its `kind` key and the reader of its table.
 pub struct Kind {
@@ -30,6 +30,10 @@ pub const KINDS: &[Kind] = &[
     Kind {
         name: "adaptive-sliding",
         config: adaptive_sliding::config,
+    },
+    Kind {
+        name: "robust-adaptive-joint",
+        config: robust_adaptive_joint::config,
     },
 ];
 

@@ -8,6 +8,9 @@ use hexapod_control::computed_torque::{ComputedTorque, ComputedTorqueGains};
 use hexapod_control::direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
 use hexapod_control::laws::sat;
 use hexapod_control::pd::{JointPd, JointPdGains};
+use hexapod_control::robust_adaptive_joint::{
+    AdaptationSignal, LoopDesign, Regressor, RobustAdaptiveJoint, RobustAdaptiveJointConfig,
+};
 use hexapod_control::{ControlInput, Controller, Measurement, Reference};
 use hexapod_core::dynamics::{self, newton_euler, FrictionMode};
 use hexapod_core::kinematics::inverse_position;
@@ -255,4 +258,139 @@ fn adaptive_sliding_step_is_law_7_in_slotine_li_form() {
         "{} vs {expected_projection}",
         step.dot(&p_a)
     );
+}
+
+/// The Kim, Kim & Ryu settings these tests use: the gains given as the
+/// paper's, so that the law is evaluated from numbers written here.
+fn kim(regressor: Regressor, gamma: [f64; 4]) -> RobustAdaptiveJointConfig {
+    RobustAdaptiveJointConfig {
+        design: LoopDesign::Gains {
+            a1_per_s: 80.0,
+            a0_per_s2: 1600.0,
+            b1_n_s_m: 1.2e4,
+            b2_n_m: 2.5e6,
+        },
+        robust_gain_n: 100.0,
+        boundary_layer_m_s: 5e-3,
+        nominal_mass_kg: Some(90.0),
+        adaptation_gains: gamma,
+        regressor,
+        adaptation_signal: AdaptationSignal::Sliding,
+        bounds: [None; 4],
+        initial: (Some(90.0), [10.0, 5.0, 2.0]),
+        friction_feedforward: None,
+    }
+}
+
+/// A joint-space reference and measurement per axis: `(q_d, q̇_d, q̈_d, q, q̇)`.
+fn joint_state(model: &Model, axes: [(f64, f64, f64, f64, f64); 6]) -> (Reference, Measurement) {
+    let mut data = model.make_data();
+    let mut r = Reference::at_rest(model, &mut data, 0.0, model.home()).unwrap();
+    let mut m = measure(model, *model.home(), TaskVector::zeros());
+    for (i, (q_d, qd_d, qdd_d, q, qd)) in axes.into_iter().enumerate() {
+        (r.q_m[i], r.qd_m_s[i], r.qdd_m_s2[i]) = (q_d, qd_d, qdd_d);
+        (m.q_m[i], m.qd_m_s[i]) = (q, qd);
+    }
+    (r, m)
+}
+
+/// Two steps of Kim, Kim & Ryu's law (16) with the paper's regressor,
+/// against the formula evaluated here: the integrals by rectangles,
+/// `s = ė + a1 e + a0 ∫e`, `q̈_r = q̈_d − a1 ė − a0 e`,
+/// `u = m̂ q̈_r + ĉ q̇ + k̂ q + f̂ sgn q̇ − b1 s − b2 ∫s − h sat(s/Φ)`, and
+/// the adaptation (24) on the axes outside the layer only.
+#[test]
+fn kim_step_is_law_16_with_adaptation_24() {
+    let model = common::hexaslide();
+    let gamma = [2e5, 3e4, 1e3, 50.0];
+    let mut c = RobustAdaptiveJoint::new(&model, &kim(Regressor::Measured, gamma));
+    // axis 0 and 3 outside the layer (|s| ≥ 5 mm/s), the others inside
+    let axes = [
+        (0.25, 0.05, 0.02, 0.25004, 0.062),
+        (0.30, -0.04, 0.01, 0.29999, -0.0405),
+        (0.20, 0.0, 0.0, 0.200002, 0.001),
+        (0.35, -0.02, -0.03, 0.3498, -0.015),
+        (0.28, 0.03, 0.0, 0.28, 0.03),
+        (0.22, 0.01, 0.05, 0.220001, 0.0095),
+    ];
+    let (r, m) = joint_state(&model, axes);
+    let t = 1e-3;
+    let (a1, a0, b1, b2, h, phi) = (80.0, 1600.0, 1.2e4, 2.5e6, 100.0, 5e-3);
+    let mut theta = [[90.0, 10.0, 5.0, 2.0]; 6];
+    let (mut ie, mut is) = ([0.0; 6], [0.0; 6]);
+    for tick in 0..2 {
+        let u = c.step(&input(&r, &m)).unwrap();
+        for (i, &(q_d, qd_d, qdd_d, q, qd)) in axes.iter().enumerate() {
+            let (e, ed) = (q - q_d, qd - qd_d);
+            ie[i] += t * e;
+            let s = ed + a1 * e + a0 * ie[i];
+            is[i] += t * s;
+            let qdd_r = qdd_d - a1 * ed - a0 * e;
+            let y = [qdd_r, qd, q, qd.signum()];
+            let th = theta[i];
+            let want = th[0] * y[0] + th[1] * y[1] + th[2] * y[2] + th[3] * y[3]
+                - b1 * s
+                - b2 * is[i]
+                - h * sat(s / phi);
+            assert!(
+                (u[i] - want).abs() < 1e-9 * want.abs().max(1.0),
+                "tick {tick} axis {i}: {} vs {want}",
+                u[i]
+            );
+            assert!((c.sliding()[i] - s).abs() < 1e-15);
+            if s.abs() >= phi {
+                for k in 0..4 {
+                    theta[i][k] -= t * gamma[k] * y[k] * s;
+                }
+            }
+            let got = c.estimates_of(i);
+            for k in 0..4 {
+                assert!((got[k] - theta[i][k]).abs() < 1e-9 * theta[i][k].abs().max(1.0));
+            }
+        }
+        if tick == 0 {
+            // the chosen states sit where the test says they do
+            assert!(c.sliding()[0].abs() >= phi && c.sliding()[3].abs() >= phi);
+            assert!(c.sliding()[1].abs() < phi && c.sliding()[2].abs() < phi);
+        }
+    }
+}
+
+/// The drift of the printed law, at its source: holding `q_d` with `e = 0`
+/// and the measured rate flipping between `±v` (what a differenced encoder
+/// gives at rest, here beyond the layer), `s = ė` and `q̈_r = −a1 ė`, so
+/// every tick adds `T γ a1 v²` to `m̂` (and takes `T γ v²` from `ĉ`, `T γ v`
+/// from `f̂`), whatever the sign of the noise. With the regressor from the
+/// reference the same noise leaves `m̂`, `ĉ` and `f̂` alone, and `k̂` returns
+/// to where it started after an even number of ticks.
+#[test]
+fn kim_printed_law_drifts_on_encoder_noise_and_the_desired_regressor_does_not() {
+    let model = common::hexaslide();
+    let gamma = 1e5;
+    let v = 0.008; // two counts of 4 µm per 1 ms tick
+    let t = 1e-3;
+    let ticks = 200;
+    for regressor in [Regressor::Measured, Regressor::Desired] {
+        let mut c = RobustAdaptiveJoint::new(&model, &kim(regressor, [gamma; 4]));
+        let before = c.estimates_of(0);
+        for k in 0..ticks {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let (r, m) = joint_state(&model, [(0.25, 0.0, 0.0, 0.25, sign * v); 6]);
+            c.step(&input(&r, &m)).unwrap();
+        }
+        let change = c.estimates_of(0) - before;
+        let n = ticks as f64;
+        match regressor {
+            Regressor::Measured => {
+                let dm = n * t * gamma * 80.0 * v * v;
+                assert!((change[0] - dm).abs() < 1e-9 * dm, "{change:?} vs {dm}");
+                assert!((change[1] + n * t * gamma * v * v).abs() < 1e-9);
+                assert!((change[3] + n * t * gamma * v).abs() < 1e-9);
+                assert!((c.mass_drift_kg()[0] - dm).abs() < 1e-9 * dm);
+            }
+            Regressor::Desired => {
+                assert!(change.amax() < 1e-9, "{change:?}");
+            }
+        }
+    }
 }

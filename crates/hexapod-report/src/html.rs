@@ -59,6 +59,11 @@ pub fn index(
         h.push_str("<h2>Disturbance rejection</h2>\n");
         h.push_str(&table::html_table(&disturbance, escape));
     }
+    let joints = table::joint_space(runs);
+    if !joints.is_empty() {
+        h.push_str("<h2>Joint space and the pose by forward kinematics of the readings</h2>\n");
+        h.push_str(&table::html_table(&joints, escape));
+    }
     for run in runs {
         let s = &run.summary;
         h.push_str(&format!(

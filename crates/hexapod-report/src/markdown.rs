@@ -26,6 +26,12 @@ pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
         md.push_str(&disturbance.join("\n"));
         md.push('\n');
     }
+    let joints = table::joint_space(runs);
+    if !joints.is_empty() {
+        md.push_str("\n## Joint space and the pose by forward kinematics of the readings\n\n");
+        md.push_str(&joints.join("\n"));
+        md.push('\n');
+    }
     for run in runs {
         let s = &run.summary;
         md.push_str(&format!(

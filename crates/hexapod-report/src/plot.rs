@@ -13,10 +13,25 @@ use crate::ReportError;
 pub type Draw = fn(&MemorySink, &Path, &Summary) -> Result<bool, ReportError>;
 
 /// Every plot of a run: file name, title, drawer.
-pub const PLOTS: [(&str, &str, Draw); 7] = [
+pub const PLOTS: [(&str, &str, Draw); 10] = [
     ("tracking.svg", "Reference and actual pose", tracking),
     ("path.svg", "Path in the x–y plane", path),
     ("errors.svg", "Tracking errors", errors),
+    (
+        "joints.svg",
+        "Actuated coordinates, desired and actual",
+        joints,
+    ),
+    (
+        "joint_errors.svg",
+        "Joint errors, reversals marked",
+        joint_errors,
+    ),
+    (
+        "fk_path.svg",
+        "Position by forward kinematics of the readings",
+        fk_path,
+    ),
     ("forces.svg", "Leg forces", forces),
     ("control.svg", "Control action per axis", control),
     ("signals.svg", "Controller signals", signals),
@@ -91,13 +106,26 @@ fn err(path: &Path, e: impl std::fmt::Display) -> ReportError {
     }
 }
 
-/// One panel: a few named series over time.
+/// Tick labels for values spanning `lo..hi`: plain decimals where they
+/// read well, exponents otherwise.
+fn tick_label(v: f64, lo: f64, hi: f64) -> String {
+    let big = lo.abs().max(hi.abs());
+    if (0.1..1e4).contains(&big) && hi - lo > 1e-3 * big {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// One panel: a few named series over time, with dashed vertical marks at
+/// `marks_s` [s].
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     caption: &str,
     y_label: &str,
     t: &[f64],
     series: &[(&str, &[f64])],
+    marks_s: &[f64],
 ) -> Result<(), String> {
     let t_end = t.last().copied().unwrap_or(1.0).max(1e-9);
     let all: Vec<&[f64]> = series.iter().map(|(_, s)| *s).collect();
@@ -113,11 +141,21 @@ fn panel<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc("time [s]")
         .y_desc(y_label)
-        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .y_label_formatter(&|v| tick_label(*v, lo, hi))
         .max_light_lines(2)
         .label_style(("sans-serif", 11))
         .draw()
         .map_err(|e| e.to_string())?;
+    for &m in marks_s {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(m, lo), (m, hi)],
+                4,
+                3,
+                COLORS[3].mix(0.7).stroke_width(1),
+            ))
+            .map_err(|e| e.to_string())?;
+    }
     for (k, (name, y)) in series.iter().enumerate() {
         let color = COLORS[k % COLORS.len()];
         chart
@@ -163,7 +201,7 @@ fn grid(path: &Path, title: &str, panels: &[Panel], t: &[f64]) -> Result<(), Rep
             .iter()
             .map(|(n, v)| (n.as_str(), v.as_slice()))
             .collect();
-        panel(area, caption, ylabel, t, &refs).map_err(|e| err(path, e))?;
+        panel(area, caption, ylabel, t, &refs, &[]).map_err(|e| err(path, e))?;
     }
     root.present().map_err(|e| err(path, e))
 }
@@ -278,11 +316,24 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
         return Ok(false);
     };
     let t = column(sink, "time_s");
-    let mut panels = Vec::new();
-    for p in list.iter().take(18) {
+    let mut panels: Vec<Panel> = Vec::new();
+    for p in list {
         let name = p["name"].as_str().unwrap_or("?").to_string();
         let unit = p["unit"].as_str().unwrap_or("");
         let c = p["column"].as_str().unwrap_or("");
+        if let Some(group) = p.get("group").and_then(|g| g.as_str()) {
+            // one panel per group, one series per estimate, its truth dashed
+            // as a flat line when every member shares it
+            let at = match panels.iter().position(|(caption, _, _)| caption == group) {
+                Some(at) => at,
+                None => {
+                    panels.push((group.to_string(), group.to_string(), Vec::new()));
+                    panels.len() - 1
+                }
+            };
+            panels[at].2.push((name, column(sink, c)));
+            continue;
+        }
         let mut series = vec![("estimate".to_string(), column(sink, c))];
         if let Some(truth) = p["true"].as_f64() {
             series.push(("true".to_string(), vec![truth; t.len()]));
@@ -292,6 +343,7 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
         }
         panels.push((name.clone(), format!("{name} [{unit}]"), series));
     }
+    panels.truncate(18);
     grid(
         path,
         &format!(
@@ -304,35 +356,163 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
     Ok(true)
 }
 
-/// The path of the {P} origin in the x–y plane, reference against actual
-/// (like Wu & Gu's Fig. 3).
-pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
-    let (rx, ry, x, y) = (
-        column(sink, "ref_x_m"),
-        column(sink, "ref_y_m"),
-        column(sink, "x_m"),
-        column(sink, "y_m"),
-    );
-    let (xl, xh) = range(&[&rx, &x]);
-    let (yl, yh) = range(&[&ry, &y]);
+/// Desired and actual actuated coordinates, one panel per joint (like Kim,
+/// Kim & Ryu's Fig. 7).
+pub fn joints(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let t = column(sink, "time_s");
+    let panels: Vec<Panel> = (1..=6)
+        .map(|i| {
+            (
+                format!("joint {i}"),
+                "q [m]".to_string(),
+                vec![
+                    (
+                        "desired".to_string(),
+                        column(sink, &format!("q_ref_leg{i}_m")),
+                    ),
+                    ("actual".to_string(), column(sink, &format!("q_leg{i}_m"))),
+                ],
+            )
+        })
+        .collect();
+    grid(
+        path,
+        &format!(
+            "{}: {} — actuated coordinates",
+            summary.scenario, summary.controller
+        ),
+        &panels,
+        &t,
+    )?;
+    Ok(true)
+}
+
+/// The true joint errors `q − q_d`, one panel per joint, with each sign
+/// change of `q̇_d` marked (like Kim, Kim & Ryu's Fig. 8).
+pub fn joint_errors(
+    sink: &MemorySink,
+    path: &Path,
+    summary: &Summary,
+) -> Result<bool, ReportError> {
+    let t = column(sink, "time_s");
+    let cols = 3;
+    let size = (420 * cols as u32, 300 * 2 + 30);
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(path, e))?;
+    let root = root
+        .titled(
+            &format!(
+                "{}: {} — joint errors q − q_d (reversals of q̇_d dashed)",
+                summary.scenario, summary.controller
+            ),
+            ("sans-serif", 18),
+        )
+        .map_err(|e| err(path, e))?;
+    for (i, area) in root.split_evenly((2, cols)).iter().enumerate() {
+        let q = column(sink, &format!("q_leg{}_m", i + 1));
+        let qr = column(sink, &format!("q_ref_leg{}_m", i + 1));
+        let e: Vec<f64> = q.iter().zip(&qr).map(|(a, b)| a - b).collect();
+        let reversals: Vec<f64> = hexapod_sim::joint_figures::sign_changes(&column(
+            sink,
+            &format!("qd_ref_leg{}_m_s", i + 1),
+        ))
+        .into_iter()
+        .filter_map(|k| t.get(k).copied())
+        .collect();
+        let um: Vec<f64> = e.iter().map(|x| x * 1e6).collect();
+        panel(
+            area,
+            &format!("joint {}", i + 1),
+            "q − q_d [µm]",
+            &t,
+            &[("error", &um)],
+            &reversals,
+        )
+        .map_err(|e| err(path, e))?;
+    }
+    root.present().map_err(|e| err(path, e))?;
+    Ok(true)
+}
+
+/// The position the controller was given — by forward kinematics of the
+/// readings — in the x–y plane against the reference, and its distance to
+/// the reference and to the truth over time (like Kim, Kim & Ryu's Fig. 9);
+/// nothing for runs whose sensors give the true pose.
+pub fn fk_path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    if !summary.extra.contains_key("fk_path") {
+        return Ok(false);
+    }
+    let t = column(sink, "time_s");
+    let get = |n: &str| column(sink, n);
+    let (rx, ry, rz) = (get("ref_x_m"), get("ref_y_m"), get("ref_z_m"));
+    let (mx, my, mz) = (get("meas_x_m"), get("meas_y_m"), get("meas_z_m"));
+    let (x, y, z) = (get("x_m"), get("y_m"), get("z_m"));
+    let dist = |a: [&Vec<f64>; 3], b: [&Vec<f64>; 3]| -> Vec<f64> {
+        (0..t.len())
+            .map(|k| {
+                (0..3)
+                    .map(|c| (a[c][k] - b[c][k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+                    * 1e6
+            })
+            .collect()
+    };
+    let to_desired = dist([&mx, &my, &mz], [&rx, &ry, &rz]);
+    let to_true = dist([&mx, &my, &mz], [&x, &y, &z]);
+    let root = SVGBackend::new(path, (1240, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(path, e))?;
+    let root = root
+        .titled(
+            &format!(
+                "{}: {} — position by forward kinematics of the readings",
+                summary.scenario, summary.controller
+            ),
+            ("sans-serif", 18),
+        )
+        .map_err(|e| err(path, e))?;
+    let (left, right) = root.split_horizontally(600);
+    xy_panel(
+        &left,
+        &[("desired", &rx, &ry), ("forward kinematics", &mx, &my)],
+    )
+    .map_err(|e| err(path, e))?;
+    let panels = [(
+        "distance from the desired and the true position".to_string(),
+        "distance [µm]".to_string(),
+        vec![
+            ("to the desired".to_string(), to_desired),
+            ("to the true".to_string(), to_true),
+        ],
+    )];
+    let refs: Vec<(&str, &[f64])> = panels[0]
+        .2
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.as_slice()))
+        .collect();
+    panel(&right, &panels[0].0, &panels[0].1, &t, &refs, &[]).map_err(|e| err(path, e))?;
+    root.present().map_err(|e| err(path, e))?;
+    Ok(true)
+}
+
+/// Paths in the x–y plane with equal scales on both axes.
+fn xy_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    paths: &[(&str, &Vec<f64>, &Vec<f64>)],
+) -> Result<(), String> {
+    let xs: Vec<&[f64]> = paths.iter().map(|p| p.1.as_slice()).collect();
+    let ys: Vec<&[f64]> = paths.iter().map(|p| p.2.as_slice()).collect();
+    let (xl, xh) = range(&xs);
+    let (yl, yh) = range(&ys);
     // equal scales on both axes, so that a circle looks like one
     let half = 0.5 * (xh - xl).max(yh - yl);
     let (cx, cy) = (0.5 * (xl + xh), 0.5 * (yl + yh));
-    let root = SVGBackend::new(path, (620, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(path, e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "{}: {} — path in the x–y plane",
-                summary.scenario, summary.controller
-            ),
-            ("sans-serif", 15),
-        )
+    let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(36)
         .y_label_area_size(70)
         .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)
-        .map_err(|e| err(path, e))?;
+        .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
         .x_desc("x [m]")
@@ -341,11 +521,9 @@ pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, R
         .y_label_formatter(&|v| format!("{v:.3}"))
         .max_light_lines(2)
         .draw()
-        .map_err(|e| err(path, e))?;
-    for (name, xs, ys, color) in [
-        ("reference", &rx, &ry, COLORS[0]),
-        ("actual", &x, &y, COLORS[1]),
-    ] {
+        .map_err(|e| e.to_string())?;
+    for (k, (name, xs, ys)) in paths.iter().enumerate() {
+        let color = COLORS[k % COLORS.len()];
         let step = (xs.len() / 2000).max(1);
         let points: Vec<(f64, f64)> = xs
             .iter()
@@ -355,8 +533,8 @@ pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, R
             .collect();
         chart
             .draw_series(LineSeries::new(points, color.stroke_width(1)))
-            .map_err(|e| err(path, e))?
-            .label(name)
+            .map_err(|e| e.to_string())?
+            .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
     }
     chart
@@ -364,7 +542,31 @@ pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, R
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK.mix(0.3))
         .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// The path of the {P} origin in the x–y plane, reference against actual
+/// (like Wu & Gu's Fig. 3).
+pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let (rx, ry, x, y) = (
+        column(sink, "ref_x_m"),
+        column(sink, "ref_y_m"),
+        column(sink, "x_m"),
+        column(sink, "y_m"),
+    );
+    let root = SVGBackend::new(path, (620, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(path, e))?;
+    let root = root
+        .titled(
+            &format!(
+                "{}: {} — path in the x–y plane",
+                summary.scenario, summary.controller
+            ),
+            ("sans-serif", 15),
+        )
         .map_err(|e| err(path, e))?;
+    xy_panel(&root, &[("reference", &rx, &ry), ("actual", &x, &y)]).map_err(|e| err(path, e))?;
     root.present().map_err(|e| err(path, e))?;
     Ok(true)
 }

@@ -52,16 +52,27 @@ pub fn extras(run: &RunReport) -> Vec<String> {
         out.push("| parameter | true | estimate | error | paper | paper's error |".to_string());
         out.push("| --- | --- | --- | --- | --- | --- |".to_string());
         for p in list {
-            let t = p["true"].as_f64().unwrap_or(f64::NAN);
             let e = p["estimate"].as_f64().unwrap_or(f64::NAN);
-            let (paper, paper_err) = match p["paper"].as_f64() {
-                Some(v) => (format!("{v}"), format!("{:+.1} %", 100.0 * (v - t) / t)),
-                None => ("–".to_string(), "–".to_string()),
+            let dash = || "–".to_string();
+            let (truth, error, paper, paper_err) = match p["true"].as_f64() {
+                Some(t) => (
+                    format!("{t:.4}"),
+                    format!("{:+.3} %", 100.0 * (e - t) / t),
+                    p["paper"].as_f64().map_or_else(dash, |v| format!("{v}")),
+                    p["paper"]
+                        .as_f64()
+                        .map_or_else(dash, |v| format!("{:+.1} %", 100.0 * (v - t) / t)),
+                ),
+                None => (
+                    dash(),
+                    dash(),
+                    p["paper"].as_f64().map_or_else(dash, |v| format!("{v}")),
+                    dash(),
+                ),
             };
             out.push(format!(
-                "| {} | {t:.4} | {e:.4} | {:+.3} % | {paper} | {paper_err} |",
+                "| {} | {truth} | {e:.4} | {error} | {paper} | {paper_err} |",
                 p["name"].as_str().unwrap_or("?"),
-                100.0 * (e - t) / t
             ));
         }
         out.push(String::new());
@@ -187,6 +198,44 @@ pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
                 max / best_max
             ));
         }
+    }
+    out
+}
+
+/// A Markdown table of joint-space tracking and of the pose by forward
+/// kinematics of the readings over each scenario's evaluation window, for
+/// the runs whose sensors give the pose that way (as Kim, Kim & Ryu's do),
+/// in µm; nothing when there are none.
+pub fn joint_space(runs: &[RunReport]) -> Vec<String> {
+    let um = |v: &serde_json::Value, k: &str| {
+        v[k].as_f64()
+            .map_or_else(|| "–".to_string(), |x| format!("{:.2}", x * 1e6))
+    };
+    let mut out = Vec::new();
+    for r in runs {
+        let x = &r.summary.extra;
+        let (Some(j), Some(f)) = (x.get("joint_tracking"), x.get("fk_path")) else {
+            continue;
+        };
+        if out.is_empty() {
+            out.push("| scenario | controller | window [s] | joint RMS [µm] | joint max [µm] | reversal peak [µm] | reversals | FK to desired, max [µm] | FK to desired, RMS [µm] | FK to true, max [µm] |".to_string());
+            out.push("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |".to_string());
+        }
+        let w = &j["window_s"];
+        out.push(format!(
+            "| {} | {} | {}–{} | {} | {} | {} | {} | {} | {} | {} |",
+            r.summary.scenario,
+            r.summary.controller,
+            w[0],
+            w[1],
+            um(j, "rms_m"),
+            um(j, "max_m"),
+            um(j, "reversal_peak_m"),
+            j["reversals"],
+            um(f, "max_error_to_desired_m"),
+            um(f, "rms_error_to_desired_m"),
+            um(f, "max_error_to_true_m"),
+        ));
     }
     out
 }

@@ -1,9 +1,11 @@
 //! Ten seconds of each machine under computed torque at 1 kHz, recorded to
 //! memory: the flight simulator on Wu & Gu's sine (one RK4 step per tick),
 //! the HexaSlide on its circle (ten substeps), the Hexaglide on its sines
-//! (four). The simulator's speed figures: per run, and per RK4 step of the
-//! plant with the tick's controller, sensors and reference shared among its
-//! substeps.
+//! (four); and the whole 25 s of Kim, Kim & Ryu's HexaSlide experiment under
+//! the protected law, with 4 µm encoders, differenced rates and forward
+//! kinematics of the readings every tick. The simulator's speed figures: per
+//! run, and per RK4 step of the plant with the tick's controller, sensors and
+//! reference shared among its substeps.
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
@@ -13,18 +15,26 @@ use hexapod_sim::{run, MemorySink, Scenario};
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("simulate");
     group.sample_size(20);
-    for (name, label) in [
+    for (name, label, controller) in [
         (
             "flight-sim-computed-torque-sine",
             "computed_torque_sine_10s",
+            None,
         ),
         (
             "hexaslide-computed-torque-circle",
             "hexaslide_computed_torque_circle_10s",
+            None,
         ),
         (
             "hexaglide-computed-torque-sine",
             "hexaglide_computed_torque_sine_10s",
+            None,
+        ),
+        (
+            "kim-hexaslide-circle",
+            "kim_hexaslide_circle_protected_25s",
+            Some("protected"),
         ),
     ] {
         let s = Scenario::load(format!(
@@ -32,16 +42,20 @@ fn bench(c: &mut Criterion) {
             env!("CARGO_MANIFEST_DIR")
         ))
         .unwrap();
+        let entry = match controller {
+            Some(l) => s.controllers.iter().find(|e| e.label == l).unwrap(),
+            None => s.controller(),
+        };
         group.bench_function(label, |b| {
             b.iter(|| {
-                let mut ctl = s.controller().build(&s.model);
+                let mut ctl = entry.build(&s.model);
                 let mut sink = MemorySink::with_capacity(s.ticks());
                 run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {}).ticks
             })
         });
 
         // one more run to show where the time goes
-        let mut ctl = s.controller().build(&s.model);
+        let mut ctl = entry.build(&s.model);
         let mut sink = MemorySink::with_capacity(s.ticks());
         let out = run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {});
         let steps = (out.ticks * s.substeps) as f64;

@@ -25,6 +25,13 @@ pub struct Tick<'a> {
     pub error: &'a Vector6<f64>,
     /// True actuated coordinates `q` [m].
     pub q_m: &'a Vector6<f64>,
+    /// Their reference `q_d` [m], by inverse kinematics of the reference pose.
+    pub q_ref_m: &'a Vector6<f64>,
+    /// The reference rates `q̇_d` [m/s].
+    pub qd_ref_m_s: &'a Vector6<f64>,
+    /// The pose coordinates the controller was given: true with ideal
+    /// sensors, else by forward kinematics of the readings [m, rad].
+    pub measured: &'a Vector6<f64>,
     /// Commanded forces [N].
     pub command_n: &'a Vector6<f64>,
     /// Forces the drives deliver [N].
@@ -40,11 +47,20 @@ pub struct Tick<'a> {
 type Values = for<'a> fn(&'a Tick<'a>) -> &'a [f64];
 type Name = fn(usize) -> String;
 
-const GROUPS: [(Name, Values); 7] = [
+const GROUPS: [(Name, Values); 10] = [
     (|i| format!("ref_{}", AXES[i]), |t| t.reference.as_slice()),
     (|i| AXES[i].to_string(), |t| t.actual.as_slice()),
     (|i| format!("err_{}", AXES[i]), |t| t.error.as_slice()),
+    (|i| format!("meas_{}", AXES[i]), |t| t.measured.as_slice()),
     (|i| format!("q_leg{}_m", i + 1), |t| t.q_m.as_slice()),
+    (
+        |i| format!("q_ref_leg{}_m", i + 1),
+        |t| t.q_ref_m.as_slice(),
+    ),
+    (
+        |i| format!("qd_ref_leg{}_m_s", i + 1),
+        |t| t.qd_ref_m_s.as_slice(),
+    ),
     (
         |i| format!("force_cmd_leg{}_n", i + 1),
         |t| t.command_n.as_slice(),
@@ -126,6 +142,7 @@ mod tests {
             v(60.0),
             v(70.0),
         );
+        let (qr, qdr, m) = (v(80.0), v(90.0), v(100.0));
         let signals = [1.5, 2.5];
         let tick = Tick {
             time_s: 0.25,
@@ -133,6 +150,9 @@ mod tests {
             actual: &a,
             error: &e,
             q_m: &q,
+            q_ref_m: &qr,
+            qd_ref_m_s: &qdr,
+            measured: &m,
             command_n: &c,
             applied_n: &f,
             wrench: &w,
@@ -147,6 +167,9 @@ mod tests {
         assert_eq!(at("yaw_rad"), 25.0);
         assert_eq!(at("err_x_m"), 30.0);
         assert_eq!(at("q_leg6_m"), 45.0);
+        assert_eq!(at("q_ref_leg2_m"), 81.0);
+        assert_eq!(at("qd_ref_leg6_m_s"), 95.0);
+        assert_eq!(at("meas_roll_rad"), 103.0);
         assert_eq!(at("force_cmd_leg1_n"), 50.0);
         assert_eq!(at("force_leg3_n"), 62.0);
         assert_eq!(at("wrench_cmd_mz_n_m"), 75.0);

@@ -10,6 +10,7 @@ pub mod actuator;
 pub mod columns;
 pub mod friction;
 pub mod integrator;
+pub mod joint_figures;
 pub mod plant;
 pub mod record;
 pub mod run;

@@ -280,7 +280,7 @@ impl<'s> Loop<'s> {
         let (command, target) =
             self.control(controller, t, &measured, &reference, &reference_mid)?;
         self.timing.controller_s += lap(&mut clock);
-        let errors = self.record(t, &reference, &command, &target, sink);
+        let errors = self.record(t, &reference, &measured, &command, &target, sink);
         self.timing.recording_s += lap(&mut clock);
         let (position_error, rotation_error) = errors?;
         self.check_limits(t, position_error, rotation_error, &command)?;
@@ -371,11 +371,13 @@ impl<'s> Loop<'s> {
         &mut self,
         t_s: f64,
         reference: &Reference,
+        measured: &Measurement,
         command: &Vector6<f64>,
         target: &Vector6<f64>,
         sink: &mut dyn Sink,
     ) -> Result<(f64, f64), StopReason> {
         let actual = self.state.pose.coordinates();
+        let measured = measured.pose.coordinates();
         let mut error = reference.coordinates - actual;
         for e in error.iter_mut().skip(3) {
             *e = wrap_angle(*e);
@@ -400,6 +402,9 @@ impl<'s> Loop<'s> {
             actual: &actual,
             error: &error,
             q_m: &self.q,
+            q_ref_m: &reference.q_m,
+            qd_ref_m_s: &reference.qd_m_s,
+            measured: &measured,
             command_n: command,
             applied_n: &applied,
             wrench: &wrench,

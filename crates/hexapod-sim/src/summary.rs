@@ -11,9 +11,11 @@ use hexapod_core::Model;
 use nalgebra::Vector6;
 use serde::Serialize;
 
+use crate::joint_figures;
 use crate::record::MemorySink;
 use crate::run::{ErrorStats, Outcome};
 use crate::scenario::{ControllerEntry, Scenario};
+use crate::sensor::PoseEstimate;
 
 /// Errors of one pose coordinate.
 #[derive(Debug, Clone, Serialize)]
@@ -149,6 +151,10 @@ impl RunRecord for Recorded<'_> {
     fn drive_lag_s(&self) -> f64 {
         self.scenario.actuator.lag_s
     }
+
+    fn window_s(&self) -> (f64, f64) {
+        self.scenario.evaluation_s
+    }
 }
 
 /// The plant's true model at `t_s` [s].
@@ -176,6 +182,9 @@ pub struct ParameterReport {
     pub column: String,
     /// Whether the data can determine it.
     pub identifiable: bool,
+    /// The plot panel it shares with others, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub group: Option<String>,
 }
 
 /// From when on (a time [s]) every identifiable estimate with a truth stays
@@ -250,6 +259,7 @@ impl Summary {
                     unit: e.unit.clone(),
                     column: e.column.clone(),
                     identifiable: e.identifiable,
+                    group: e.group.clone(),
                 })
                 .collect();
             self.extra.insert(
@@ -258,11 +268,16 @@ impl Summary {
             );
             // how fast: every identifiable one first within 1 % of the
             // truth, and from when on it stays there to the end of the run
-            let (first, stays) = settle_times(&t, &estimates, &series, 0, 0.01);
-            self.extra.insert(
-                "parameters_within_1_percent".into(),
-                serde_json::json!({ "first_s": first, "from_s_to_the_end": stays }),
-            );
+            if estimates
+                .iter()
+                .any(|e| e.identifiable && e.truth.is_some())
+            {
+                let (first, stays) = settle_times(&t, &estimates, &series, 0, 0.01);
+                self.extra.insert(
+                    "parameters_within_1_percent".into(),
+                    serde_json::json!({ "first_s": first, "from_s_to_the_end": stays }),
+                );
+            }
 
             // a change of the plant: from when after it every identifiable
             // estimate stays within 1 % of the new truth
@@ -276,6 +291,22 @@ impl Summary {
                         "at_s": at_s,
                         "reidentified_after_s": stays.map(|s| s - at_s),
                     }),
+                );
+            }
+        }
+
+        // joint space and the pose the controller was given, over the window
+        if let Some(j) = joint_figures::joint_tracking(sink, scenario.evaluation_s) {
+            self.extra.insert(
+                "joint_tracking".into(),
+                serde_json::to_value(j).expect("plain numbers serialize"),
+            );
+        }
+        if scenario.sensors.pose == PoseEstimate::ForwardKinematics {
+            if let Some(f) = joint_figures::fk_path(sink, scenario.evaluation_s) {
+                self.extra.insert(
+                    "fk_path".into(),
+                    serde_json::to_value(f).expect("plain numbers serialize"),
                 );
             }
         }

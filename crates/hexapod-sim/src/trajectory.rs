@@ -45,16 +45,23 @@ pub enum Component {
         phase_rad: Vector6<f64>,
     },
     /// A circle of `radius_m` in `plane`, once per `period_s`, that passes
-    /// through the base pose at t = 0: `r(cos(ωt + φ) − cos φ, sin(ωt + φ) − sin φ)`.
+    /// through the base pose at t = 0: `r(cos(θ + φ) − cos φ, sin(θ + φ) − sin φ)`.
+    /// The angle `θ(t)` stays 0 until `start_s`, then its rate rises from 0 to
+    /// `ω = 2π/period` over `ramp_s` along the quintic smoothstep (so the
+    /// acceleration is continuous), then stays `ω`; with both 0, `θ = ωt`.
     Circle {
         /// Radius [m].
         radius_m: f64,
-        /// Time for one turn [s].
+        /// Time for one turn at full speed [s].
         period_s: f64,
         /// Plane of the circle.
         plane: Plane,
         /// Angle on the circle at t = 0 [rad].
         phase_rad: f64,
+        /// Time at rest before the circle starts [s].
+        start_s: f64,
+        /// Time the rate takes to reach `ω` [s].
+        ramp_s: f64,
     },
     /// A smooth step: `offset · s(τ)` with the quintic `s = 10τ³ − 15τ⁴ + 6τ⁵`,
     /// `τ = (t − start)/duration` clamped to [0, 1]; zero velocity and
@@ -101,19 +108,25 @@ impl Component {
                 period_s,
                 plane,
                 phase_rad,
+                start_s,
+                ramp_s,
             } => {
                 let w = TAU / period_s;
+                let (th, w, dw) = if *start_s == 0.0 && *ramp_s == 0.0 {
+                    (w * t, w, 0.0)
+                } else {
+                    ramped_angle(w, t - start_s, *ramp_s)
+                };
                 let (a, b) = plane.axes();
-                let th = w * t + phase_rad;
-                let (s, c) = th.sin_cos();
+                let (s, c) = (th + phase_rad).sin_cos();
                 let (s0, c0) = phase_rad.sin_cos();
                 let (mut x, mut v, mut acc) = (z, z, z);
                 x[a] = radius_m * (c - c0);
                 x[b] = radius_m * (s - s0);
                 v[a] = -radius_m * w * s;
                 v[b] = radius_m * w * c;
-                acc[a] = -radius_m * w * w * c;
-                acc[b] = -radius_m * w * w * s;
+                acc[a] = -radius_m * (w * w * c + dw * s);
+                acc[b] = radius_m * (dw * c - w * w * s);
                 (x, v, acc)
             }
             Component::Step {
@@ -136,6 +149,25 @@ impl Component {
             }
             Component::Constant { offset } => (*offset, z, z),
         }
+    }
+}
+
+/// The angle [rad], its rate [rad/s] and acceleration [rad/s²] at time `u`
+/// [s] after the start of a rate that rises from 0 to `w` over `ramp` [s]
+/// as `w·S(u/ramp)`, `S(τ) = 10τ³ − 15τ⁴ + 6τ⁵`: the angle is
+/// `w·ramp·(5τ⁴/2 − 3τ⁵ + τ⁶)` during the ramp and gains `w·ramp/2` over it.
+fn ramped_angle(w: f64, u: f64, ramp: f64) -> (f64, f64, f64) {
+    if u >= ramp && u >= 0.0 {
+        (w * (u - 0.5 * ramp), w, 0.0)
+    } else if u <= 0.0 {
+        (0.0, 0.0, 0.0)
+    } else {
+        let tau = u / ramp;
+        let t2 = tau * tau;
+        let angle = w * ramp * t2 * t2 * (2.5 - 3.0 * tau + t2);
+        let rate = w * t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2);
+        let accel = w * 30.0 * t2 * (1.0 - tau) * (1.0 - tau) / ramp;
+        (angle, rate, accel)
     }
 }
 
@@ -183,6 +215,16 @@ mod tests {
                     period_s: 10.0,
                     plane: Plane::Xz,
                     phase_rad: 0.4,
+                    start_s: 0.0,
+                    ramp_s: 0.0,
+                },
+                Component::Circle {
+                    radius_m: 0.15,
+                    period_s: 3.0,
+                    plane: Plane::Xy,
+                    phase_rad: 0.0,
+                    start_s: 0.3,
+                    ramp_s: 1.5,
                 },
                 Component::Step {
                     offset: Vector6::new(0.05, 0.0, -0.02, 0.0, 0.1, 0.0),
@@ -195,15 +237,35 @@ mod tests {
             ],
         };
         let h = 1e-5;
-        for &t in &[0.0, 0.31, 0.45, 0.9, 2.5] {
+        for &t in &[0.0, 0.31, 0.45, 0.9, 1.7, 2.5] {
             let (_, v, a) = traj.evaluate(t);
             let (xp, vp, _) = traj.evaluate(t + h);
             let (xm, vm, _) = traj.evaluate(t - h);
             assert!(((xp - xm) / (2.0 * h) - v).amax() < 1e-6, "t = {t}");
             assert!(((vp - vm) / (2.0 * h) - a).amax() < 1e-5, "t = {t}");
         }
-        // the circle passes through the base at t = 0
-        let circle = &traj.components[1];
-        assert!(circle.evaluate(0.0).0.amax() < 1e-15);
+        // the circles pass through the base at t = 0
+        for circle in &traj.components[1..3] {
+            assert!(circle.evaluate(0.0).0.amax() < 1e-15);
+        }
+    }
+
+    /// The ramped circle rests until its start, reaches full rate at the end
+    /// of the ramp with the angle `ω·ramp/2` behind an unramped one, and its
+    /// angle is continuous with its rate there.
+    #[test]
+    fn ramped_circle_starts_at_rest_and_joins_the_full_rate() {
+        let w = TAU / 10.0;
+        assert_eq!(ramped_angle(w, -0.1, 2.0), (0.0, 0.0, 0.0));
+        let (th, rate, acc) = ramped_angle(w, 2.0 - 1e-12, 2.0);
+        assert!((th - w).abs() < 1e-10 && (rate - w).abs() < 1e-10 && acc.abs() < 1e-9);
+        let (th, rate, acc) = ramped_angle(w, 5.0, 2.0);
+        assert!((th - w * 4.0).abs() < 1e-15 && rate == w && acc == 0.0);
+        // the rate is the derivative of the angle inside the ramp
+        let h = 1e-6;
+        for u in [0.1, 0.7, 1.3, 1.9] {
+            let d = (ramped_angle(w, u + h, 2.0).0 - ramped_angle(w, u - h, 2.0).0) / (2.0 * h);
+            assert!((d - ramped_angle(w, u, 2.0).1).abs() < 1e-9, "u = {u}");
+        }
     }
 }

@@ -86,7 +86,8 @@ fn controller_steps_sensors_and_integration_allocate_nothing() {
 }
 
 /// A run allocates at setup only: twice the ticks cost no extra allocation,
-/// on a UPS and on a PUS machine.
+/// on a UPS and on a PUS machine, and with encoders, differenced rates and
+/// forward kinematics of the readings under Kim, Kim & Ryu's law.
 #[test]
 fn the_loop_allocates_only_at_setup() {
     let _serial = SERIAL.lock().unwrap();
@@ -94,6 +95,7 @@ fn the_loop_allocates_only_at_setup() {
         "flight-sim-computed-torque-sine",
         "hexaslide-computed-torque-circle",
         "hexaglide-joint-pd-sine",
+        "kim-hexaslide-circle",
     ] {
         let mut short = common::shipped(name);
         short.duration_s = 0.2;

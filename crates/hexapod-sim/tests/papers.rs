@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{inline, shipped, variant};
+use common::{figure, find, inline, run_all, shipped, variant, Run};
 use hexapod_control::adaptive_sliding::{
     self, gradient_limit, null_direction, payload_parameters, ESTIMATE_SIGNALS, SLIDING_SIGNALS,
 };
@@ -13,45 +13,8 @@ use hexapod_control::AdaptiveSlidingGains;
 use hexapod_core::dynamics::{self, regressor};
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Pose, TaskVector};
-use hexapod_sim::{run, MemorySink, Outcome, Scenario, Summary};
+use hexapod_sim::{MemorySink, Scenario};
 use nalgebra::{SymmetricEigen, Vector6};
-
-/// One run of a scenario, with its summary and records.
-struct Run {
-    out: Outcome,
-    sink: MemorySink,
-    summary: Summary,
-}
-
-/// Every controller of `s`, by label.
-fn run_all(s: &Scenario) -> Vec<(String, Run)> {
-    s.controllers
-        .iter()
-        .map(|e| {
-            let mut c = e.build(&s.model);
-            let mut sink = MemorySink::with_capacity(s.ticks());
-            let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
-            let mut summary = Summary::new(s, e, &out);
-            summary.add_extras(s, c.as_ref(), &sink);
-            (e.label.clone(), Run { out, sink, summary })
-        })
-        .collect()
-}
-
-fn find<'a>(runs: &'a [(String, Run)], label: &str) -> &'a Run {
-    &runs
-        .iter()
-        .find(|(l, _)| l == label)
-        .unwrap_or_else(|| panic!("no run labelled {label}"))
-        .1
-}
-
-/// A summary figure by path, as a number.
-fn figure(run: &Run, key: &str, field: &str) -> f64 {
-    run.summary.extra[key][field]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key}.{field} missing"))
-}
 
 /// RMS and maximum of a column from `from_s` on.
 fn window(sink: &MemorySink, column: &str, from_s: f64) -> (f64, f64) {

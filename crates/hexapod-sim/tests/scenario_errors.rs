@@ -101,6 +101,35 @@ fn controllers_are_checked() {
             "\"boundary-layer\" or \"none\" or \"s-delta\"",
         ],
     );
+    expect(
+        "kim_mixed_loop_keys",
+        &[
+            "key `controller.error_poles_rad_s` (line 17)",
+            "error_poles_rad_s and sliding_poles_rad_s, or all of a1_per_s",
+        ],
+    );
+    expect(
+        "kim_inverted_bounds",
+        &[
+            "key `controller.coulomb_bounds_n` (line 20) = [150, 0]",
+            "lo < hi",
+        ],
+    );
+    expect(
+        "kim_feedforward_typo",
+        &[
+            "key `controller.friction_feedforward.coulomb`: line 19",
+            "unknown field `coulomb`, expected one of `coulomb_n`",
+        ],
+    );
+}
+
+#[test]
+fn the_evaluation_window_is_inside_the_run() {
+    expect(
+        "evaluation_past_the_end",
+        &["key `evaluation` = [0.5, 3) s", "to_s ≤ duration_s = 2 s"],
+    );
 }
 
 #[test]

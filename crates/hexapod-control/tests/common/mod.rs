@@ -14,6 +14,15 @@ pub fn flight_sim() -> Model {
     .unwrap()
 }
 
+/// The HexaSlide model shipped in `models/`.
+pub fn hexaslide() -> Model {
+    Model::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/hexaslide.toml"
+    ))
+    .unwrap()
+}
+
 /// What ideal sensors give of the state `pose`, `twist`.
 pub fn measure(model: &Model, pose: Pose, twist: TaskVector) -> Measurement {
     let mut data = model.make_data();

@@ -46,6 +46,19 @@ pub struct ScenarioFile {
     /// Limits that stop the run.
     #[serde(default)]
     pub limits: LimitsFile,
+    /// The part of the run the joint-space and forward-kinematics figures measure.
+    #[serde(default)]
+    pub evaluation: EvaluationFile,
+}
+
+/// `[evaluation]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvaluationFile {
+    /// Start of the measured window [s]; default 0.
+    pub from_s: Option<f64>,
+    /// Its end (excluded) [s]; default the end of the run.
+    pub to_s: Option<f64>,
 }
 
 /// `[rates]`.
@@ -104,6 +117,10 @@ pub struct CircleFile {
     pub plane: Option<String>,
     /// Angle on the circle at t = 0 [deg]; default 0.
     pub phase_deg: Option<f64>,
+    /// Time at rest before the circle starts [s]; default 0.
+    pub start_s: Option<f64>,
+    /// Time for the rate to rise from 0 to full [s]; default 0.
+    pub ramp_s: Option<f64>,
 }
 
 /// `[[trajectory.step]]`.

@@ -117,6 +117,9 @@ pub struct Scenario {
     pub initial_at_rest: bool,
     /// Limits that stop the run.
     pub limits: Limits,
+    /// The window `[from, to)` [s] that the joint-space and forward-kinematics
+    /// figures of the summary measure (the whole run by default).
+    pub evaluation_s: (f64, f64),
 }
 
 impl Scenario {

@@ -225,6 +225,19 @@ pub(super) fn validate(
             .transpose()?,
     };
 
+    let from_s = ck.non_negative("evaluation.from_s", file.evaluation.from_s.unwrap_or(0.0))?;
+    let to_s = ck.positive(
+        "evaluation.to_s",
+        file.evaluation.to_s.unwrap_or(duration_s),
+    )?;
+    if from_s >= to_s || to_s > duration_s {
+        return Err(ck.invalid(
+            "evaluation",
+            format!("[{from_s}, {to_s}) s"),
+            &format!("a window with from_s < to_s ≤ duration_s = {duration_s} s"),
+        ));
+    }
+
     Ok(Scenario {
         name,
         description: file.description.clone(),
@@ -245,6 +258,7 @@ pub(super) fn validate(
         initial_offset,
         initial_at_rest: file.initial.at_rest.unwrap_or(false),
         limits,
+        evaluation_s: (from_s, to_s),
     })
 }
 
@@ -290,6 +304,8 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
             phase_rad: ck
                 .finite(&format!("{key}.phase_deg"), c.phase_deg.unwrap_or(0.0))?
                 .to_radians(),
+            start_s: ck.non_negative(&format!("{key}.start_s"), c.start_s.unwrap_or(0.0))?,
+            ramp_s: ck.non_negative(&format!("{key}.ramp_s"), c.ramp_s.unwrap_or(0.0))?,
         });
     }
     for (k, s) in t.step.iter().enumerate() {

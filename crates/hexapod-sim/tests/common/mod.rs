@@ -1,7 +1,7 @@
 //! Helpers shared by the simulator tests.
 #![allow(dead_code)] // each test binary uses its own subset
 
-use hexapod_sim::{run, MemorySink, Outcome, Scenario};
+use hexapod_sim::{run, MemorySink, Outcome, Scenario, Summary};
 
 /// Path of a file in the workspace's `scenarios/` folder.
 pub fn scenario_path(name: &str) -> String {
@@ -33,4 +33,56 @@ pub fn simulate(s: &Scenario) -> (Outcome, MemorySink) {
     let mut sink = MemorySink::with_capacity(s.ticks());
     let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
     (out, sink)
+}
+
+/// One run of a scenario, with its summary and records.
+pub struct Run {
+    pub out: Outcome,
+    pub sink: MemorySink,
+    pub summary: Summary,
+}
+
+/// Every controller of `s`, by label.
+pub fn run_all(s: &Scenario) -> Vec<(String, Run)> {
+    s.controllers
+        .iter()
+        .map(|e| {
+            let mut c = e.build(&s.model);
+            let mut sink = MemorySink::with_capacity(s.ticks());
+            let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
+            let mut summary = Summary::new(s, e, &out);
+            summary.add_extras(s, c.as_ref(), &sink);
+            (e.label.clone(), Run { out, sink, summary })
+        })
+        .collect()
+}
+
+pub fn find<'a>(runs: &'a [(String, Run)], label: &str) -> &'a Run {
+    &runs
+        .iter()
+        .find(|(l, _)| l == label)
+        .unwrap_or_else(|| panic!("no run labelled {label}"))
+        .1
+}
+
+/// A summary figure by path, as a number.
+pub fn figure(run: &Run, key: &str, field: &str) -> f64 {
+    run.summary.extra[key][field]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key}.{field} missing"))
+}
+
+/// The run of the controller labelled `label` in `s` alone.
+pub fn run_labelled(s: &Scenario, label: &str) -> Run {
+    let e = s
+        .controllers
+        .iter()
+        .find(|e| e.label == label)
+        .unwrap_or_else(|| panic!("no controller labelled {label}"));
+    let mut c = e.build(&s.model);
+    let mut sink = MemorySink::with_capacity(s.ticks());
+    let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
+    let mut summary = Summary::new(s, e, &out);
+    summary.add_extras(s, c.as_ref(), &sink);
+    Run { out, sink, summary }
 }
