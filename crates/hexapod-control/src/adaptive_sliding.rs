@@ -740,6 +740,10 @@ impl Controller for AdaptiveSliding {
                 paper: PAPER_TABLE_1[k],
                 identifiable: identifiable[k],
                 group: None,
+                adapting_column: match self.gains.adaptation {
+                    Adaptation::Paper => Some(ADAPTING_SIGNAL.to_string()),
+                    Adaptation::LeastSquares(_) => None,
+                },
             })
             .collect()
     }

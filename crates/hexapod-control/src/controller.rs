@@ -154,6 +154,9 @@ pub struct Estimate {
     /// Estimates of one group (one parameter on six axes) share a plot panel;
     /// `None` gives the estimate a panel of its own.
     pub group: Option<String>,
+    /// The recorded signal that is 1 on the ticks the estimate adapted and 0
+    /// on the others, where the law switches its adaptation on and off.
+    pub adapting_column: Option<String>,
 }
 
 /// What a finished run offers a controller's summary figures.

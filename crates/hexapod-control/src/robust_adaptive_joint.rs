@@ -651,6 +651,7 @@ impl Controller for RobustAdaptiveJoint {
                     paper: None,
                     identifiable: false,
                     group: Some(format!("{p} [{unit}]")),
+                    adapting_column: Some(format!("adapting_leg{}", i + 1)),
                 });
             }
         }

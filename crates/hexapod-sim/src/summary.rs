@@ -185,6 +185,10 @@ pub struct ParameterReport {
     /// The plot panel it shares with others, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub group: Option<String>,
+    /// Share of the evaluation window's ticks on which it adapted, for laws
+    /// that switch their adaptation on and off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adapting_fraction: Option<f64>,
 }
 
 /// From when on (a time [s]) every identifiable estimate with a truth stays
@@ -260,6 +264,15 @@ impl Summary {
                     column: e.column.clone(),
                     identifiable: e.identifiable,
                     group: e.group.clone(),
+                    adapting_fraction: e.adapting_column.as_ref().map(|c| {
+                        let (from, to) = scenario.evaluation_s;
+                        let on = col(c);
+                        let rows: Vec<usize> = (0..t.len())
+                            .filter(|&k| t[k] >= from && t[k] < to)
+                            .collect();
+                        let active = rows.iter().filter(|&&k| on.get(k) == Some(&1.0)).count();
+                        active as f64 / rows.len().max(1) as f64
+                    }),
                 })
                 .collect();
             self.extra.insert(
