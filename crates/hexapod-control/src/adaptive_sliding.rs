@@ -738,6 +738,7 @@ impl Controller for AdaptiveSliding {
                 column: ESTIMATE_SIGNALS[k].to_string(),
                 truth: Some(truth[k]),
                 paper: PAPER_TABLE_1[k],
+                paper_true: None,
                 identifiable: identifiable[k],
                 group: None,
                 adapting_column: match self.gains.adaptation {

@@ -121,4 +121,10 @@ pub trait ControllerConfig: fmt::Debug + Send + Sync {
     fn name(&self) -> String;
     /// A fresh controller that believes the mechanism is `model`.
     fn build(&self, model: &Model) -> Box<dyn Controller>;
+    /// Whether these settings fit `model` (a law written for one kind of
+    /// machine); the error names the key that does not fit.
+    fn check(&self, model: &Model) -> Result<(), ConfigError> {
+        let _ = model;
+        Ok(())
+    }
 }

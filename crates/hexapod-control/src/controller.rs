@@ -132,6 +132,9 @@ pub struct ControlInput<'a> {
     pub reference: &'a Reference,
     /// The reference half a period ahead, the middle of the hold.
     pub reference_mid: &'a Reference,
+    /// The reference [`Controller::lookahead_s`] ahead (the reference itself
+    /// for controllers that look no further).
+    pub reference_ahead: &'a Reference,
 }
 
 /// One parameter a controller estimates, as the summary and the report show it.
@@ -148,6 +151,9 @@ pub struct Estimate {
     pub truth: Option<f64>,
     /// The value the paper reports, where it gives one.
     pub paper: Option<f64>,
+    /// The true value of the paper's own experiment, where it differs from
+    /// ours (its error is then against this one).
+    pub paper_true: Option<f64>,
     /// Whether the data can determine it (an unidentifiable combination is
     /// shown, not scored).
     pub identifiable: bool,
@@ -204,6 +210,12 @@ pub trait Controller: Send {
     fn estimates(&self, plant: &Model) -> Vec<Estimate> {
         let _ = plant;
         Vec::new()
+    }
+    /// How far ahead of the tick the controller wants the reference as
+    /// [`ControlInput::reference_ahead`] [s] (a feed-forward that has to
+    /// lead a lagging drive); 0 for none. Asked once, before the run.
+    fn lookahead_s(&self) -> f64 {
+        0.0
     }
     /// Summary figures of its own, computed from the finished run: named
     /// JSON values that `summary.json` and the report show as they are.

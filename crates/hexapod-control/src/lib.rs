@@ -12,12 +12,15 @@
 //!   tracker, with sign or boundary layer.
 //! - [`robust_adaptive_joint`]: Kim, Kim & Ryu's robust adaptive
 //!   independent-joint control, as printed and protected.
+//! - [`adaptive_feedforward`]: Honegger, Codourey & Burdet's adaptive
+//!   feed-forward controller on the Hexaglide's dynamics in linear form.
 //! - [`identification`]: payload identification by least squares on the
 //!   momentum balance (no measured acceleration).
 //! - [`laws`]: pieces shared by controllers (friction over a hold, sat).
 //! - [`config`], [`registry`]: each controller reads its own table of a
 //!   scenario file; the registry lists them by `kind`, one line each.
 
+pub mod adaptive_feedforward;
 pub mod adaptive_sliding;
 pub mod computed_torque;
 pub mod config;

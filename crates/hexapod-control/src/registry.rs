@@ -3,7 +3,10 @@
 //! figures) and one line here.
 
 use crate::config::{ConfigError, ControllerConfig};
-use crate::{adaptive_sliding, computed_torque, direct_sliding_mode, pd, robust_adaptive_joint};
+use crate::{
+    adaptive_feedforward, adaptive_sliding, computed_torque, direct_sliding_mode, pd,
+    robust_adaptive_joint,
+};
 
 /// A kind of controller: its `kind` key and the reader of its table.
 pub struct Kind {
@@ -34,6 +37,10 @@ pub const KINDS: &[Kind] = &[
     Kind {
         name: "robust-adaptive-joint",
         config: robust_adaptive_joint::config,
+    },
+    Kind {
+        name: "adaptive-feedforward",
+        config: adaptive_feedforward::config,
     },
 ];
 

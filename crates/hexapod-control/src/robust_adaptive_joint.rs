@@ -649,6 +649,7 @@ impl Controller for RobustAdaptiveJoint {
                         _ => None,
                     },
                     paper: None,
+                    paper_true: None,
                     identifiable: false,
                     group: Some(format!("{p} [{unit}]")),
                     adapting_column: Some(format!("adapting_leg{}", i + 1)),

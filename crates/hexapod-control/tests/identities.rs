@@ -81,7 +81,8 @@ proptest! {
         for coriolis in [Coriolis::SlotineLi, Coriolis::Bias] {
             let gains = AdaptiveSlidingGains { coriolis, ..AdaptiveSlidingGains::paper() };
             let mut ctl = AdaptiveSliding::new(&model, gains, p_a);
-            let input = ControlInput { time_s: 0.0, period_s: 1e-3, measured: &m, reference: &r, reference_mid: &r };
+            let input = ControlInput { time_s: 0.0, period_s: 1e-3, measured: &m, reference: &r, reference_mid: &r,
+                reference_ahead: &r };
             let f = ctl.step(&input).unwrap();
             let s = *ctl.sliding_variable();
             let zero = TaskVector::zeros();
@@ -128,7 +129,8 @@ proptest! {
             for switching in [Switching::Sign, Switching::Saturation { boundary_layer: 0.01 }] {
                 let (lambda, kd) = (5.0, 15.0);
                 let mut ctl = DirectSlidingMode::new(&model, DirectSlidingModeGains { lambda, switching_gain: kd, switching, euler });
-                let input = ControlInput { time_s: 0.0, period_s: 1e-3, measured: &m, reference: &r, reference_mid: &r };
+                let input = ControlInput { time_s: 0.0, period_s: 1e-3, measured: &m, reference: &r, reference_mid: &r,
+                reference_ahead: &r };
                 let u = ctl.step(&input).unwrap();
                 let s = *ctl.sliding_variable();
                 let zero = TaskVector::zeros();

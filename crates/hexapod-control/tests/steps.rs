@@ -43,6 +43,7 @@ fn input<'a>(r: &'a Reference, m: &'a Measurement) -> ControlInput<'a> {
         measured: m,
         reference: r,
         reference_mid: r,
+        reference_ahead: r,
     }
 }
 
@@ -391,6 +392,96 @@ fn kim_printed_law_drifts_on_encoder_noise_and_the_desired_regressor_does_not() 
             Regressor::Desired => {
                 assert!(change.amax() < 1e-9, "{change:?}");
             }
+        }
+    }
+}
+
+/// Two steps of Honegger, Codourey & Burdet's AFFC (33)–(36) on the
+/// Hexaglide, against the law written out here: `τ = Φ(q_d, q̇_d, q̈_d) p̂ +
+/// Kp e + Kd ė` with `e = q_d − q`, and `p̂ ← p̂ + Γ Φᵀ W τ_FB` with the
+/// per-parameter `Γ = (T/τ) diag(R̄)⁻¹`, `R̄` the mean of `Φᵀ W Φ` so far and
+/// `W` dropping the rows of sliders slower than 5 mm/s.
+#[test]
+fn affc_step_is_law_33_with_learning_36() {
+    use hexapod_control::adaptive_feedforward::{
+        paper_regressor, AdaptiveFeedforward, AdaptiveFeedforwardConfig, FrictionColumns, Learning,
+        Phase,
+    };
+    let model = common::hexaglide();
+    let config = AdaptiveFeedforwardConfig {
+        stiffness_n_m: 1e6,
+        damping_n_s_m: 2.5e4,
+        parameters: 13,
+        learning: Learning::PerParameter,
+        learning_time_s: 0.5,
+        phases: vec![Phase {
+            name: "all".into(),
+            from_s: 0.0,
+            to_s: 10.0,
+            learn: (0..13).collect(),
+            learning_time_s: None,
+        }],
+        min_learning_speed_m_s: 0.005,
+        warmup_s: 0.0,
+        settle_s: 0.0,
+        lookahead_s: 0.0,
+    };
+    let mut c = AdaptiveFeedforward::new(&model, config);
+    let mut data = model.make_data();
+    let x = model.home().coordinates() + Vector6::new(0.03, -0.02, 0.01, 0.02, -0.01, 0.03);
+    let xd = Vector6::new(0.2, -0.1, 0.15, 0.3, -0.2, 0.25);
+    let xdd = Vector6::new(2.0, 1.0, -1.5, 3.0, -2.0, 1.0);
+    let mut r = Reference::from_coordinates(&model, &mut data, 0.4, &x, &xd, &xdd).unwrap();
+    // slider 4 desired nearly at rest: its row must not learn
+    r.qd_m_s[3] = 0.001;
+    let pose = r
+        .pose
+        .perturbed(&TaskVector::new(2e-5, -1e-5, 1e-5, 3e-5, -2e-5, 1e-5));
+    let m = measure(
+        &model,
+        pose,
+        r.twist + TaskVector::new(1e-3, 2e-3, -1e-3, 0.0, 1e-3, 0.0),
+    );
+    let phi = paper_regressor(
+        &model,
+        &mut data,
+        &r.pose,
+        &r.twist,
+        &r.accel,
+        FrictionColumns::Sign,
+    )
+    .unwrap()
+    .columns(0, 13)
+    .into_owned();
+    let fb = (r.q_m - m.q_m) * 1e6 + (r.qd_m_s - m.qd_m_s) * 2.5e4;
+    let mut w = phi.clone();
+    for i in 0..6 {
+        if r.qd_m_s[i].abs() < 0.005 {
+            w.row_mut(i).fill(0.0);
+        }
+    }
+    let info = w.transpose() * &w;
+    let g = w.transpose() * fb;
+    let mut p = nalgebra::SVector::<f64, 13>::zeros();
+    for tick in 0..2 {
+        let u = c.step(&input(&r, &m)).unwrap();
+        let want = &phi * p + fb;
+        assert!(
+            (u - want).amax() < 1e-9 * want.amax(),
+            "tick {tick}: {u} vs {want}"
+        );
+        for k in 0..13 {
+            if info[(k, k)] > 0.0 {
+                p[k] += 1e-3 / 0.5 * g[k] / info[(k, k)];
+            }
+        }
+        for k in 0..13 {
+            let got = c.estimate()[k];
+            assert!(
+                (got - p[k]).abs() < 1e-9 * p[k].abs().max(1e-9),
+                "tick {tick} p[{k}]: {got} vs {}",
+                p[k]
+            );
         }
     }
 }

@@ -13,7 +13,7 @@ use crate::ReportError;
 pub type Draw = fn(&MemorySink, &Path, &Summary) -> Result<bool, ReportError>;
 
 /// Every plot of a run: file name, title, drawer.
-pub const PLOTS: [(&str, &str, Draw); 10] = [
+pub const PLOTS: [(&str, &str, Draw); 11] = [
     ("tracking.svg", "Reference and actual pose", tracking),
     ("path.svg", "Path in the x–y plane", path),
     ("errors.svg", "Tracking errors", errors),
@@ -32,6 +32,7 @@ pub const PLOTS: [(&str, &str, Draw); 10] = [
         "Position by forward kinematics of the readings",
         fk_path,
     ),
+    ("phases.svg", "Joint errors in each learning phase", phases),
     ("forces.svg", "Leg forces", forces),
     ("control.svg", "Control action per axis", control),
     ("signals.svg", "Controller signals", signals),
@@ -127,7 +128,8 @@ fn panel<DB: DrawingBackend>(
     series: &[(&str, &[f64])],
     marks_s: &[f64],
 ) -> Result<(), String> {
-    let t_end = t.last().copied().unwrap_or(1.0).max(1e-9);
+    let t_start = t.first().copied().unwrap_or(0.0);
+    let t_end = t.last().copied().unwrap_or(1.0).max(t_start + 1e-9);
     let all: Vec<&[f64]> = series.iter().map(|(_, s)| *s).collect();
     let (lo, hi) = range(&all);
     let mut chart = ChartBuilder::on(area)
@@ -135,7 +137,7 @@ fn panel<DB: DrawingBackend>(
         .margin(8)
         .x_label_area_size(32)
         .y_label_area_size(62)
-        .build_cartesian_2d(0.0..t_end, lo..hi)
+        .build_cartesian_2d(t_start..t_end, lo..hi)
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
@@ -317,6 +319,8 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
     };
     let t = column(sink, "time_s");
     let mut panels: Vec<Panel> = Vec::new();
+    // the true values of each group's members, drawn as flat lines when few
+    let mut truths: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
     for p in list {
         let name = p["name"].as_str().unwrap_or("?").to_string();
         let unit = p["unit"].as_str().unwrap_or("");
@@ -332,6 +336,9 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
                 }
             };
             panels[at].2.push((name, column(sink, c)));
+            if let Some(truth) = p["true"].as_f64() {
+                truths.entry(at).or_default().push(truth);
+            }
             continue;
         }
         let mut series = vec![("estimate".to_string(), column(sink, c))];
@@ -342,6 +349,17 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
             series.push(("paper's Table 1".to_string(), vec![paper; t.len()]));
         }
         panels.push((name.clone(), format!("{name} [{unit}]"), series));
+    }
+    for (at, mut values) in truths {
+        values.sort_by(f64::total_cmp);
+        values.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * b.abs().max(1.0));
+        if values.len() <= 4 {
+            for v in values {
+                panels[at]
+                    .2
+                    .push((format!("true {v:.4}"), vec![v; t.len()]));
+            }
+        }
     }
     panels.truncate(18);
     grid(
@@ -429,6 +447,80 @@ pub fn joint_errors(
             &reversals,
         )
         .map_err(|e| err(path, e))?;
+    }
+    root.present().map_err(|e| err(path, e))?;
+    Ok(true)
+}
+
+/// The joint errors `q − q_d` within each phase of a controller that learns
+/// in phases (the summary's `"learning"`), one panel per phase, in µm;
+/// nothing for other runs.
+pub fn phases(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let Some(list) = summary
+        .extra
+        .get("learning")
+        .and_then(|l| l["phases"].as_array())
+    else {
+        return Ok(false);
+    };
+    let t = column(sink, "time_s");
+    let errors: Vec<Vec<f64>> = (1..=6)
+        .map(|i| {
+            let q = column(sink, &format!("q_leg{i}_m"));
+            let r = column(sink, &format!("q_ref_leg{i}_m"));
+            q.iter().zip(&r).map(|(a, b)| (a - b) * 1e6).collect()
+        })
+        .collect();
+    // caption, the phase's times, its named series
+    type PhasePanel = (String, Vec<f64>, Vec<(String, Vec<f64>)>);
+    let mut panels: Vec<PhasePanel> = Vec::new();
+    for p in list {
+        let (from, to) = (
+            p["start_s"].as_f64().unwrap_or(0.0),
+            p["end_s"].as_f64().unwrap_or(0.0),
+        );
+        let rows: Vec<usize> = (0..t.len())
+            .filter(|&k| t[k] >= from && t[k] < to)
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let tt: Vec<f64> = rows.iter().map(|&k| t[k]).collect();
+        let series = (0..6)
+            .map(|i| {
+                (
+                    format!("joint {}", i + 1),
+                    rows.iter().map(|&k| errors[i][k]).collect(),
+                )
+            })
+            .collect();
+        let rms = p["tracking_rms_m"].as_f64().unwrap_or(f64::NAN) * 1e6;
+        panels.push((
+            format!("{} (RMS {rms:.1} µm)", p["name"].as_str().unwrap_or("?")),
+            tt,
+            series,
+        ));
+    }
+    let cols = panels.len().clamp(1, 3);
+    let rows = panels.len().div_ceil(cols);
+    let root =
+        SVGBackend::new(path, (420 * cols as u32, 300 * rows as u32 + 30)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(path, e))?;
+    let root = root
+        .titled(
+            &format!(
+                "{}: {} — joint errors q − q_d in each phase",
+                summary.scenario, summary.controller
+            ),
+            ("sans-serif", 18),
+        )
+        .map_err(|e| err(path, e))?;
+    for (area, (caption, tt, series)) in root.split_evenly((rows, cols)).iter().zip(&panels) {
+        let refs: Vec<(&str, &[f64])> = series
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.as_slice()))
+            .collect();
+        panel(area, caption, "q − q_d [µm]", tt, &refs, &[]).map_err(|e| err(path, e))?;
     }
     root.present().map_err(|e| err(path, e))?;
     Ok(true)

@@ -49,26 +49,34 @@ pub fn extras(run: &RunReport) -> Vec<String> {
     let x = &run.summary.extra;
     let mut out = Vec::new();
     if let Some(list) = x.get("parameters").and_then(|v| v.as_array()) {
-        out.push("| parameter | true | estimate | error | paper | paper's error |".to_string());
+        out.push(
+            "| parameter | true | estimate | error | paper (its truth → learned) | paper's error |"
+                .to_string(),
+        );
         out.push("| --- | --- | --- | --- | --- | --- |".to_string());
         for p in list {
             let e = p["estimate"].as_f64().unwrap_or(f64::NAN);
             let dash = || "–".to_string();
+            // the paper's error against its own truth where its experiment
+            // is not ours
+            let paper_truth = p["paper_true"].as_f64().or(p["true"].as_f64());
+            let paper_err = match (p["paper"].as_f64(), paper_truth) {
+                (Some(v), Some(t)) => format!("{:+.1} %", 100.0 * (v - t) / t),
+                _ => dash(),
+            };
+            let paper = match (p["paper"].as_f64(), p["paper_true"].as_f64()) {
+                (Some(v), Some(t)) => format!("{t} → {v}"),
+                (Some(v), None) => format!("{v}"),
+                _ => dash(),
+            };
             let (truth, error, paper, paper_err) = match p["true"].as_f64() {
                 Some(t) => (
                     format!("{t:.4}"),
                     format!("{:+.3} %", 100.0 * (e - t) / t),
-                    p["paper"].as_f64().map_or_else(dash, |v| format!("{v}")),
-                    p["paper"]
-                        .as_f64()
-                        .map_or_else(dash, |v| format!("{:+.1} %", 100.0 * (v - t) / t)),
+                    paper,
+                    paper_err,
                 ),
-                None => (
-                    dash(),
-                    dash(),
-                    p["paper"].as_f64().map_or_else(dash, |v| format!("{v}")),
-                    dash(),
-                ),
+                None => (dash(), dash(), paper, paper_err),
             };
             out.push(format!(
                 "| {} | {truth} | {e:.4} | {error} | {paper} | {paper_err} |",
@@ -77,18 +85,63 @@ pub fn extras(run: &RunReport) -> Vec<String> {
         }
         out.push(String::new());
     }
-    // every other figure a run has, whoever computed it
+    // every other figure a run has, whoever computed it; a list of records
+    // (phases, say) becomes a table of its own under the line
     for (key, value) in x.iter().filter(|(k, _)| k.as_str() != "parameters") {
         if let Some(obj) = value.as_object() {
+            let mut tables = Vec::new();
             let items: Vec<String> = obj
                 .iter()
-                .map(|(k, v)| match v.as_f64() {
-                    Some(f) => format!("{k} = {f:.4e}"),
-                    None => format!("{k} = {v}"),
+                .filter_map(|(k, v)| match (v.as_f64(), v.as_array()) {
+                    (Some(f), _) => Some(format!("{k} = {f:.4e}")),
+                    (None, Some(list))
+                        if list.iter().all(|e| e.is_object()) && !list.is_empty() =>
+                    {
+                        tables.push(records(k, list));
+                        None
+                    }
+                    _ => Some(format!("{k} = {v}")),
                 })
                 .collect();
             out.push(format!("- **{key}**: {}", items.join(", ")));
+            for t in tables {
+                out.push(String::new());
+                out.extend(t);
+                out.push(String::new());
+            }
         }
+    }
+    out
+}
+
+/// A list of JSON records as a Markdown table headed by their keys.
+fn records(name: &str, list: &[serde_json::Value]) -> Vec<String> {
+    let mut keys: Vec<String> = Vec::new();
+    for e in list {
+        for k in e.as_object().into_iter().flat_map(|o| o.keys()) {
+            if !keys.contains(k) {
+                keys.push(k.clone());
+            }
+        }
+    }
+    let mut out = vec![
+        format!("| {name}: {} |", keys.join(" | ")),
+        format!("|{}", " --- |".repeat(keys.len())),
+    ];
+    for e in list {
+        let cells: Vec<String> = keys
+            .iter()
+            .map(|k| match &e[k] {
+                serde_json::Value::Number(n) => match n.as_f64() {
+                    Some(f) if f.fract() != 0.0 => format!("{f:.4e}"),
+                    _ => n.to_string(),
+                },
+                serde_json::Value::String(s) => s.clone(),
+                serde_json::Value::Null => "–".to_string(),
+                other => other.to_string(),
+            })
+            .collect();
+        out.push(format!("| {} |", cells.join(" | ")));
     }
     out
 }

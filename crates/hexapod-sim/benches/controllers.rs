@@ -53,6 +53,7 @@ fn bench(c: &mut Criterion) {
                     measured: black_box(&measured),
                     reference: &reference,
                     reference_mid: &reference_mid,
+                    reference_ahead: &reference,
                 };
                 controller.step(&input)
             })

@@ -3,7 +3,8 @@
 //! the HexaSlide on its circle (ten substeps), the Hexaglide on its sines
 //! (four); and the whole 25 s of Kim, Kim & Ryu's HexaSlide experiment under
 //! the protected law, with 4 µm encoders, differenced rates and forward
-//! kinematics of the readings every tick. The simulator's speed figures: per
+//! kinematics of the readings every tick; and the 50 s of Honegger, Codourey
+//! & Burdet's step-wise learning on both Hexaglides. The simulator's speed figures: per
 //! run, and per RK4 step of the plant with the tick's controller, sensors and
 //! reference shared among its substeps.
 
@@ -35,6 +36,16 @@ fn bench(c: &mut Criterion) {
             "kim-hexaslide-circle",
             "kim_hexaslide_circle_protected_25s",
             Some("protected"),
+        ),
+        (
+            "honegger-hexaglide-learning",
+            "honegger_hexaglide_learning_13_parameters_50s",
+            Some("13 parameters"),
+        ),
+        (
+            "honegger-hexaglide-learning-rigid",
+            "honegger_hexaglide_learning_rigid_14_parameters_50s",
+            Some("14 parameters"),
         ),
     ] {
         let s = Scenario::load(format!(

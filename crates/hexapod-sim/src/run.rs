@@ -135,7 +135,11 @@ pub fn run(
 ) -> Outcome {
     controller.reset();
     let ticks = scenario.ticks();
-    let mut run = Loop::start(scenario, &controller.signal_names());
+    let mut run = Loop::start(
+        scenario,
+        &controller.signal_names(),
+        controller.lookahead_s(),
+    );
     let mut stop = sink
         .begin(run.columns.names())
         .err()
@@ -191,12 +195,14 @@ struct Loop<'s> {
     previous_command: Option<Vector6<f64>>,
     /// Ticks recorded.
     recorded: usize,
+    /// How far ahead the controller wants the reference [s].
+    lookahead_s: f64,
 }
 
 impl<'s> Loop<'s> {
     /// The initial state: on the reference (plus the offset), the drives
     /// holding it. Scenario validation checked that this start is reachable.
-    fn start(scenario: &'s Scenario, signal_names: &[String]) -> Self {
+    fn start(scenario: &'s Scenario, signal_names: &[String], lookahead_s: f64) -> Self {
         let model = &scenario.model;
         let plant = scenario.plant();
         let mut ref_data = model.make_data();
@@ -258,6 +264,7 @@ impl<'s> Loop<'s> {
             variation_n: 0.0,
             previous_command: None,
             recorded: 0,
+            lookahead_s,
         }
     }
 
@@ -275,12 +282,12 @@ impl<'s> Loop<'s> {
         let mut clock = Instant::now();
         let measured = self.measure(t)?;
         self.timing.sensors_s += lap(&mut clock);
-        let (reference, reference_mid) = self.references(t)?;
+        let (reference, reference_mid, reference_ahead) = self.references(t)?;
         self.timing.reference_s += lap(&mut clock);
-        let (command, target) =
-            self.control(controller, t, &measured, &reference, &reference_mid)?;
+        let references = [reference, reference_mid, reference_ahead];
+        let (command, target) = self.control(controller, t, &measured, &references)?;
         self.timing.controller_s += lap(&mut clock);
-        let errors = self.record(t, &reference, &measured, &command, &target, sink);
+        let errors = self.record(t, &references[0], &measured, &command, &target, sink);
         self.timing.recording_s += lap(&mut clock);
         let (position_error, rotation_error) = errors?;
         self.check_limits(t, position_error, rotation_error, &command)?;
@@ -314,10 +321,12 @@ impl<'s> Loop<'s> {
             .map_err(|error| StopReason::ForwardKinematicsFailed { error, time_s: t_s })
     }
 
-    /// The reference now and at the middle of the hold.
-    fn references(&mut self, t_s: f64) -> Result<(Reference, Reference), StopReason> {
+    /// The reference now, at the middle of the hold and as far ahead as the
+    /// controller asks (now again when it asks for nothing).
+    fn references(&mut self, t_s: f64) -> Result<(Reference, Reference, Reference), StopReason> {
         let model = &self.scenario.model;
         let trajectory = &self.scenario.trajectory;
+        let lookahead = self.lookahead_s;
         let mut at = |time_s: f64| {
             let (x, xd, xdd) = trajectory.evaluate(time_s);
             Reference::from_coordinates(model, &mut self.ref_data, time_s, &x, &xd, &xdd)
@@ -325,7 +334,12 @@ impl<'s> Loop<'s> {
         };
         let now = at(t_s)?;
         let mid = at(t_s + 0.5 * self.scenario.period_s())?;
-        Ok((now, mid))
+        let ahead = if lookahead > 0.0 {
+            at(t_s + lookahead)?
+        } else {
+            now
+        };
+        Ok((now, mid, ahead))
     }
 
     /// The controller's command (chokepoint 1: it must be finite) and the
@@ -335,8 +349,7 @@ impl<'s> Loop<'s> {
         controller: &mut dyn Controller,
         t_s: f64,
         measured: &Measurement,
-        reference: &Reference,
-        reference_mid: &Reference,
+        [reference, reference_mid, reference_ahead]: &[Reference; 3],
     ) -> Result<(Vector6<f64>, Vector6<f64>), StopReason> {
         let input = ControlInput {
             time_s: t_s,
@@ -344,6 +357,7 @@ impl<'s> Loop<'s> {
             measured,
             reference,
             reference_mid,
+            reference_ahead,
         };
         let command = controller
             .step(&input)

@@ -176,6 +176,9 @@ pub struct ParameterReport {
     pub estimate: f64,
     /// The paper's value, where it gives one.
     pub paper: Option<f64>,
+    /// The paper's own true value, where its experiment differs from ours.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub paper_true: Option<f64>,
     /// Unit.
     pub unit: String,
     /// The recorded signal of the estimate.
@@ -260,6 +263,7 @@ impl Summary {
                     truth: e.truth,
                     estimate: s.last().copied().unwrap_or(f64::NAN),
                     paper: e.paper,
+                    paper_true: e.paper_true,
                     unit: e.unit.clone(),
                     column: e.column.clone(),
                     identifiable: e.identifiable,

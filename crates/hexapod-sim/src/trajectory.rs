@@ -31,6 +31,46 @@ impl Plane {
     }
 }
 
+/// A time window `[start, end]` [s] with quintic ramps of `ramp_s` [s] in
+/// and out: a windowed term is `S(t)·term(t − start)`, its envelope `S` rising
+/// from 0 to 1 over the first `ramp_s` along `10τ³ − 15τ⁴ + 6τ⁵` and falling
+/// back over the last, zero outside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Start [s].
+    pub start_s: f64,
+    /// End [s].
+    pub end_s: f64,
+    /// Ramp at each end [s] (at most half the window).
+    pub ramp_s: f64,
+}
+
+impl Window {
+    /// The envelope and its first two derivatives at `t` [s].
+    fn envelope(&self, t: f64) -> (f64, f64, f64) {
+        if t <= self.start_s || t >= self.end_s {
+            return (0.0, 0.0, 0.0);
+        }
+        let r = self.ramp_s;
+        let smooth = |u: f64| {
+            let tau = u / r;
+            (
+                tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau),
+                30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / r,
+                60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (r * r),
+            )
+        };
+        if r > 0.0 && t < self.start_s + r {
+            smooth(t - self.start_s)
+        } else if r > 0.0 && t > self.end_s - r {
+            let (e, de, dde) = smooth(self.end_s - t);
+            (e, -de, dde)
+        } else {
+            (1.0, 0.0, 0.0)
+        }
+    }
+}
+
 /// One term of a trajectory.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Component {
@@ -43,6 +83,8 @@ pub enum Component {
         period_s: f64,
         /// Phase per coordinate [rad].
         phase_rad: Vector6<f64>,
+        /// Where the term lives: everywhere, or inside a window with ramps.
+        window: Option<Window>,
     },
     /// A circle of `radius_m` in `plane`, once per `period_s`, that passes
     /// through the base pose at t = 0: `r(cos(θ + φ) − cos φ, sin(θ + φ) − sin φ)`.
@@ -90,18 +132,26 @@ impl Component {
                 amplitude,
                 period_s,
                 phase_rad,
+                window,
             } => {
                 let w = TAU / period_s;
+                let (local, (e, de, dde)) = match window {
+                    None => (t, (1.0, 0.0, 0.0)),
+                    Some(win) => (t - win.start_s, win.envelope(t)),
+                };
+                if e == 0.0 && de == 0.0 && dde == 0.0 {
+                    return (z, z, z);
+                }
                 let mut s = Vector6::zeros();
                 let mut c = Vector6::zeros();
                 for i in 0..6 {
-                    (s[i], c[i]) = (w * t + phase_rad[i]).sin_cos();
+                    (s[i], c[i]) = (w * local + phase_rad[i]).sin_cos();
                 }
-                (
-                    amplitude.component_mul(&s),
-                    amplitude.component_mul(&c) * w,
-                    -amplitude.component_mul(&s) * (w * w),
-                )
+                let x = amplitude.component_mul(&s);
+                let v = amplitude.component_mul(&c) * w;
+                let a = -x * (w * w);
+                // the product rule on envelope × sine
+                (x * e, v * e + x * de, a * e + v * (2.0 * de) + x * dde)
             }
             Component::Circle {
                 radius_m,
@@ -209,6 +259,17 @@ mod tests {
                     amplitude: Vector6::new(0.1, 0.1, 0.1, 0.2, 0.2, 0.2),
                     period_s: 1.0,
                     phase_rad: Vector6::new(0.0, 0.3, 0.0, 1.0, 0.0, 0.0),
+                    window: None,
+                },
+                Component::Sine {
+                    amplitude: Vector6::new(0.05, 0.0, 0.02, 0.1, 0.0, 0.0),
+                    period_s: 0.7,
+                    phase_rad: Vector6::zeros(),
+                    window: Some(Window {
+                        start_s: 0.2,
+                        end_s: 2.2,
+                        ramp_s: 0.5,
+                    }),
                 },
                 Component::Circle {
                     radius_m: 0.1,
@@ -237,7 +298,7 @@ mod tests {
             ],
         };
         let h = 1e-5;
-        for &t in &[0.0, 0.31, 0.45, 0.9, 1.7, 2.5] {
+        for &t in &[0.0, 0.31, 0.45, 0.9, 1.2, 1.75, 1.95, 2.5] {
             let (_, v, a) = traj.evaluate(t);
             let (xp, vp, _) = traj.evaluate(t + h);
             let (xm, vm, _) = traj.evaluate(t - h);
@@ -245,7 +306,7 @@ mod tests {
             assert!(((vp - vm) / (2.0 * h) - a).amax() < 1e-5, "t = {t}");
         }
         // the circles pass through the base at t = 0
-        for circle in &traj.components[1..3] {
+        for circle in &traj.components[2..4] {
             assert!(circle.evaluate(0.0).0.amax() < 1e-15);
         }
     }

@@ -52,6 +52,7 @@ fn controller_steps_sensors_and_integration_allocate_nothing() {
         measured: &measured,
         reference: &reference,
         reference_mid: &reference,
+        reference_ahead: &reference,
     };
     let mut pd = JointPd::new(
         model,
@@ -141,6 +142,7 @@ fn every_controller_steps_without_allocating() {
                 measured: &measured,
                 reference: &r,
                 reference_mid: &r,
+                reference_ahead: &r,
             };
             c.step(&input).unwrap();
         };

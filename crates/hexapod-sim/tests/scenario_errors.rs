@@ -116,6 +116,20 @@ fn controllers_are_checked() {
         ],
     );
     expect(
+        "affc_on_a_stewart_platform",
+        &[
+            "key `controller.kind` (line 10) = \"adaptive-feedforward\" on the model 'flight-sim-6-3'",
+            "a machine of PUS legs",
+        ],
+    );
+    expect(
+        "affc_unknown_parameter",
+        &[
+            "key `controller.phases[0].learn` (line 14) = \"m7_ry\"",
+            "one of the 12 parameters",
+        ],
+    );
+    expect(
         "kim_feedforward_typo",
         &[
             "key `controller.friction_feedforward.coulomb`: line 19",

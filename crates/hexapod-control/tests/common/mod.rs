@@ -23,6 +23,15 @@ pub fn hexaslide() -> Model {
     .unwrap()
 }
 
+/// The Hexaglide model (lumped bars) shipped in `models/`.
+pub fn hexaglide() -> Model {
+    Model::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/hexaglide.toml"
+    ))
+    .unwrap()
+}
+
 /// What ideal sensors give of the state `pose`, `twist`.
 pub fn measure(model: &Model, pose: Pose, twist: TaskVector) -> Measurement {
     let mut data = model.make_data();

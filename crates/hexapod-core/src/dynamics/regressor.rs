@@ -139,6 +139,32 @@ pub fn regressor<'d>(
     &data.regressor
 }
 
+/// The regressor of the actuator forces, `F = J⁻ᵀ·Y(x, ẋ, ẍ)·p` [N per unit
+/// parameter]: what each drive pushes per unit of each parameter (the joint
+/// space form of Honegger, Codourey & Burdet's eq. (14); the friction columns
+/// are then plain `σ(q̇ᵢ)`, `σ·exp(−(q̇ᵢ/vs)²)` and `q̇ᵢ` on row `i`).
+///
+/// Runs [`regressor`] at the pose of the last position kinematics (so its
+/// Jacobian is the pose's), then solves `Jᵀ·F = Y` column by column; fails at
+/// a parallel singularity. Allocates nothing.
+pub fn actuator_regressor(
+    model: &Model,
+    data: &mut Data,
+    twist: &TaskVector,
+    accel: &TaskVector,
+) -> Result<SMatrix<f64, 6, MAX_PARAMETERS>, crate::dynamics::DynamicsError> {
+    let y = *regressor(model, data, twist, accel);
+    let lu = data.jacobian.transpose().lu();
+    let mut out = SMatrix::<f64, 6, MAX_PARAMETERS>::zeros();
+    for k in 0..model.layout().len() {
+        let col = lu
+            .solve(&y.column(k).into_owned())
+            .ok_or(crate::dynamics::DynamicsError::SingularJacobian)?;
+        out.set_column(k, &col);
+    }
+    Ok(out)
+}
+
 /// The platform's ten columns of the dynamics in Slotine–Li form
 /// (`dynamics::coriolis`): `Y_p·θ_p = M_p Ẍ_r + C_p(x, ẋ) Ẋ_r + G_p` with `θ_p`
 /// the platform's ten parameters in this module's order, at the pose of the

@@ -103,6 +103,12 @@ pub struct SineFile {
     pub period_s: f64,
     /// Phases [deg]; default zero.
     pub phase_deg: Option<[f64; 6]>,
+    /// Start of the term's window [s] (the sine's time origin); none: always.
+    pub start_s: Option<f64>,
+    /// End of the window [s].
+    pub end_s: Option<f64>,
+    /// Quintic ramps of the amplitude at both ends of the window [s]; default 0.
+    pub ramp_s: Option<f64>,
 }
 
 /// `[[trajectory.circle]]`.

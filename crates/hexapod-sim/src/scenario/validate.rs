@@ -20,7 +20,7 @@ use crate::actuator::ActuatorModel;
 use crate::friction::PlantFriction;
 use crate::plant::WrenchEvent;
 use crate::sensor::{PoseEstimate, SensorSpec, VelocityEstimate};
-use crate::trajectory::{Component, Plane, Trajectory};
+use crate::trajectory::{Component, Plane, Trajectory, Window};
 
 /// Time step at which the reference is checked against the joint ranges [s].
 const RANGE_CHECK_STEP_S: f64 = 1e-3;
@@ -103,7 +103,7 @@ pub(super) fn validate(
         };
     let mut controllers: Vec<ControllerEntry> = Vec::new();
     for (key, table) in tables {
-        let entry = controller(path, text, &key, table)?;
+        let entry = controller(path, text, &key, table, &model)?;
         if controllers.iter().any(|e| e.label == entry.label) {
             return Err(ck.invalid(
                 &format!("{key}.label"),
@@ -275,12 +275,42 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
     let mut components = Vec::new();
     for (k, s) in t.sine.iter().enumerate() {
         let key = format!("trajectory.sine[{k}]");
+        let window = match (s.start_s, s.end_s, s.ramp_s) {
+            (None, None, None) => None,
+            (Some(start), Some(end), ramp) => {
+                let start_s = ck.non_negative(&format!("{key}.start_s"), start)?;
+                let end_s = ck.positive(&format!("{key}.end_s"), end)?;
+                let ramp_s = ck.non_negative(&format!("{key}.ramp_s"), ramp.unwrap_or(0.0))?;
+                if end_s <= start_s || 2.0 * ramp_s > end_s - start_s {
+                    return Err(ck.invalid(
+                        &format!("{key}.end_s"),
+                        end_s,
+                        &format!(
+                            "an end after start_s = {start_s} s by at least twice ramp_s = {ramp_s} s"
+                        ),
+                    ));
+                }
+                Some(Window {
+                    start_s,
+                    end_s,
+                    ramp_s,
+                })
+            }
+            _ => {
+                return Err(ck.invalid(
+                    &format!("{key}.start_s"),
+                    "one of start_s, end_s alone or ramp_s without them",
+                    "both start_s and end_s (and optionally ramp_s), or none of them",
+                ))
+            }
+        };
         components.push(Component::Sine {
             amplitude: ck.vector6(&format!("{key}.amplitude"), s.amplitude)?,
             period_s: ck.positive(&format!("{key}.period_s"), s.period_s)?,
             phase_rad: ck
                 .vector6(&format!("{key}.phase_deg"), s.phase_deg.unwrap_or([0.0; 6]))?
                 .map(f64::to_radians),
+            window,
         });
     }
     for (k, c) in t.circle.iter().enumerate() {
@@ -419,6 +449,7 @@ fn controller(
     text: &str,
     key: &str,
     spanned: &toml::Spanned<toml::Table>,
+    model: &hexapod_core::Model,
 ) -> Result<ControllerEntry, ScenarioError> {
     let span = spanned.span();
     let mut table = spanned.get_ref().clone();
@@ -455,25 +486,27 @@ fn controller(
         Some(value) => belief(path, text, key, &span, value)?,
         None => hexapod_core::Belief::default(),
     };
-    let config = registry::configure(&kind, &table).map_err(|e| match e {
-        ConfigError::Invalid {
-            key: inner,
-            value,
-            expected,
-        } => at(&inner, value, expected),
-        ConfigError::Parse {
-            key: inner,
-            message,
-        } => ScenarioError::Parse {
-            path: path.to_path_buf(),
-            key: format!("{key}.{inner}").trim_end_matches('.').to_string(),
-            message: format!(
-                "line {}: {}",
-                key_line(text, &span, &inner),
-                message.split_whitespace().collect::<Vec<_>>().join(" ")
-            ),
-        },
-    })?;
+    let config = registry::configure(&kind, &table)
+        .and_then(|c| c.check(model).map(|()| c))
+        .map_err(|e| match e {
+            ConfigError::Invalid {
+                key: inner,
+                value,
+                expected,
+            } => at(&inner, value, expected),
+            ConfigError::Parse {
+                key: inner,
+                message,
+            } => ScenarioError::Parse {
+                path: path.to_path_buf(),
+                key: format!("{key}.{inner}").trim_end_matches('.').to_string(),
+                message: format!(
+                    "line {}: {}",
+                    key_line(text, &span, &inner),
+                    message.split_whitespace().collect::<Vec<_>>().join(" ")
+                ),
+            },
+        })?;
     Ok(ControllerEntry {
         label: label.unwrap_or_else(|| config.name()),
         config: Arc::from(config),

@@ -1,0 +1,100 @@
+//! Honegger, Codourey & Burdet on the Hexaglide: the step-wise learning of
+//! the adaptive feed-forward controller reaches the effective truth within
+//! 0.5 % with the parameters the machine needs, and what the paper's twelve,
+//! the lookahead and the whitened gain each contribute.
+
+mod common;
+
+use common::{find, run_all, shipped, Run};
+
+/// The relative error of every learned parameter, by name.
+fn errors(run: &Run) -> Vec<(String, f64)> {
+    run.summary.extra["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let (t, e) = (p["true"].as_f64().unwrap(), p["estimate"].as_f64().unwrap());
+            (p["name"].as_str().unwrap().to_string(), (e - t) / t)
+        })
+        .collect()
+}
+
+fn worst(run: &Run) -> f64 {
+    errors(run).iter().map(|(_, e)| e.abs()).fold(0.0, f64::max)
+}
+
+fn error_of(run: &Run, name: &str) -> f64 {
+    errors(run).into_iter().find(|(n, _)| n == name).unwrap().1
+}
+
+fn learning(run: &Run, key: &str) -> f64 {
+    run.summary.extra["learning"][key].as_f64().unwrap()
+}
+
+/// With the thirteen on the lumped bars and the fourteen on the uniform
+/// ones every parameter ends within 0.5 % of the effective truth, despite
+/// the 1 µm encoders and the 1 ms drive lag; the run that lacks the
+/// machine's extra parameter is off by several per cent in the platform's
+/// mass and first moments. Learning takes the tracking from hundreds of µm
+/// under PD alone to tens.
+#[test]
+fn step_wise_learning_reaches_the_truth_with_the_parameters_the_machine_needs() {
+    let lumped = run_all(&shipped("honegger-hexaglide-learning"));
+    let rigid = run_all(&shipped("honegger-hexaglide-learning-rigid"));
+    for (runs, good, short, missing) in [
+        (&lumped, "13 parameters", "paper's 12 parameters", "m7"),
+        (&rigid, "14 parameters", "13 parameters", "m7_ry"),
+    ] {
+        for (label, r) in runs.iter() {
+            assert!(r.out.stop.is_none(), "{label}: {:?}", r.out.stop);
+        }
+        let g = find(runs, good);
+        assert!(worst(g) < 0.005, "{good}: {:?}", errors(g));
+        let s = find(runs, short);
+        assert!(
+            error_of(s, missing).abs() > 0.05,
+            "{short}: {:?}",
+            errors(s)
+        );
+        assert!(learning(g, "tracking_rms_before_m") > 300e-6);
+        assert!(learning(g, "tracking_rms_after_m") < 100e-6);
+    }
+}
+
+/// On ideal encoders the learning is cleaner still and the learned
+/// feed-forward tracks within a few µm: the tens of µm of the shipped plant
+/// are the backward-difference rate of the 1 µm encoder acting through Kd.
+#[test]
+fn ideal_encoders_learn_to_a_few_micrometres() {
+    let runs = run_all(&shipped("honegger-hexaglide-ideal-encoders"));
+    let g = find(&runs, "13 parameters");
+    assert!(worst(g) < 0.003, "{:?}", errors(g));
+    assert!(learning(g, "tracking_rms_after_m") < 10e-6);
+}
+
+/// Each of the law's needs, left out: without the lookahead the friction
+/// estimates land several per cent off (the lag shifts the force the
+/// sign(q̇_d) column stands for); with the gain shaped per parameter rather
+/// than whitened, the correlated first moment m7·r_y ends off by a per cent
+/// or more; with one scalar gain (a third of the one that diverges) the
+/// Coulomb forces are still far from learned when their phase ends.
+#[test]
+fn each_need_of_the_law_shows_when_left_out() {
+    let runs = run_all(&shipped("honegger-hexaglide-ablations"));
+    let full = find(&runs, "13 parameters");
+    assert!(worst(full) < 0.005);
+    let no_lookahead = find(&runs, "13 parameters, no lookahead");
+    let friction = (1..=6)
+        .map(|i| error_of(no_lookahead, &format!("b{i}")).abs())
+        .fold(0.0, f64::max);
+    assert!(friction > 0.03, "{friction}");
+    let diagonal = find(&runs, "13 parameters, per-parameter gains");
+    assert!(
+        error_of(diagonal, "m7_ry").abs() > 0.01,
+        "{:?}",
+        errors(diagonal)
+    );
+    let scalar = find(&runs, "13 parameters, one scalar gain");
+    assert!(error_of(scalar, "b1").abs() > 0.3, "{:?}", errors(scalar));
+}
