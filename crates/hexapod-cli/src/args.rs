@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// Models, kinematics and dynamics of six-legged parallel manipulators.
 ///
@@ -93,6 +93,24 @@ pub struct DynamicsArgs {
     pub no_friction: bool,
 }
 
+/// How much of a run `timeseries.csv.gz` keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Timeseries {
+    /// A row every few ticks (at most 500), eight significant digits.
+    Plots,
+    /// Every tick, every digit.
+    Full,
+}
+
+impl From<Timeseries> for hexapod_report::timeseries::Resolution {
+    fn from(t: Timeseries) -> Self {
+        match t {
+            Timeseries::Plots => Self::Plots,
+            Timeseries::Full => Self::Full,
+        }
+    }
+}
+
 /// `hexapod simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -101,6 +119,10 @@ pub struct SimulateArgs {
     /// Folder for the outputs; default `runs/<scenario name>`.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// How much of the run timeseries.csv.gz keeps (gzip CSV: pandas and
+    /// polars read it directly).
+    #[arg(long, value_enum, default_value_t = Timeseries::Full)]
+    pub timeseries: Timeseries,
 }
 
 /// `hexapod reproduce`.
@@ -115,4 +137,8 @@ pub struct ReproduceArgs {
     /// How many scenarios run at once; default the number of cores.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// How much of each run timeseries.csv.gz keeps: at the plots' resolution
+    /// by default, to keep the report small; every tick on request.
+    #[arg(long, value_enum, default_value_t = Timeseries::Plots)]
+    pub timeseries: Timeseries,
 }

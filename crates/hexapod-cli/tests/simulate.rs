@@ -24,6 +24,16 @@ fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
+/// The text of a gzip file.
+fn gunzip(path: &std::path::Path) -> String {
+    use std::io::Read;
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(std::fs::File::open(path).unwrap())
+        .read_to_string(&mut text)
+        .unwrap();
+    text
+}
+
 #[test]
 fn simulate_writes_series_summary_and_plots() {
     let out = scratch("simulate");
@@ -35,7 +45,7 @@ fn simulate_writes_series_summary_and_plots() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in [
-        "timeseries.csv",
+        "timeseries.csv.gz",
         "summary.json",
         "tracking.svg",
         "errors.svg",
@@ -66,7 +76,7 @@ fn simulate_writes_series_summary_and_plots() {
         assert!(t[key].as_f64().unwrap() >= 0.0, "{key}");
     }
     assert!(t["per_axis"]["pitch_rad"]["rms_error"].as_f64().is_some());
-    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let csv = gunzip(&out.join("timeseries.csv.gz"));
     assert_eq!(
         csv.lines().count(),
         501,
@@ -94,11 +104,7 @@ fn a_stopped_run_keeps_its_data_and_fails() {
     assert!(err.contains("left its range"), "{err}");
     let s = summary(&out);
     assert!(s["stopped"].as_str().unwrap().contains("left its range"));
-    let rows = std::fs::read_to_string(out.join("timeseries.csv"))
-        .unwrap()
-        .lines()
-        .count()
-        - 1;
+    let rows = gunzip(&out.join("timeseries.csv.gz")).lines().count() - 1;
     assert!(rows > 100 && (rows as f64) < 5000.0, "{rows} rows");
     assert!((s["duration_s"].as_f64().unwrap() - rows as f64 * 1e-3).abs() < 1e-9);
     std::fs::remove_dir_all(&out).ok();
@@ -152,11 +158,11 @@ fn reproduce_runs_every_scenario_into_one_report() {
         "{md}"
     );
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    assert!(html.contains("<svg") && html.contains("RMS position error [m]"));
-    assert!(
-        !html.contains("<img"),
-        "plots are inline: the page stands alone"
-    );
+    assert!(html.contains("RMS position error [m]"));
+    // plots are linked from the runs' folders, which hold them
+    assert!(html.contains("<img src=\"b-pd/tracking.svg\""), "{html}");
+    assert!(out.join("b-pd/tracking.svg").exists());
+    assert!(out.join("b-pd/timeseries.csv.gz").exists());
     assert!(out.join("b-pd/summary.json").exists());
     std::fs::remove_dir_all(&out).ok();
     std::fs::remove_dir_all(&scenarios).ok();

@@ -12,7 +12,7 @@ fn escape(s: &str) -> String {
 
 /// The HTML report; reads the plots from `dir` to inline them.
 pub fn index(
-    dir: &Path,
+    _dir: &Path,
     title: &str,
     runs: &[RunReport],
     notes: &[String],
@@ -79,12 +79,15 @@ pub fn index(
             h.push_str(&escape(&extras.join("\n")));
             h.push_str("</pre>\n");
         }
-        for (file, _) in &run.plots {
-            let path = dir.join(&run.folder).join(file);
-            let svg = std::fs::read_to_string(&path)
-                .map_err(|source| ReportError::Io { path, source })?;
-            h.push_str(&svg);
-            h.push('\n');
+        for (file, title) in &run.plots {
+            // linked, not inlined: the page stays small and loads each plot
+            // from its run's folder
+            h.push_str(&format!(
+                "<img src=\"{}/{}\" alt=\"{}\" loading=\"lazy\">\n",
+                escape(&run.folder),
+                escape(file),
+                escape(title)
+            ));
         }
     }
     h.push_str("</body></html>\n");

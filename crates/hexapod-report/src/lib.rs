@@ -7,6 +7,7 @@ pub mod html;
 pub mod markdown;
 pub mod plot;
 pub mod table;
+pub mod timeseries;
 
 use std::path::{Path, PathBuf};
 
@@ -44,14 +45,17 @@ pub struct RunReport {
     pub plots: Vec<(String, String)>,
 }
 
-/// Write `summary.json` and the plots of a run into `dir`, and return what the
-/// report needs to show it. `folder` is `dir` relative to the report folder.
+/// Write `summary.json`, the time series at `resolution` and the plots of a
+/// run into `dir`, and return what the report needs to show it. `folder` is
+/// `dir` relative to the report folder.
 pub fn write_run(
     dir: &Path,
     folder: &str,
     summary: &Summary,
     sink: &MemorySink,
+    resolution: timeseries::Resolution,
 ) -> Result<RunReport, ReportError> {
+    timeseries::write(sink, &dir.join(timeseries::FILE), resolution)?;
     let path = dir.join("summary.json");
     let text = serde_json::to_string_pretty(summary).expect("a summary always serializes");
     std::fs::write(&path, text + "\n").map_err(|source| ReportError::Io { path, source })?;

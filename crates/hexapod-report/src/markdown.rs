@@ -44,8 +44,9 @@ pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
             md.push_str("\n\n");
         }
         md.push_str(&format!(
-            "Files: [`summary.json`]({0}/summary.json), [`timeseries.csv`]({0}/timeseries.csv)\n\n",
-            run.folder
+            "Files: [`summary.json`]({0}/summary.json), [`{1}`]({0}/{1})\n\n",
+            run.folder,
+            crate::timeseries::FILE
         ));
         for (file, title) in &run.plots {
             md.push_str(&format!("![{title}]({}/{file})\n\n", run.folder));

@@ -1,5 +1,5 @@
 //! SVG plots of a run, drawn from the recorded columns. Long series are
-//! reduced to the minimum and maximum of each of at most 600 buckets, which
+//! reduced to the minimum and maximum of each of at most 100 buckets, which
 //! keeps every peak (and every chattering band) visible in a small file.
 
 use std::path::Path;
@@ -39,7 +39,13 @@ pub const PLOTS: [(&str, &str, Draw); 11] = [
     ("parameters.svg", "Parameter estimates", parameters),
 ];
 
-const BUCKETS: usize = 600;
+/// Buckets of a series across a panel: two points (its minimum and maximum)
+/// each, about a point per two pixels of a 420-pixel panel's
+/// plotting area — peaks and chattering bands survive, the files stay small.
+const BUCKETS: usize = 100;
+
+/// Marks drawn in one panel at most; past that they would hide the data.
+const MAX_MARKS: usize = 40;
 const AXES: [(&str, &str); 6] = [
     ("x_m", "x [m]"),
     ("y_m", "y [m]"),
@@ -144,19 +150,21 @@ fn panel<DB: DrawingBackend>(
         .x_desc("time [s]")
         .y_desc(y_label)
         .y_label_formatter(&|v| tick_label(*v, lo, hi))
-        .max_light_lines(2)
+        .max_light_lines(0)
+        .x_labels(6)
+        .y_labels(6)
         .label_style(("sans-serif", 11))
         .draw()
         .map_err(|e| e.to_string())?;
-    for &m in marks_s {
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(m, lo), (m, hi)],
-                4,
-                3,
-                COLORS[3].mix(0.7).stroke_width(1),
-            ))
-            .map_err(|e| e.to_string())?;
+    if marks_s.len() <= MAX_MARKS {
+        for &m in marks_s {
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(m, lo), (m, hi)],
+                    COLORS[3].mix(0.5).stroke_width(1),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
     }
     for (k, (name, y)) in series.iter().enumerate() {
         let color = COLORS[k % COLORS.len()];
@@ -282,7 +290,7 @@ pub fn forces(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool,
     Ok(true)
 }
 
-/// The controller's own signals, one panel each (at most 12); nothing when it has none.
+/// The controller's own signals, one panel each (the first six); nothing when it has none.
 pub fn signals(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
     let scenario = &summary.scenario;
     let names: Vec<String> = sink
@@ -297,7 +305,7 @@ pub fn signals(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
     let t = column(sink, "time_s");
     let panels: Vec<_> = names
         .iter()
-        .take(12)
+        .take(6)
         .map(|n| (n.clone(), n.clone(), vec![(n.clone(), column(sink, n))]))
         .collect();
     grid(
@@ -406,7 +414,8 @@ pub fn joints(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool,
 }
 
 /// The true joint errors `q − q_d`, one panel per joint, with each sign
-/// change of `q̇_d` marked (like Kim, Kim & Ryu's Fig. 8).
+/// change of `q̇_d` marked (like Kim, Kim & Ryu's Fig. 8) where there are at
+/// most forty.
 pub fn joint_errors(
     sink: &MemorySink,
     path: &Path,
@@ -420,7 +429,7 @@ pub fn joint_errors(
     let root = root
         .titled(
             &format!(
-                "{}: {} — joint errors q − q_d (reversals of q̇_d dashed)",
+                "{}: {} — joint errors q − q_d (reversals of q̇_d marked)",
                 summary.scenario, summary.controller
             ),
             ("sans-serif", 18),
@@ -611,12 +620,14 @@ fn xy_panel<DB: DrawingBackend>(
         .y_desc("y [m]")
         .x_label_formatter(&|v| format!("{v:.3}"))
         .y_label_formatter(&|v| format!("{v:.3}"))
-        .max_light_lines(2)
+        .max_light_lines(0)
+        .x_labels(6)
+        .y_labels(6)
         .draw()
         .map_err(|e| e.to_string())?;
     for (k, (name, xs, ys)) in paths.iter().enumerate() {
         let color = COLORS[k % COLORS.len()];
-        let step = (xs.len() / 2000).max(1);
+        let step = (xs.len() / 600).max(1);
         let points: Vec<(f64, f64)> = xs
             .iter()
             .zip(ys.iter())

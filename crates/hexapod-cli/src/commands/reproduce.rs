@@ -60,8 +60,10 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
                 let Some(s) = scenarios.get(k) else { break };
                 let dir = args.out.join(&s.name);
                 let bar = progress.clone();
-                let r = run_into(s, &dir, &s.name, &mut |n| bar.inc(n))
-                    .map(|runs| runs.into_iter().map(|(_, report)| report).collect());
+                let r = run_into(s, &dir, &s.name, args.timeseries.into(), &mut |n| {
+                    bar.inc(n)
+                })
+                .map(|runs| runs.into_iter().map(|(_, report)| report).collect());
                 results
                     .lock()
                     .expect("no worker panics while holding the lock")[k] = Some(r);

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use hexapod_report::timeseries::Resolution;
 use hexapod_report::RunReport;
 use hexapod_sim::{MemorySink, Outcome, Scenario, Summary};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -12,18 +13,20 @@ use crate::args::SimulateArgs;
 use crate::Outcome as CommandOutcome;
 
 /// Run every controller of `scenario` into `dir` (created if needed):
-/// `timeseries.csv`, `summary.json` and the plots, in `dir` itself for a
+/// `timeseries.csv.gz` at `resolution`, `summary.json` and the plots, in `dir` itself for a
 /// scenario with one controller and in `dir/<label>` for each of several.
 /// `folder` is `dir` as the report links it. `progress(ticks_done_since_last_call)`
 /// follows the runs.
 ///
-/// The loop records to memory and the CSV is written when the run ends (also
-/// when it stops early): formatting 37 numbers a tick costs more than the
-/// simulation itself and would slow the loop through the caches it evicts.
+/// The loop records to memory and the time series is written when the run
+/// ends (also when it stops early): formatting a hundred numbers a tick costs
+/// more than the simulation itself and would slow the loop through the caches
+/// it evicts.
 pub fn run_into(
     scenario: &Scenario,
     dir: &Path,
     folder: &str,
+    resolution: Resolution,
     progress: &mut dyn FnMut(u64),
 ) -> Result<Vec<(Outcome, RunReport)>> {
     let mut runs = Vec::new();
@@ -48,13 +51,9 @@ pub fn run_into(
                 last = done;
             },
         );
-        let csv_path = dir.join("timeseries.csv");
-        memory
-            .write_csv(&csv_path)
-            .with_context(|| format!("cannot write '{}'", csv_path.display()))?;
         let mut summary = Summary::new(scenario, entry, &outcome);
         summary.add_extras(scenario, controller.as_ref(), &memory);
-        let report = hexapod_report::write_run(&dir, &folder, &summary, &memory)?;
+        let report = hexapod_report::write_run(&dir, &folder, &summary, &memory, resolution)?;
         runs.push((outcome, report));
     }
     Ok(runs)
@@ -81,7 +80,9 @@ pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
     };
     let total = (scenario.ticks() * scenario.controllers.len()) as u64;
     let progress = bar(total, &scenario.name);
-    let runs = run_into(&scenario, &dir, ".", &mut |n| progress.inc(n))?;
+    let runs = run_into(&scenario, &dir, ".", args.timeseries.into(), &mut |n| {
+        progress.inc(n)
+    })?;
     progress.finish_and_clear();
     let mut result = CommandOutcome::Success;
     for (outcome, report) in &runs {
