@@ -80,8 +80,8 @@ mod tests {
         text.lines().map(str::to_string).collect()
     }
 
-    /// 2003 ticks: the plots' resolution keeps every fifth and the last, the
-    /// full one every tick with every digit.
+    /// 2003 ticks: the plots' resolution keeps every seventh and the last,
+    /// the full one every tick with every digit.
     #[test]
     fn resolutions_keep_what_they_say() {
         let mut sink = MemorySink::with_capacity(2003);
@@ -97,7 +97,9 @@ mod tests {
         write(&sink, &path, Resolution::Plots).unwrap();
         let plots = lines(&path);
         assert_eq!(plots[0], "time_s,x_m");
-        assert_eq!(plots.len() - 1, 2003usize.div_ceil(7) + 1);
+        // a row every seventh tick (2003/300 rounded up) and the last
+        let kept = (0..2003).filter(|r| r % 7 == 0 || *r == 2002).count();
+        assert_eq!(plots.len() - 1, kept);
         assert!(plots.last().unwrap().starts_with("2.002,"));
         assert!(plots.len() - 1 <= PLOT_ROWS + 1);
         write(&sink, &path, Resolution::Full).unwrap();
