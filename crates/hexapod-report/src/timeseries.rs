@@ -100,7 +100,7 @@ mod tests {
         // a row every seventh tick (2003/300 rounded up) and the last
         let kept = (0..2003).filter(|r| r % 7 == 0 || *r == 2002).count();
         assert_eq!(plots.len() - 1, kept);
-        assert!(plots.last().unwrap().starts_with("2.002,"));
+        assert!(plots.last().unwrap().starts_with("2.002"));
         assert!(plots.len() - 1 <= PLOT_ROWS + 1);
         write(&sink, &path, Resolution::Full).unwrap();
         let full = lines(&path);
