@@ -137,6 +137,11 @@ pub struct ReproduceArgs {
     /// How many scenarios run at once; default the number of cores.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// The claims file of the papers' table (which run and figure stands
+    /// for each paper's claim); default `<scenarios>/papers/claims.toml`
+    /// when it exists.
+    #[arg(long)]
+    pub claims: Option<PathBuf>,
     /// How much of each run timeseries.csv.gz keeps: at the plots' resolution
     /// by default, to keep the report small; every tick on request.
     #[arg(long, value_enum, default_value_t = Timeseries::Plots)]

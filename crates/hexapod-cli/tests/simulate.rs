@@ -167,3 +167,60 @@ fn reproduce_runs_every_scenario_into_one_report() {
     std::fs::remove_dir_all(&out).ok();
     std::fs::remove_dir_all(&scenarios).ok();
 }
+
+/// Every run the shipped claims file names is a run of a shipped scenario,
+/// and a claims file that names another is refused before anything runs.
+#[test]
+fn the_papers_table_names_runs_that_exist() {
+    let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
+    let claims =
+        hexapod_report::claims::load(Path::new(&format!("{root}/scenarios/papers/claims.toml")))
+            .unwrap();
+    let mut ids = Vec::new();
+    for entry in std::fs::read_dir(format!("{root}/scenarios")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|x| x == "toml") {
+            let s = hexapod_sim::Scenario::load(&path).unwrap();
+            for e in &s.controllers {
+                ids.push(format!("{}/{}", s.name, e.label));
+            }
+            if s.controllers.len() == 1 {
+                ids.push(s.name.clone());
+            }
+        }
+    }
+    assert_eq!(
+        hexapod_report::claims::unresolved(&claims, &ids),
+        Vec::<String>::new()
+    );
+
+    let scenarios = scratch("claims-in");
+    std::fs::create_dir_all(scenarios.join("papers")).unwrap();
+    let model = format!("{root}/models/flight-sim-6-3.toml");
+    std::fs::write(
+        scenarios.join("a.toml"),
+        format!("model = {model:?}\nduration_s = 0.1\n[[trajectory.sine]]\namplitude = [0.01, 0, 0, 0, 0, 0]\nperiod_s = 1.0\n[controller]\nkind = \"computed-torque\"\nnatural_frequency_hz = 15.0\n"),
+    )
+    .unwrap();
+    std::fs::write(
+        scenarios.join("papers/claims.toml"),
+        "[[claim]]\npaper = \"P\"\nmachine = \"M\"\nclaim = \"c\"\nmeasure = \"m\"\ntheirs = { run = \"a/no such label\", value = \"chattering_per_s\" }\n",
+    )
+    .unwrap();
+    let out = scratch("claims-out");
+    let o = hexapod(&[
+        "reproduce",
+        "--scenarios",
+        scenarios.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("names runs no scenario has") && err.contains("a/no such label"),
+        "{err}"
+    );
+    assert!(!out.join("a").exists(), "nothing ran");
+    std::fs::remove_dir_all(&scenarios).ok();
+}

@@ -1,34 +1,80 @@
-//! `index.html`: one self-contained page — the table and every plot inline.
+//! `index.html`: the page a user opens first. The papers' table on top, then
+//! the controllers side by side, then every run folded: its key figures, its
+//! replay and its plots (linked from the run's folder, not inlined, so the
+//! page stays small). Self-contained: styles and the replay viewer are in
+//! the page, the data next to it; it works from a file without network.
 
-use std::path::Path;
+use crate::claims::{self, ClaimsFile};
+use crate::{table, RunReport};
 
-use crate::{table, ReportError, RunReport};
+/// The replay viewer and the self-test, as the page embeds them.
+const VIEWER: &str = include_str!("viewer.js");
+
+const STYLE: &str = "\
+body{font-family:system-ui,sans-serif;margin:0 auto;padding:1.5em 2em;max-width:1320px;color:#222;line-height:1.4}\
+h1{margin-bottom:.2em}h2{margin-top:1.6em;border-bottom:1px solid #ddd;padding-bottom:.2em}\
+nav a{margin-right:1.2em}p.note{color:#555;max-width:70em}\
+table{border-collapse:collapse;font-size:13px;margin:.6em 0}\
+td,th{border:1px solid #ccc;padding:3px 7px;vertical-align:top}th{background:#f1f3f6;text-align:left}\
+td.num{text-align:right;font-variant-numeric:tabular-nums}\
+td.met{color:#11761b;font-weight:600}td.missed{color:#b00020;font-weight:600}\
+details.run{border:1px solid #ddd;border-radius:6px;margin:.5em 0;padding:.3em .8em}\
+details.run>summary{cursor:pointer;font-size:15px;padding:.2em 0}\
+details.run[open]>summary{border-bottom:1px solid #eee;margin-bottom:.5em}\
+.figs{display:flex;flex-wrap:wrap;gap:1.5em;align-items:flex-start}\
+.replay{border:1px solid #ddd;border-radius:4px;padding:.4em;display:inline-block}\
+.replay canvas{display:block;touch-action:none;cursor:grab}\
+.replay .controls{display:flex;gap:.6em;align-items:center;font-size:13px;margin-top:.3em}\
+.replay input[type=range]{width:260px}\
+img{max-width:100%;height:auto;display:block;margin:1em 0;border:1px solid #f0f0f0}\
+pre#selftest{display:none}body.only>*:not(.chosen){display:none}";
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
-/// The HTML report; reads the plots from `dir` to inline them.
+/// The HTML report.
 pub fn index(
-    _dir: &Path,
     title: &str,
     runs: &[RunReport],
     notes: &[String],
-) -> Result<String, ReportError> {
+    claims: Option<&ClaimsFile>,
+) -> String {
     let mut h = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n\
-         <style>body{{font-family:sans-serif;margin:2em;max-width:1400px}}\
-         table{{border-collapse:collapse;font-size:13px}}td,th{{border:1px solid #bbb;padding:3px 6px;text-align:right}}\
-         td:first-child,td:nth-child(2),td:nth-child(4){{text-align:left}}th{{background:#eee}}\
-         svg{{max-width:100%;height:auto;display:block;margin:1em 0}}</style></head><body>\n<h1>{0}</h1>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <meta name=\"viewport\" content=\"width=device-width\"><title>{0}</title>\
+         <style>{STYLE}</style></head><body>\n<h1>{0}</h1>\n",
         escape(title)
     );
     for n in notes {
-        h.push_str(&format!("<p>{}</p>\n", escape(n)));
+        h.push_str(&format!("<p class=\"note\">{}</p>\n", escape(n)));
     }
-    h.push_str("<table><tr>");
+    h.push_str(
+        "<nav><a href=\"#papers\">The papers</a><a href=\"#comparison\">Controllers side by side</a>\
+         <a href=\"#runs\">Every run</a></nav>\n",
+    );
+    if let Some(c) = claims {
+        papers(&mut h, c, runs);
+    }
+    let comparison = table::comparison(runs);
+    if !comparison.is_empty() {
+        h.push_str("<h2 id=\"comparison\">Controllers side by side</h2>\n");
+        h.push_str(&table::html_table(&comparison, escape));
+    }
+    let disturbance = table::disturbance(runs);
+    if !disturbance.is_empty() {
+        h.push_str("<h2>Disturbance rejection</h2>\n");
+        h.push_str(&table::html_table(&disturbance, escape));
+    }
+    let joints = table::joint_space(runs);
+    if !joints.is_empty() {
+        h.push_str("<h2>Joint space and the pose by forward kinematics of the readings</h2>\n");
+        h.push_str(&table::html_table(&joints, escape));
+    }
+    h.push_str("<h2 id=\"runs\">Every run</h2>\n<details><summary>All runs at a glance</summary>\n<table><tr>");
     for head in table::HEADERS {
         h.push_str(&format!("<th>{}</th>", escape(head)));
     }
@@ -43,53 +89,134 @@ pub fn index(
                     escape(cell)
                 ));
             } else {
-                h.push_str(&format!("<td>{}</td>", escape(cell)));
+                h.push_str(&format!("<td class=\"num\">{}</td>", escape(cell)));
             }
         }
         h.push_str("</tr>\n");
     }
-    h.push_str("</table>\n");
-    let comparison = table::comparison(runs);
-    if !comparison.is_empty() {
-        h.push_str("<h2>Comparison of the controllers</h2>\n");
-        h.push_str(&table::html_table(&comparison, escape));
-    }
-    let disturbance = table::disturbance(runs);
-    if !disturbance.is_empty() {
-        h.push_str("<h2>Disturbance rejection</h2>\n");
-        h.push_str(&table::html_table(&disturbance, escape));
-    }
-    let joints = table::joint_space(runs);
-    if !joints.is_empty() {
-        h.push_str("<h2>Joint space and the pose by forward kinematics of the readings</h2>\n");
-        h.push_str(&table::html_table(&joints, escape));
-    }
+    h.push_str("</table></details>\n");
     for run in runs {
-        let s = &run.summary;
-        h.push_str(&format!(
-            "<h2 id=\"{}\">{} · {}</h2>\n<p>{}</p>\n",
-            escape(&run.folder),
-            escape(&s.scenario),
-            escape(&s.controller),
-            escape(&s.description)
-        ));
-        let extras = table::extras(run);
-        if !extras.is_empty() {
-            h.push_str("<pre>");
-            h.push_str(&escape(&extras.join("\n")));
-            h.push_str("</pre>\n");
-        }
-        for (file, title) in &run.plots {
-            // linked, not inlined: the page stays small and loads each plot
-            // from its run's folder
-            h.push_str(&format!(
-                "<img src=\"{}/{}\" alt=\"{}\" loading=\"lazy\">\n",
-                escape(&run.folder),
-                escape(file),
-                escape(title)
-            ));
-        }
+        run_section(&mut h, run);
     }
-    h.push_str("</body></html>\n");
-    Ok(h)
+    h.push_str("<pre id=\"selftest\"></pre>\n<script>\n");
+    h.push_str(VIEWER);
+    h.push_str("</script>\n</body></html>\n");
+    h
+}
+
+/// The papers' table: a row per claim.
+fn papers(h: &mut String, claims: &ClaimsFile, runs: &[RunReport]) {
+    h.push_str(
+        "<h2 id=\"papers\">The papers</h2>\n<table><tr><th>paper · machine</th><th>claim</th>\
+         <th>measured as</th><th>the paper says</th><th>the paper's law here</th>\
+         <th>hexapod's law or the paper's better variant</th><th>target</th><th>met</th></tr>\n",
+    );
+    for row in claims::rows(claims, runs) {
+        let c = row.claim;
+        let cell = |f: &Option<(&RunReport, Option<f64>)>| match f {
+            Some((run, value)) => format!(
+                "<td class=\"num\"><a href=\"#{}\">{}</a></td>",
+                escape(&run.folder),
+                value.map_or("none".to_string(), |v| format!(
+                    "{} {}",
+                    claims::number(v),
+                    escape(&c.unit)
+                ))
+            ),
+            None => "<td>–</td>".to_string(),
+        };
+        let met = match row.met {
+            Some(true) => "<td class=\"met\">yes</td>",
+            Some(false) => "<td class=\"missed\">no</td>",
+            None => "<td>–</td>",
+        };
+        h.push_str(&format!(
+            "<tr><td>{} · {}</td><td>{}</td><td>{}</td><td>{}</td>{}{}<td>{}</td>{met}</tr>\n",
+            escape(&c.paper),
+            escape(&c.machine),
+            escape(&c.claim),
+            escape(&c.measure),
+            escape(&c.paper_says),
+            cell(&row.theirs),
+            cell(&row.ours),
+            escape(&claims::target_text(c)),
+        ));
+    }
+    h.push_str("</table>\n");
+}
+
+/// One run, folded: key figures, parameters, records, replay, plots.
+fn run_section(h: &mut String, run: &RunReport) {
+    let s = &run.summary;
+    let headline = match &s.stopped {
+        Some(reason) => format!("stopped: {reason}"),
+        None => {
+            let (v, u) = crate::units::show(s.tracking.rms_position_error_m, "m");
+            format!("RMS position error {v} {u}")
+        }
+    };
+    h.push_str(&format!(
+        "<details class=\"run\" id=\"{}\"><summary><b>{}</b> · {} <small>— {}</small></summary>\n<p>{}</p>\n<div class=\"figs\"><div>",
+        escape(&run.folder),
+        escape(&s.scenario),
+        escape(&s.controller),
+        escape(&headline),
+        escape(&s.description)
+    ));
+    h.push_str("<table><tr><th>figure</th><th>value</th><th>unit</th></tr>\n");
+    for [name, value, unit] in table::key_figures(run) {
+        h.push_str(&format!(
+            "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
+            escape(&name),
+            escape(&value),
+            escape(&unit)
+        ));
+    }
+    h.push_str("</table>");
+    let parameters = table::parameter_table(run);
+    if !parameters.is_empty() {
+        h.push_str(&table::html_table(&parameters, escape));
+    }
+    for (title, heads, rows) in table::run_records(run) {
+        h.push_str(&format!(
+            "<table><tr><th colspan=\"{}\">{}</th></tr><tr>",
+            heads.len(),
+            escape(&title)
+        ));
+        for head in &heads {
+            h.push_str(&format!("<th>{}</th>", escape(head)));
+        }
+        h.push_str("</tr>");
+        for row in rows {
+            h.push_str("<tr>");
+            for cell in row {
+                h.push_str(&format!("<td>{}</td>", escape(&cell)));
+            }
+            h.push_str("</tr>");
+        }
+        h.push_str("</table>\n");
+    }
+    h.push_str(&format!(
+        "</div><div class=\"replay\" data-id=\"{0}\" data-src=\"{0}/{1}\"><canvas width=\"560\" height=\"400\"></canvas>\
+         <div class=\"controls\"><button type=\"button\">▶ play</button><select>\
+         <option value=\"0.25\">¼×</option><option value=\"1\" selected>1×</option><option value=\"4\">4×</option></select>\
+         <input type=\"range\" min=\"0\" max=\"0\" value=\"0\"><span class=\"time\"></span></div>\
+         <small>drag to turn · legs coloured by force, blue 0 to red at the run's peak</small></div></div>\n",
+        escape(&run.folder),
+        crate::replay::FILE
+    ));
+    h.push_str(&format!(
+        "<p>Files: <a href=\"{0}/summary.json\">summary.json</a>, <a href=\"{0}/{1}\">{1}</a></p>\n",
+        escape(&run.folder),
+        crate::timeseries::FILE
+    ));
+    for (file, title) in &run.plots {
+        h.push_str(&format!(
+            "<img src=\"{}/{}\" alt=\"{}\" loading=\"lazy\">\n",
+            escape(&run.folder),
+            escape(file),
+            escape(title)
+        ));
+    }
+    h.push_str("</details>\n");
 }

@@ -3,11 +3,14 @@
 //! (`summary.json`, plots), and the report of many runs (`index.md` and a
 //! self-contained `index.html` with every plot and one table of key figures).
 
+pub mod claims;
 pub mod html;
 pub mod markdown;
 pub mod plot;
+pub mod replay;
 pub mod table;
 pub mod timeseries;
+pub mod units;
 
 use std::path::{Path, PathBuf};
 
@@ -32,6 +35,14 @@ pub enum ReportError {
         /// What the plotting library said.
         message: String,
     },
+    /// The claims file of the papers' table is not valid.
+    #[error("claims file '{path}': {message}")]
+    Claims {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, with the key and line.
+        message: String,
+    },
 }
 
 /// One run as the report shows it.
@@ -45,17 +56,20 @@ pub struct RunReport {
     pub plots: Vec<(String, String)>,
 }
 
-/// Write `summary.json`, the time series at `resolution` and the plots of a
-/// run into `dir`, and return what the report needs to show it. `folder` is
-/// `dir` relative to the report folder.
+/// Write `summary.json`, the time series at `resolution`, the replay of the
+/// run on `model` (the plant's) and the plots of a run into `dir`, and return
+/// what the report needs to show it. `folder` is `dir` relative to the report
+/// folder.
 pub fn write_run(
     dir: &Path,
     folder: &str,
     summary: &Summary,
+    model: &hexapod_core::Model,
     sink: &MemorySink,
     resolution: timeseries::Resolution,
 ) -> Result<RunReport, ReportError> {
     timeseries::write(sink, &dir.join(timeseries::FILE), resolution)?;
+    replay::write(model, sink, folder, &dir.join(replay::FILE))?;
     let path = dir.join("summary.json");
     let text = serde_json::to_string_pretty(summary).expect("a summary always serializes");
     std::fs::write(&path, text + "\n").map_err(|source| ReportError::Io { path, source })?;
@@ -73,17 +87,19 @@ pub fn write_run(
     })
 }
 
-/// Write `index.md` and `index.html` for `runs` into `dir`.
+/// Write `index.md` and `index.html` for `runs` into `dir`, with the papers'
+/// table of `claims` on top when there is one.
 pub fn write_index(
     dir: &Path,
     title: &str,
     runs: &[RunReport],
     notes: &[String],
+    claims: Option<&claims::ClaimsFile>,
 ) -> Result<(), ReportError> {
-    let md = markdown::index(title, runs, notes);
+    let md = markdown::index(title, runs, notes, claims);
     let path = dir.join("index.md");
     std::fs::write(&path, md).map_err(|source| ReportError::Io { path, source })?;
-    let page = html::index(dir, title, runs, notes)?;
+    let page = html::index(title, runs, notes, claims);
     let path = dir.join("index.html");
     std::fs::write(&path, page).map_err(|source| ReportError::Io { path, source })
 }

@@ -1,36 +1,102 @@
-//! `index.md`: the table of key figures and links to every plot.
+//! `index.md`: the same report for reading on a code host — the papers'
+//! table, the comparisons, then every run with its figures and plots.
 
+use crate::claims::{self, ClaimsFile};
 use crate::{table, RunReport};
 
+/// The papers' table as Markdown lines.
+fn papers(claims: &ClaimsFile, runs: &[RunReport]) -> Vec<String> {
+    let mut out = vec![
+        "| paper · machine | claim | measured as | the paper says | the paper's law here | hexapod's law or the paper's better variant | target | met |".to_string(),
+        "| --- | --- | --- | --- | --- | --- | --- | --- |".to_string(),
+    ];
+    for row in claims::rows(claims, runs) {
+        let c = row.claim;
+        let cell = |f: &Option<(&RunReport, Option<f64>)>| match f {
+            Some((run, value)) => format!(
+                "[{}](#{})",
+                value.map_or("none".to_string(), |v| format!(
+                    "{} {}",
+                    claims::number(v),
+                    c.unit
+                )),
+                anchor(&run.summary.scenario, &run.summary.controller)
+            ),
+            None => "–".to_string(),
+        };
+        let met = match row.met {
+            Some(true) => "yes",
+            Some(false) => "**no**",
+            None => "–",
+        };
+        out.push(format!(
+            "| {} · {} | {} | {} | {} | {} | {} | {} | {met} |",
+            c.paper,
+            c.machine,
+            c.claim,
+            c.measure,
+            c.paper_says,
+            cell(&row.theirs),
+            cell(&row.ours),
+            claims::target_text(c)
+        ));
+    }
+    out
+}
+
+/// The anchor a code host gives the heading `## {scenario} · {controller}`.
+fn anchor(scenario: &str, controller: &str) -> String {
+    format!("{scenario} · {controller}")
+        .to_lowercase()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The Markdown report.
-pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
+pub fn index(
+    title: &str,
+    runs: &[RunReport],
+    notes: &[String],
+    claims: Option<&ClaimsFile>,
+) -> String {
     let mut md = format!("# {title}\n\n");
     for n in notes {
         md.push_str(n);
         md.push_str("\n\n");
     }
+    if let Some(c) = claims {
+        md.push_str("## The papers\n\n");
+        md.push_str(&papers(c, runs).join("\n"));
+        md.push_str("\n\n");
+    }
+    let comparison = table::comparison(runs);
+    if !comparison.is_empty() {
+        md.push_str("## Comparison of the controllers\n\n");
+        md.push_str(&comparison.join("\n"));
+        md.push_str("\n\n");
+    }
+    let disturbance = table::disturbance(runs);
+    if !disturbance.is_empty() {
+        md.push_str("## Disturbance rejection\n\n");
+        md.push_str(&disturbance.join("\n"));
+        md.push_str("\n\n");
+    }
+    let joints = table::joint_space(runs);
+    if !joints.is_empty() {
+        md.push_str("## Joint space and the pose by forward kinematics of the readings\n\n");
+        md.push_str(&joints.join("\n"));
+        md.push_str("\n\n");
+    }
+    md.push_str("## Every run\n\n");
     md.push_str(&format!("| {} |\n", table::HEADERS.join(" | ")));
     md.push_str(&format!("|{}\n", " --- |".repeat(table::HEADERS.len())));
     for run in runs {
         md.push_str(&format!("| {} |\n", table::row(run).join(" | ")));
-    }
-    let comparison = table::comparison(runs);
-    if !comparison.is_empty() {
-        md.push_str("\n## Comparison of the controllers\n\n");
-        md.push_str(&comparison.join("\n"));
-        md.push('\n');
-    }
-    let disturbance = table::disturbance(runs);
-    if !disturbance.is_empty() {
-        md.push_str("\n## Disturbance rejection\n\n");
-        md.push_str(&disturbance.join("\n"));
-        md.push('\n');
-    }
-    let joints = table::joint_space(runs);
-    if !joints.is_empty() {
-        md.push_str("\n## Joint space and the pose by forward kinematics of the readings\n\n");
-        md.push_str(&joints.join("\n"));
-        md.push('\n');
     }
     for run in runs {
         let s = &run.summary;
@@ -38,10 +104,26 @@ pub fn index(title: &str, runs: &[RunReport], notes: &[String]) -> String {
             "\n## {} · {}\n\n{}\n\n",
             s.scenario, s.controller, s.description
         ));
-        let extras = table::extras(run);
-        if !extras.is_empty() {
-            md.push_str(&extras.join("\n"));
+        md.push_str("| figure | value | unit |\n| --- | --- | --- |\n");
+        for [name, value, unit] in table::key_figures(run) {
+            md.push_str(&format!("| {name} | {value} | {unit} |\n"));
+        }
+        md.push('\n');
+        let parameters = table::parameter_table(run);
+        if !parameters.is_empty() {
+            md.push_str(&parameters.join("\n"));
             md.push_str("\n\n");
+        }
+        for (title, heads, rows) in table::run_records(run) {
+            md.push_str(&format!(
+                "{title}\n\n| {} |\n|{}\n",
+                heads.join(" | "),
+                " --- |".repeat(heads.len())
+            ));
+            for row in rows {
+                md.push_str(&format!("| {} |\n", row.join(" | ")));
+            }
+            md.push('\n');
         }
         md.push_str(&format!(
             "Files: [`summary.json`]({0}/summary.json), [`{1}`]({0}/{1})\n\n",

@@ -113,6 +113,46 @@ fn err(path: &Path, e: impl std::fmt::Display) -> ReportError {
     }
 }
 
+/// The same colour for the same role in every plot: references and desired
+/// values blue, actual values red, truths black, the papers' values green;
+/// other series by their place.
+fn colour_of(name: &str, k: usize) -> RGBColor {
+    if name.starts_with("reference") || name.starts_with("desired") {
+        COLORS[0]
+    } else if name.starts_with("actual") {
+        COLORS[1]
+    } else if name.starts_with("true") {
+        RGBColor(20, 20, 20)
+    } else if name.starts_with("paper") {
+        COLORS[2]
+    } else {
+        COLORS[k % COLORS.len()]
+    }
+}
+
+/// The factor and the axis title that show `series` (in the unit between
+/// the brackets of `label`) in the prefixed unit that keeps the largest
+/// value between 1 and 1000; units that take no prefix stay as they are.
+fn scaled_unit(label: &str, series: &[(&str, &[f64])]) -> (f64, String) {
+    let Some((name, rest)) = label.rsplit_once(" [") else {
+        return (1.0, label.to_string());
+    };
+    let unit = rest.trim_end_matches(']');
+    if !["m", "rad", "N", "N·m", "m/s", "rad/s"].contains(&unit) {
+        return (1.0, label.to_string());
+    }
+    let big = series
+        .iter()
+        .flat_map(|(_, v)| v.iter())
+        .filter(|x| x.is_finite())
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
+    if big == 0.0 {
+        return (1.0, label.to_string());
+    }
+    let (factor, prefix) = crate::units::prefix(big);
+    (factor, format!("{name} [{prefix}{unit}]"))
+}
+
 /// Tick labels for values spanning `lo..hi`: plain decimals where they
 /// read well, exponents otherwise.
 fn tick_label(v: f64, lo: f64, hi: f64) -> String {
@@ -136,6 +176,14 @@ fn panel<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let t_start = t.first().copied().unwrap_or(0.0);
     let t_end = t.last().copied().unwrap_or(1.0).max(t_start + 1e-9);
+    // values in the prefixed unit that keeps them between 1 and 1000 (µm,
+    // mrad, kN), the unit in the axis title
+    let (factor, y_label) = scaled_unit(y_label, series);
+    let scaled: Vec<(&str, Vec<f64>)> = series
+        .iter()
+        .map(|(n, v)| (*n, v.iter().map(|x| x * factor).collect()))
+        .collect();
+    let series: Vec<(&str, &[f64])> = scaled.iter().map(|(n, v)| (*n, v.as_slice())).collect();
     let all: Vec<&[f64]> = series.iter().map(|(_, s)| *s).collect();
     let (lo, hi) = range(&all);
     let mut chart = ChartBuilder::on(area)
@@ -148,7 +196,7 @@ fn panel<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .x_desc("time [s]")
-        .y_desc(y_label)
+        .y_desc(y_label.as_str())
         .y_label_formatter(&|v| tick_label(*v, lo, hi))
         .max_light_lines(0)
         .x_labels(6)
@@ -167,7 +215,7 @@ fn panel<DB: DrawingBackend>(
         }
     }
     for (k, (name, y)) in series.iter().enumerate() {
-        let color = COLORS[k % COLORS.len()];
+        let color = colour_of(name, k);
         chart
             .draw_series(LineSeries::new(reduce(t, y), color.stroke_width(1)))
             .map_err(|e| e.to_string())?

@@ -43,9 +43,9 @@ pub fn row(run: &RunReport) -> [String; 13] {
     ]
 }
 
-/// The figures particular to a run (identified parameters, settling,
-/// disturbance rejection, identification obstacles) as Markdown lines.
-pub fn extras(run: &RunReport) -> Vec<String> {
+/// A run's estimated parameters beside the truth and the paper's values, as
+/// Markdown lines (none for a run that estimates nothing).
+pub fn parameter_table(run: &RunReport) -> Vec<String> {
     let x = &run.summary.extra;
     let mut out = Vec::new();
     if let Some(list) = x.get("parameters").and_then(|v| v.as_array()) {
@@ -83,6 +83,16 @@ pub fn extras(run: &RunReport) -> Vec<String> {
                 p["name"].as_str().unwrap_or("?"),
             ));
         }
+    }
+    out
+}
+
+/// The figures particular to a run (identified parameters, settling,
+/// disturbance rejection, identification obstacles) as Markdown lines.
+pub fn extras(run: &RunReport) -> Vec<String> {
+    let x = &run.summary.extra;
+    let mut out = parameter_table(run);
+    if !out.is_empty() {
         out.push(String::new());
     }
     // every other figure a run has, whoever computed it; a list of records
@@ -309,4 +319,151 @@ pub fn html_table(lines: &[String], escape: impl Fn(&str) -> String) -> String {
     }
     h.push_str("</table>\n");
     h
+}
+
+/// A run's key figures as rows a person reads: name, value, unit (scaled).
+/// The standard ones first, then every number the scenario and the
+/// controller added, under readable names; lists of records go to
+/// [`run_records`], the parameters to their own table.
+pub fn key_figures(run: &RunReport) -> Vec<[String; 3]> {
+    use crate::units::{show, split};
+    let s = &run.summary;
+    let t = &s.tracking;
+    let mut out: Vec<[String; 3]> = Vec::new();
+    let mut push = |name: &str, value: f64, unit: &str| {
+        let (v, u) = show(value, unit);
+        out.push([name.to_string(), v, u]);
+    };
+    push("simulated", s.duration_s, "s");
+    push("RMS position error", t.rms_position_error_m, "m");
+    push("max position error", t.max_position_error_m, "m");
+    push("RMS orientation error", t.rms_orientation_error_rad, "rad");
+    push("max orientation error", t.max_orientation_error_rad, "rad");
+    push("peak force", s.peak_force_n, "N");
+    push("time saturated", s.saturation_time_s, "s");
+    push("chattering", s.chattering_per_s, "N/s");
+    push(
+        "controller time per step",
+        1e6 * s.timing.controller_s / (s.duration_s * s.control_hz).max(1.0),
+        "µs",
+    );
+    push("wall time of the loop", s.wall_time_s, "s");
+    if let Some(reason) = &s.stopped {
+        out.push(["stopped".to_string(), reason.clone(), String::new()]);
+    }
+    for (key, value) in s.extra.iter().filter(|(k, _)| k.as_str() != "parameters") {
+        let (group, _) = split(key);
+        let Some(obj) = value.as_object() else {
+            continue;
+        };
+        for (field, v) in obj {
+            let (name, unit) = split(field);
+            let label = format!("{group} · {name}");
+            match v {
+                serde_json::Value::Number(n) => {
+                    let (val, u) = show(n.as_f64().unwrap_or(f64::NAN), &unit);
+                    out.push([label, val, u]);
+                }
+                serde_json::Value::Null => out.push([label, "none".to_string(), unit]),
+                serde_json::Value::Bool(b) => out.push([label, b.to_string(), String::new()]),
+                serde_json::Value::String(text) => out.push([label, text.clone(), String::new()]),
+                serde_json::Value::Array(items) if items.iter().all(|x| x.is_number()) => {
+                    let values: Vec<f64> = items.iter().filter_map(|x| x.as_f64()).collect();
+                    let big = values.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                    let (factor, prefix) =
+                        if ["m", "rad", "N"].contains(&unit.as_str()) && big > 0.0 {
+                            crate::units::prefix(big)
+                        } else {
+                            (1.0, "")
+                        };
+                    let shown: Vec<String> = values
+                        .iter()
+                        .map(|x| crate::units::plain(x * factor))
+                        .collect();
+                    out.push([label, shown.join(", "), format!("{prefix}{unit}")]);
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+/// The lists of records a run's figures hold (a learning controller's
+/// phases, say): title, column names, rows.
+pub fn run_records(run: &RunReport) -> Vec<(String, Vec<String>, Vec<Vec<String>>)> {
+    let mut out = Vec::new();
+    for (key, value) in run.summary.extra.iter() {
+        let Some(obj) = value.as_object() else {
+            continue;
+        };
+        for (field, v) in obj {
+            let Some(list) = v.as_array() else { continue };
+            if list.is_empty() || !list.iter().all(|e| e.is_object()) {
+                continue;
+            }
+            let mut keys: Vec<String> = Vec::new();
+            for e in list {
+                for k in e.as_object().into_iter().flat_map(|o| o.keys()) {
+                    if !keys.contains(k) {
+                        keys.push(k.clone());
+                    }
+                }
+            }
+            // each numeric column in the prefixed unit its largest value needs
+            let factors: Vec<(f64, String)> = keys
+                .iter()
+                .map(|k| {
+                    let (_, unit) = crate::units::split(k);
+                    let big = list
+                        .iter()
+                        .filter_map(|e| e[k].as_f64())
+                        .fold(0.0_f64, |m, x| m.max(x.abs()));
+                    if ["m", "rad", "N"].contains(&unit.as_str()) && big > 0.0 {
+                        let (f, p) = crate::units::prefix(big);
+                        (f, format!("{p}{unit}"))
+                    } else {
+                        (1.0, unit)
+                    }
+                })
+                .collect();
+            let heads: Vec<String> = keys
+                .iter()
+                .zip(&factors)
+                .map(|(k, (_, unit))| {
+                    let (name, _) = crate::units::split(k);
+                    if unit.is_empty() {
+                        name
+                    } else {
+                        format!("{name} [{unit}]")
+                    }
+                })
+                .collect();
+            let rows = list
+                .iter()
+                .map(|e| {
+                    keys.iter()
+                        .zip(&factors)
+                        .map(|(k, (factor, _))| match &e[k] {
+                            serde_json::Value::Number(n) => {
+                                crate::units::plain(n.as_f64().unwrap_or(f64::NAN) * factor)
+                            }
+                            serde_json::Value::String(s) => s.clone(),
+                            serde_json::Value::Null => "–".to_string(),
+                            serde_json::Value::Array(a) => a
+                                .iter()
+                                .map(|x| x.as_str().map_or_else(|| x.to_string(), str::to_string))
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                            other => other.to_string(),
+                        })
+                        .collect()
+                })
+                .collect();
+            let (g, _) = crate::units::split(key);
+            let (f, _) = crate::units::split(field);
+            out.push((format!("{g} · {f}"), heads, rows));
+        }
+    }
+    out
 }

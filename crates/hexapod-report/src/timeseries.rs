@@ -18,7 +18,7 @@ use crate::ReportError;
 pub const FILE: &str = "timeseries.csv.gz";
 
 /// Rows kept at the plots' resolution, at most.
-pub const PLOT_ROWS: usize = 300;
+pub const PLOT_ROWS: usize = 200;
 
 /// How much of the run the file keeps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,7 +80,7 @@ mod tests {
         text.lines().map(str::to_string).collect()
     }
 
-    /// 2003 ticks: the plots' resolution keeps every seventh and the last,
+    /// 2003 ticks: the plots' resolution keeps every eleventh and the last,
     /// the full one every tick with every digit.
     #[test]
     fn resolutions_keep_what_they_say() {
@@ -97,8 +97,8 @@ mod tests {
         write(&sink, &path, Resolution::Plots).unwrap();
         let plots = lines(&path);
         assert_eq!(plots[0], "time_s,x_m");
-        // a row every seventh tick (2003/300 rounded up) and the last
-        let kept = (0..2003).filter(|r| r % 7 == 0 || *r == 2002).count();
+        // a row every eleventh tick (2003/200 rounded up) and the last
+        let kept = (0..2003).filter(|r| r % 11 == 0 || *r == 2002).count();
         assert_eq!(plots.len() - 1, kept);
         assert!(plots.last().unwrap().starts_with("2.002"));
         assert!(plots.len() - 1 <= PLOT_ROWS + 1);

@@ -37,6 +37,41 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         .iter()
         .map(|f| Scenario::load(f).map_err(anyhow::Error::from))
         .collect::<Result<Vec<_>>>()?;
+    // the papers' table, when the scenario folder says which runs make it
+    let claims_path = args
+        .claims
+        .clone()
+        .unwrap_or_else(|| args.scenarios.join("papers").join("claims.toml"));
+    let claims = if claims_path.exists() {
+        Some(hexapod_report::claims::load(&claims_path)?)
+    } else if args.claims.is_some() {
+        bail!("no claims file '{}'", claims_path.display());
+    } else {
+        None
+    };
+    if let Some(c) = &claims {
+        let ids: Vec<String> = scenarios
+            .iter()
+            .flat_map(|s| {
+                let one = s.controllers.len() == 1;
+                s.controllers.iter().flat_map(move |e| {
+                    let mut v = vec![format!("{}/{}", s.name, e.label)];
+                    if one {
+                        v.push(s.name.clone());
+                    }
+                    v
+                })
+            })
+            .collect();
+        let missing = hexapod_report::claims::unresolved(c, &ids);
+        if !missing.is_empty() {
+            bail!(
+                "claims file '{}' names runs no scenario has: {}",
+                claims_path.display(),
+                missing.join("; ")
+            );
+        }
+    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create '{}'", args.out.display()))?;
 
@@ -90,7 +125,13 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         env!("CARGO_PKG_VERSION"),
         jobs
     )];
-    hexapod_report::write_index(&args.out, "hexapod: reproduced experiments", &runs, &notes)?;
+    hexapod_report::write_index(
+        &args.out,
+        "hexapod: reproduced experiments",
+        &runs,
+        &notes,
+        claims.as_ref(),
+    )?;
     println!("report: {}", args.out.join("index.html").display());
     for run in &runs {
         let s = &run.summary;
@@ -101,6 +142,31 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
             s.tracking.rms_position_error_m,
             s.stopped.as_deref().unwrap_or("")
         );
+    }
+    if let Some(c) = &claims {
+        println!("the papers:");
+        for row in hexapod_report::claims::rows(c, &runs) {
+            let show = |f: &Option<(&RunReport, Option<f64>)>| match f {
+                Some((_, Some(v))) => {
+                    format!("{} {}", hexapod_report::claims::number(*v), row.claim.unit)
+                }
+                Some((_, None)) => "none".to_string(),
+                None => "–".to_string(),
+            };
+            let met = match row.met {
+                Some(true) => "met",
+                Some(false) => "MISSED",
+                None => "",
+            };
+            println!(
+                "  {:<36} {:<58} paper's law {:>12}   hexapod {:>12}   target {:<10} {met}",
+                row.claim.paper,
+                row.claim.claim,
+                show(&row.theirs),
+                show(&row.ours),
+                hexapod_report::claims::target_text(row.claim),
+            );
+        }
     }
     Ok(Outcome::Success)
 }

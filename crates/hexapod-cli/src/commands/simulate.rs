@@ -53,7 +53,14 @@ pub fn run_into(
         );
         let mut summary = Summary::new(scenario, entry, &outcome);
         summary.add_extras(scenario, controller.as_ref(), &memory);
-        let report = hexapod_report::write_run(&dir, &folder, &summary, &memory, resolution)?;
+        let report = hexapod_report::write_run(
+            &dir,
+            &folder,
+            &summary,
+            &scenario.model,
+            &memory,
+            resolution,
+        )?;
         runs.push((outcome, report));
     }
     Ok(runs)
