@@ -11,6 +11,6 @@ browser="${HEXAPOD_CHROMIUM:-chromium}"
 url="file://$(cd "$dir" && pwd)/index.html"
 if [ -n "$run" ]; then url="$url#only=$run"; fi
 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars \
-  --virtual-time-budget=5000 --window-size=1400,1600 \
+  --virtual-time-budget=8000 --window-size=1400,${HEXAPOD_SCREENSHOT_HEIGHT:-1600} \
   --screenshot="$out" "$url" >/dev/null 2>&1
 echo "$out"

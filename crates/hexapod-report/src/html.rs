@@ -7,6 +7,19 @@
 use crate::claims::{self, ClaimsFile};
 use crate::{table, RunReport};
 
+/// The plots whose panels all span the run's time from its start to its end
+/// (the replay's cursor crosses them).
+const TIMED: [&str; 8] = [
+    "tracking.svg",
+    "errors.svg",
+    "joints.svg",
+    "joint_errors.svg",
+    "forces.svg",
+    "control.svg",
+    "signals.svg",
+    "parameters.svg",
+];
+
 /// The replay viewer and the self-test, as the page embeds them.
 const VIEWER: &str = include_str!("viewer.js");
 
@@ -26,7 +39,9 @@ details.run[open]>summary{border-bottom:1px solid #eee;margin-bottom:.5em}\
 .replay canvas{display:block;touch-action:none;cursor:grab}\
 .replay .controls{display:flex;gap:.6em;align-items:center;font-size:13px;margin-top:.3em}\
 .replay input[type=range]{width:260px}\
-img{max-width:100%;height:auto;display:block;margin:1em 0;border:1px solid #f0f0f0}\
+img{max-width:100%;height:auto;display:block;border:1px solid #f0f0f0}\
+.plot{position:relative;display:inline-block;max-width:100%;margin:1em 0}\
+.plot .cursor{position:absolute;top:0;bottom:0;width:1px;background:rgba(200,0,0,.55);pointer-events:none}\
 pre#selftest{display:none}body.only>*:not(.chosen){display:none}";
 
 fn escape(s: &str) -> String {
@@ -211,8 +226,11 @@ fn run_section(h: &mut String, run: &RunReport) {
         crate::timeseries::FILE
     ));
     for (file, title) in &run.plots {
+        // plots over the run's time carry the replay's cursor
+        let timed = TIMED.contains(&file.as_str());
         h.push_str(&format!(
-            "<img src=\"{}/{}\" alt=\"{}\" loading=\"lazy\">\n",
+            "<div class=\"plot\"{}><img src=\"{}/{}\" alt=\"{}\" loading=\"lazy\"></div>\n",
+            if timed { " data-time=\"1\"" } else { "" },
             escape(&run.folder),
             escape(file),
             escape(title)

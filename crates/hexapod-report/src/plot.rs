@@ -222,7 +222,13 @@ fn panel<DB: DrawingBackend>(
             .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
     }
-    if series.len() > 1 {
+    // a reference against the actual value needs no box over the data: the
+    // colours say it (and the plot's title)
+    let roles_only = series.len() == 2
+        && series
+            .iter()
+            .all(|(n, _)| ["reference", "desired", "actual"].contains(n));
+    if series.len() > 1 && !roles_only {
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
@@ -287,7 +293,7 @@ pub fn tracking(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<boo
         .collect();
     grid(
         path,
-        &format!("{scenario}: reference and actual pose"),
+        &format!("{scenario}: reference (blue) and actual pose (red)"),
         &panels,
         &t,
     )?;
@@ -452,7 +458,7 @@ pub fn joints(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool,
     grid(
         path,
         &format!(
-            "{}: {} — actuated coordinates",
+            "{}: {} — actuated coordinates, desired (blue) and actual (red)",
             summary.scenario, summary.controller
         ),
         &panels,
@@ -674,7 +680,7 @@ fn xy_panel<DB: DrawingBackend>(
         .draw()
         .map_err(|e| e.to_string())?;
     for (k, (name, xs, ys)) in paths.iter().enumerate() {
-        let color = COLORS[k % COLORS.len()];
+        let color = colour_of(name, k);
         let step = (xs.len() / 600).max(1);
         let points: Vec<(f64, f64)> = xs
             .iter()
@@ -688,12 +694,17 @@ fn xy_panel<DB: DrawingBackend>(
             .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .draw()
-        .map_err(|e| e.to_string())?;
+    if !paths
+        .iter()
+        .all(|(n, _, _)| ["reference", "desired", "actual"].contains(n))
+    {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
     Ok(())
 }
 
@@ -711,7 +722,7 @@ pub fn path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, R
     let root = root
         .titled(
             &format!(
-                "{}: {} — path in the x–y plane",
+                "{}: {} — path in the x–y plane, reference (blue) and actual (red)",
                 summary.scenario, summary.controller
             ),
             ("sans-serif", 15),

@@ -76,6 +76,45 @@ function hexapodGeometry(data, k) {
   return legs;
 }
 
+// The replay's time as a line across the plots of its run: each panel of a
+// plot (420 px wide in a grid, 1000 px alone) has its time axis from 70 px
+// to 8 px before its right edge (plot.rs: margin 8, y labels 62).
+function hexapodCursors(section, fraction) {
+  section.dataset.fraction = String(fraction);
+  for (const box of section.querySelectorAll(".plot[data-time]")) {
+    const img = box.querySelector("img");
+    const width = img.naturalWidth;
+    if (!width) continue;
+    const panel = width % 420 === 0 ? 420 : width;
+    const columns = Math.round(width / panel);
+    let lines = box.querySelectorAll(".cursor");
+    if (lines.length !== columns) {
+      lines.forEach((l) => l.remove());
+      for (let c = 0; c < columns; c++) {
+        const l = document.createElement("div");
+        l.className = "cursor";
+        box.appendChild(l);
+      }
+      lines = box.querySelectorAll(".cursor");
+    }
+    lines.forEach((l, c) => {
+      const x = c * panel + 70 + fraction * (panel - 78);
+      l.style.left = `${(100 * x) / width}%`;
+    });
+  }
+}
+
+// a plot that loads after the replay drew gets its cursor then
+document.addEventListener(
+  "load",
+  (e) => {
+    if (e.target.tagName !== "IMG") return;
+    const section = e.target.closest("details");
+    if (section && section.dataset.fraction) hexapodCursors(section, Number(section.dataset.fraction));
+  },
+  true
+);
+
 function setupReplay(el, data) {
   const canvas = el.querySelector("canvas");
   const ctx = canvas.getContext("2d");
@@ -159,6 +198,9 @@ function setupReplay(el, data) {
     });
     scrub.value = String(Math.round(k));
     label.textContent = `t = ${state.t.toFixed(2)} s`;
+    const section = el.closest("details");
+    const span = data.t[n - 1] - data.t[0];
+    if (section && span > 0) hexapodCursors(section, (state.t - data.t[0]) / span);
   }
   // the fractional frame at simulated time `t`
   function frameOf(t) {
@@ -292,12 +334,19 @@ if (location.hash === "#selftest") hexapodSelfTest();
 // #only=<run folder>: that run alone, open, its replay loaded (for a look
 // at one run, and for screenshots of it)
 if (location.hash.startsWith("#only=")) {
-  const id = decodeURIComponent(location.hash.slice("#only=".length));
+  const id = decodeURIComponent(location.hash.slice("#only=".length).split("@")[0]);
   const d = document.getElementById(id);
   if (d) {
     d.open = true;
     d.classList.add("chosen");
     document.body.classList.add("only");
-    for (const el of d.querySelectorAll(".replay")) loadReplay(el);
+    for (const el of d.querySelectorAll(".replay")) {
+      loadReplay(el).then(() => {
+        // at `#only=<run>@<fraction>`, the replay at that moment of the run
+        const at = Number(location.hash.split("@")[1]);
+        const r = hexapodState.replays[el.dataset.id];
+        if (r && at > 0) r.draw(at * (r.frames - 1));
+      });
+    }
   }
 }
