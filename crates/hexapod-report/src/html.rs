@@ -7,19 +7,6 @@
 use crate::claims::{self, ClaimsFile};
 use crate::{table, RunReport};
 
-/// The plots whose panels all span the run's time from its start to its end
-/// (the replay's cursor crosses them).
-const TIMED: [&str; 8] = [
-    "tracking.svg",
-    "errors.svg",
-    "joints.svg",
-    "joint_errors.svg",
-    "forces.svg",
-    "control.svg",
-    "signals.svg",
-    "parameters.svg",
-];
-
 /// The replay viewer and the self-test, as the page embeds them.
 const VIEWER: &str = include_str!("viewer.js");
 
@@ -225,15 +212,23 @@ fn run_section(h: &mut String, run: &RunReport) {
         escape(&run.folder),
         crate::timeseries::FILE
     ));
-    for (file, title) in &run.plots {
-        // plots over the run's time carry the replay's cursor
-        let timed = TIMED.contains(&file.as_str());
+    for p in &run.plots {
+        // plots over time carry the replay's cursor, placed by their axes
+        let axes: Vec<String> = p
+            .time_axes
+            .iter()
+            .map(|[x0, x1, t0, t1]| format!("[{x0},{x1},{t0},{t1}]"))
+            .collect();
+        let data = if axes.is_empty() {
+            String::new()
+        } else {
+            format!(" data-axes=\"[{}]\"", axes.join(","))
+        };
         h.push_str(&format!(
-            "<div class=\"plot\"{}><img src=\"{}/{}\" alt=\"{}\" loading=\"lazy\"></div>\n",
-            if timed { " data-time=\"1\"" } else { "" },
+            "<div class=\"plot\"{data}><img src=\"{}/{}\" alt=\"{}\" loading=\"lazy\"></div>\n",
             escape(&run.folder),
-            escape(file),
-            escape(title)
+            escape(&p.file),
+            escape(&p.title)
         ));
     }
     h.push_str("</details>\n");

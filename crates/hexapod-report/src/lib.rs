@@ -52,8 +52,20 @@ pub struct RunReport {
     pub summary: Summary,
     /// Folder of the run's files, relative to the report folder.
     pub folder: String,
-    /// Plot files written, relative to the run's folder, with their titles.
-    pub plots: Vec<(String, String)>,
+    /// Plot files written, relative to the run's folder.
+    pub plots: Vec<PlotFile>,
+}
+
+/// One plot of a run.
+#[derive(Debug, Clone)]
+pub struct PlotFile {
+    /// File name in the run's folder.
+    pub file: String,
+    /// Title.
+    pub title: String,
+    /// Its time axes, `[x_start_px, x_end_px, t_start_s, t_end_s]` per panel
+    /// (none for plots that are not over time).
+    pub time_axes: Vec<[f64; 4]>,
 }
 
 /// Write `summary.json`, the time series at `resolution`, the replay of the
@@ -74,10 +86,14 @@ pub fn write_run(
     let text = serde_json::to_string_pretty(summary).expect("a summary always serializes");
     std::fs::write(&path, text + "\n").map_err(|source| ReportError::Io { path, source })?;
     let mut plots = Vec::new();
-    for (file, title, draw) in plot::PLOTS {
+    for (file, title, drawer) in plot::PLOTS {
         let path = dir.join(file);
-        if draw(sink, &path, summary)? {
-            plots.push((file.to_string(), title.to_string()));
+        if let Some(time_axes) = plot::draw(drawer, sink, &path, summary)? {
+            plots.push(PlotFile {
+                file: file.to_string(),
+                title: title.to_string(),
+                time_axes,
+            });
         }
     }
     Ok(RunReport {

@@ -130,8 +130,8 @@ pub fn index(
             run.folder,
             crate::timeseries::FILE
         ));
-        for (file, title) in &run.plots {
-            md.push_str(&format!("![{title}]({}/{file})\n\n", run.folder));
+        for p in &run.plots {
+            md.push_str(&format!("![{}]({}/{})\n\n", p.title, run.folder, p.file));
         }
     }
     md

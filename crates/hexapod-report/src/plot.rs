@@ -9,6 +9,26 @@ use plotters::prelude::*;
 
 use crate::ReportError;
 
+thread_local! {
+    /// The time axes the plot being drawn has, as `[x_start, x_end, t_start,
+    /// t_end]` (pixels from the plot's left edge, seconds): where a cursor at
+    /// a time crosses each panel. Filled by [`panel`], read by [`draw`].
+    static TIME_AXES: std::cell::RefCell<Vec<[f64; 4]>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Draw one of [`PLOTS`]; returns whether it drew anything and, if so, its
+/// time axes (`[x_start_px, x_end_px, t_start_s, t_end_s]` per panel).
+pub fn draw(
+    drawer: Draw,
+    sink: &MemorySink,
+    path: &Path,
+    summary: &Summary,
+) -> Result<Option<Vec<[f64; 4]>>, ReportError> {
+    TIME_AXES.with(|a| a.borrow_mut().clear());
+    let drawn = drawer(sink, path, summary)?;
+    Ok(drawn.then(|| TIME_AXES.with(|a| a.borrow().clone())))
+}
+
 /// A plot drawer: returns whether it drew anything.
 pub type Draw = fn(&MemorySink, &Path, &Summary) -> Result<bool, ReportError>;
 
@@ -43,6 +63,9 @@ pub const PLOTS: [(&str, &str, Draw); 11] = [
 /// each, about a point per two pixels of a 420-pixel panel's
 /// plotting area — peaks and chattering bands survive, the files stay small.
 const BUCKETS: usize = 100;
+
+/// Room right of a panel's data for its legend [px].
+const LEGEND_WIDTH: u32 = 100;
 
 /// Marks drawn in one panel at most; past that they would hide the data.
 const MAX_MARKS: usize = 40;
@@ -186,13 +209,26 @@ fn panel<DB: DrawingBackend>(
     let series: Vec<(&str, &[f64])> = scaled.iter().map(|(n, v)| (*n, v.as_slice())).collect();
     let all: Vec<&[f64]> = series.iter().map(|(_, s)| *s).collect();
     let (lo, hi) = range(&all);
+    // a reference against the actual value needs no legend: the colours say
+    // it (and the plot's title); other legends sit right of the data
+    let roles_only = series.len() == 2
+        && series
+            .iter()
+            .all(|(n, _)| ["reference", "desired", "actual"].contains(n));
+    let legend = series.len() > 1 && !roles_only;
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 15))
         .margin(8)
+        .margin_right(if legend { LEGEND_WIDTH } else { 8 })
         .x_label_area_size(32)
         .y_label_area_size(62)
         .build_cartesian_2d(t_start..t_end, lo..hi)
         .map_err(|e| e.to_string())?;
+    let (xs, _) = chart.plotting_area().get_pixel_range();
+    TIME_AXES.with(|a| {
+        a.borrow_mut()
+            .push([xs.start as f64, xs.end as f64, t_start, t_end])
+    });
     chart
         .configure_mesh()
         .x_desc("time [s]")
@@ -222,21 +258,26 @@ fn panel<DB: DrawingBackend>(
             .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
     }
-    // a reference against the actual value needs no box over the data: the
-    // colours say it (and the plot's title)
-    let roles_only = series.len() == 2
-        && series
-            .iter()
-            .all(|(n, _)| ["reference", "desired", "actual"].contains(n));
-    if series.len() > 1 && !roles_only {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 11))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+    if legend {
+        // drawn on the panel beside the data: a swatch and a name per series
+        let (bx, by) = area.get_base_pixel();
+        let (_, ys) = chart.plotting_area().get_pixel_range();
+        let x = xs.end - bx + 6;
+        for (k, (name, _)) in series.iter().enumerate() {
+            let y = ys.start - by + 6 + 13 * k as i32;
+            let color = colour_of(name, k);
+            area.draw(&PathElement::new(
+                vec![(x, y), (x + 14, y)],
+                color.stroke_width(2),
+            ))
             .map_err(|e| e.to_string())?;
+            area.draw(&Text::new(
+                name.to_string(),
+                (x + 18, y - 5),
+                ("sans-serif", 10).into_font().color(&BLACK),
+            ))
+            .map_err(|e| e.to_string())?;
+        }
     }
     Ok(())
 }

@@ -76,30 +76,31 @@ function hexapodGeometry(data, k) {
   return legs;
 }
 
-// The replay's time as a line across the plots of its run: each panel of a
-// plot (420 px wide in a grid, 1000 px alone) has its time axis from 70 px
-// to 8 px before its right edge (plot.rs: margin 8, y labels 62).
-function hexapodCursors(section, fraction) {
-  section.dataset.fraction = String(fraction);
-  for (const box of section.querySelectorAll(".plot[data-time]")) {
+// The replay's time as a line across the plots of its run: each plot lists
+// its panels' time axes (`[x_start, x_end, t_start, t_end]`, pixels of the
+// plot as drawn, seconds), and the line crosses every panel whose axis holds
+// the time.
+function hexapodCursors(section, time) {
+  section.dataset.cursor = String(time);
+  for (const box of section.querySelectorAll(".plot[data-axes]")) {
     const img = box.querySelector("img");
     const width = img.naturalWidth;
     if (!width) continue;
-    const panel = width % 420 === 0 ? 420 : width;
-    const columns = Math.round(width / panel);
+    const axes = JSON.parse(box.dataset.axes);
     let lines = box.querySelectorAll(".cursor");
-    if (lines.length !== columns) {
+    if (lines.length !== axes.length) {
       lines.forEach((l) => l.remove());
-      for (let c = 0; c < columns; c++) {
+      for (let c = 0; c < axes.length; c++) {
         const l = document.createElement("div");
         l.className = "cursor";
         box.appendChild(l);
       }
       lines = box.querySelectorAll(".cursor");
     }
-    lines.forEach((l, c) => {
-      const x = c * panel + 70 + fraction * (panel - 78);
-      l.style.left = `${(100 * x) / width}%`;
+    axes.forEach(([x0, x1, t0, t1], c) => {
+      const inside = time >= t0 && time <= t1 && t1 > t0;
+      lines[c].style.display = inside ? "" : "none";
+      if (inside) lines[c].style.left = `${(100 * (x0 + ((time - t0) / (t1 - t0)) * (x1 - x0))) / width}%`;
     });
   }
 }
@@ -110,7 +111,7 @@ document.addEventListener(
   (e) => {
     if (e.target.tagName !== "IMG") return;
     const section = e.target.closest("details");
-    if (section && section.dataset.fraction) hexapodCursors(section, Number(section.dataset.fraction));
+    if (section && section.dataset.cursor) hexapodCursors(section, Number(section.dataset.cursor));
   },
   true
 );
@@ -199,8 +200,7 @@ function setupReplay(el, data) {
     scrub.value = String(Math.round(k));
     label.textContent = `t = ${state.t.toFixed(2)} s`;
     const section = el.closest("details");
-    const span = data.t[n - 1] - data.t[0];
-    if (section && span > 0) hexapodCursors(section, (state.t - data.t[0]) / span);
+    if (section) hexapodCursors(section, state.t);
   }
   // the fractional frame at simulated time `t`
   function frameOf(t) {
