@@ -11,9 +11,12 @@ use serde::Serialize;
 use crate::Outcome;
 
 /// Run `handle` on every non-blank line of `input`, writing its result (or the
-/// error) as one JSON line to `output`.
+/// error) as one JSON line to `output`. Lines are decoded one by one: a line
+/// that is not UTF-8, not JSON, not an object or not of the command's shape
+/// gets its own error line and the batch goes on; so does a result that is
+/// not finite (JSON has no NaN: it would print as `null`).
 pub fn run<I, O, F>(
-    input: impl BufRead,
+    mut input: impl BufRead,
     mut output: impl Write,
     mut handle: F,
 ) -> anyhow::Result<Outcome>
@@ -23,29 +26,116 @@ where
     F: FnMut(I) -> anyhow::Result<O>,
 {
     let mut failed = false;
-    for (n, line) in input.lines().enumerate() {
-        let line = line.context("cannot read standard input")?;
-        if line.trim().is_empty() {
-            continue;
+    let mut bytes = Vec::new();
+    let mut n = 0;
+    loop {
+        bytes.clear();
+        let read = input
+            .read_until(b'\n', &mut bytes)
+            .context("cannot read standard input")?;
+        if read == 0 {
+            break;
         }
-        let result = serde_json::from_str::<I>(&line)
-            .map_err(|e| anyhow::anyhow!("line {}: invalid input: {e}", n + 1))
-            .and_then(|input| handle(input).map_err(|e| anyhow::anyhow!("line {}: {e:#}", n + 1)));
+        n += 1;
+        let result = match std::str::from_utf8(&bytes) {
+            Err(e) => Err(anyhow::anyhow!(
+                "line {n}: not UTF-8 text (a bad byte at column {})",
+                e.valid_up_to() + 1
+            )),
+            Ok(line) if line.trim().is_empty() => continue,
+            Ok(line) => parse::<I>(line)
+                .map_err(|e| anyhow::anyhow!("line {n}: {e}"))
+                .and_then(|input| handle(input).map_err(|e| anyhow::anyhow!("line {n}: {e:#}")))
+                .and_then(|out| finite_json(&out).map_err(|e| anyhow::anyhow!("line {n}: {e}"))),
+        };
         let text = match result {
-            Ok(out) => serde_json::to_string(&out)?,
+            Ok(json) => json,
             Err(err) => {
                 failed = true;
                 serde_json::json!({ "error": err.to_string() }).to_string()
             }
         };
-        writeln!(output, "{text}").context("cannot write standard output")?;
+        writeln!(output, "{text}").map_err(crate::output::write_error)?;
     }
-    output.flush().context("cannot write standard output")?;
+    output.flush().map_err(crate::output::write_error)?;
     Ok(if failed {
         Outcome::SomeLinesFailed
     } else {
         Outcome::Success
     })
+}
+
+/// One line as the command's input: JSON, an object, of the command's
+/// shape; the error names the key and the shape expected.
+fn parse<I: DeserializeOwned>(line: &str) -> anyhow::Result<I> {
+    let value: serde_json::Value =
+        serde_json::from_str(line).map_err(|e| anyhow::anyhow!("not JSON: {e}"))?;
+    let kind = match &value {
+        serde_json::Value::Object(_) => None,
+        serde_json::Value::Array(_) => Some("an array"),
+        serde_json::Value::String(_) => Some("a string"),
+        serde_json::Value::Number(_) => Some("a number"),
+        serde_json::Value::Bool(_) => Some("true or false"),
+        serde_json::Value::Null => Some("null"),
+    };
+    if let Some(kind) = kind {
+        anyhow::bail!("expected a JSON object {{…}} on each line, got {kind}");
+    }
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let key = e.path().to_string();
+        let message = plain_shape(&e.inner().to_string());
+        if key == "." {
+            anyhow::anyhow!("{message}")
+        } else {
+            anyhow::anyhow!("key \"{key}\": {message}")
+        }
+    })
+}
+
+/// serde's words for a wrong array length, as a person says them.
+fn plain_shape(message: &str) -> String {
+    // "invalid length 2, expected an array of length 3" (too few) and
+    // "invalid length 4, expected fewer elements in array" (too many)
+    if let Some(rest) = message.strip_prefix("invalid length ") {
+        if let Some((got, want)) = rest.split_once(", expected an array of length ") {
+            return format!("expected {want} numbers, got {got}");
+        }
+        if let Some((got, _)) = rest.split_once(", expected fewer elements in array") {
+            return format!("got {got} numbers, more than this key takes");
+        }
+    }
+    message.to_string()
+}
+
+/// `out` as JSON, or an error if a number in it is not finite (serde_json
+/// writes those as `null`).
+fn finite_json<O: Serialize>(out: &O) -> anyhow::Result<String> {
+    let value = serde_json::to_value(out)?;
+    fn find(v: &serde_json::Value, path: &str) -> Option<String> {
+        match v {
+            serde_json::Value::Null => Some(path.to_string()),
+            serde_json::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| find(x, &format!("{path}[{i}]"))),
+            serde_json::Value::Object(o) => o.iter().find_map(|(k, x)| {
+                find(
+                    x,
+                    &if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    },
+                )
+            }),
+            _ => None,
+        }
+    }
+    if let Some(path) = find(&value, "") {
+        anyhow::bail!("the result \"{path}\" is not finite: the inputs overflow floating point");
+    }
+    // the struct itself, so that its keys keep their order
+    Ok(serde_json::to_string(out)?)
 }
 
 /// Run a batch command over standard input and output.

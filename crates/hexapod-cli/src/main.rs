@@ -5,6 +5,7 @@ mod args;
 mod commands;
 mod input;
 mod jsonl;
+mod output;
 
 use std::process::ExitCode;
 
@@ -13,16 +14,35 @@ use clap::Parser;
 use args::{Cli, Command, DynamicsCommand};
 
 /// What a command reports back when it did not fail outright.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Outcome {
     /// Everything went through.
     Success,
     /// Some batch lines failed (each got its `{"error": …}` line), or a
     /// simulation stopped early (its outputs are written all the same).
     SomeLinesFailed,
+    /// The user interrupted a simulation (its outputs so far are written).
+    Interrupted,
+}
+
+/// Set by the first Ctrl-C (or SIGTERM): simulations stop at their next
+/// tick and write what they have. A second one ends the program at once.
+pub static INTERRUPT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+fn on_interrupt() {
+    use std::sync::atomic::Ordering;
+    if INTERRUPT.swap(true, Ordering::SeqCst) {
+        std::process::exit(130);
+    }
+    output::warn(
+        "hexapod: stopping at the next tick and writing what the runs have (again to quit at once)",
+    );
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // without a handler (another one installed, say) Ctrl-C simply ends the program
+    let _ = ctrlc::set_handler(on_interrupt);
     let result = match cli.command {
         Command::Check(a) => commands::check::run(&a),
         Command::Ik(a) => commands::ik::run(&a),
@@ -37,8 +57,11 @@ fn main() -> ExitCode {
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::SomeLinesFailed) => ExitCode::from(1),
+        Ok(Outcome::Interrupted) => ExitCode::from(130),
+        // the reader closed our output: it has what it wanted
+        Err(err) if output::is_closed_pipe(&err) => ExitCode::from(output::CLOSED_PIPE_STATUS),
         Err(err) => {
-            eprintln!("hexapod: error: {err:#}");
+            output::warn(format_args!("hexapod: error: {err:#}"));
             ExitCode::from(1)
         }
     }

@@ -45,6 +45,26 @@ pub enum ReportError {
     },
 }
 
+/// Write `bytes` to `path` whole or not at all: into `<path>.part`, then
+/// renamed, so that an interrupted write never leaves a truncated file under
+/// the real name.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
+    let part = part_path(path);
+    std::fs::write(&part, bytes)
+        .and_then(|()| std::fs::rename(&part, path))
+        .map_err(|source| ReportError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+}
+
+/// Where a file is written before it is renamed to `path`.
+pub fn part_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".part");
+    path.with_file_name(name)
+}
+
 /// One run as the report shows it.
 #[derive(Debug, Clone)]
 pub struct RunReport {
@@ -82,9 +102,8 @@ pub fn write_run(
 ) -> Result<RunReport, ReportError> {
     timeseries::write(sink, &dir.join(timeseries::FILE), resolution)?;
     replay::write(model, sink, folder, &dir.join(replay::FILE))?;
-    let path = dir.join("summary.json");
     let text = serde_json::to_string_pretty(summary).expect("a summary always serializes");
-    std::fs::write(&path, text + "\n").map_err(|source| ReportError::Io { path, source })?;
+    write_file(&dir.join("summary.json"), (text + "\n").as_bytes())?;
     let mut plots = Vec::new();
     for (file, title, drawer) in plot::PLOTS {
         let path = dir.join(file);
@@ -112,10 +131,12 @@ pub fn write_index(
     notes: &[String],
     claims: Option<&claims::ClaimsFile>,
 ) -> Result<(), ReportError> {
-    let md = markdown::index(title, runs, notes, claims);
-    let path = dir.join("index.md");
-    std::fs::write(&path, md).map_err(|source| ReportError::Io { path, source })?;
-    let page = html::index(title, runs, notes, claims);
-    let path = dir.join("index.html");
-    std::fs::write(&path, page).map_err(|source| ReportError::Io { path, source })
+    write_file(
+        &dir.join("index.md"),
+        markdown::index(title, runs, notes, claims).as_bytes(),
+    )?;
+    write_file(
+        &dir.join("index.html"),
+        html::index(title, runs, notes, claims).as_bytes(),
+    )
 }

@@ -125,8 +125,5 @@ pub fn write(model: &Model, sink: &MemorySink, id: &str, path: &Path) -> Result<
         rows(&f, 0),
     )
     .expect("writing to a String cannot fail");
-    std::fs::write(path, s).map_err(|source| ReportError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    crate::write_file(path, s.as_bytes())
 }

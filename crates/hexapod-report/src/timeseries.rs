@@ -37,7 +37,9 @@ pub fn write(sink: &MemorySink, path: &Path, resolution: Resolution) -> Result<(
         path: path.to_path_buf(),
         source,
     };
-    let file = File::create(path).map_err(io)?;
+    // written beside and renamed when whole
+    let part = crate::part_path(path);
+    let file = File::create(&part).map_err(io)?;
     let mut out = GzEncoder::new(BufWriter::new(file), Compression::default());
     writeln!(out, "{}", sink.columns().join(",")).map_err(io)?;
     let rows = sink.rows();
@@ -63,7 +65,8 @@ pub fn write(sink: &MemorySink, path: &Path, resolution: Resolution) -> Result<(
         line.push('\n');
         out.write_all(line.as_bytes()).map_err(io)?;
     }
-    out.finish().map_err(io)?.flush().map_err(io)
+    out.finish().map_err(io)?.flush().map_err(io)?;
+    std::fs::rename(&part, path).map_err(io)
 }
 
 #[cfg(test)]

@@ -21,6 +21,6 @@ pub mod summary;
 pub mod trajectory;
 
 pub use record::{CsvSink, MemorySink, Sink, Tee};
-pub use run::{run, Outcome, StopReason};
+pub use run::{run, run_until, Outcome, StopReason};
 pub use scenario::{ControllerEntry, Scenario, ScenarioError};
 pub use summary::Summary;

@@ -7,6 +7,7 @@
 //! (checked after the controller and after every integration step) or a
 //! scenario limit is passed.
 
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use hexapod_control::{ControlInput, Controller, Measurement, Reference};
@@ -133,6 +134,24 @@ pub fn run(
     sink: &mut dyn Sink,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Outcome {
+    run_until(
+        scenario,
+        controller,
+        sink,
+        progress,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`run`], stopping at the next tick once `stop` is set (a Ctrl-C handler
+/// sets it) with [`StopReason::Interrupted`]; what was recorded is kept.
+pub fn run_until(
+    scenario: &Scenario,
+    controller: &mut dyn Controller,
+    sink: &mut dyn Sink,
+    progress: &mut dyn FnMut(usize, usize),
+    stop_flag: &AtomicBool,
+) -> Outcome {
     controller.reset();
     let ticks = scenario.ticks();
     let mut run = Loop::start(
@@ -151,6 +170,12 @@ pub fn run(
     let loop_start = Instant::now();
     if stop.is_none() {
         for k in 0..ticks {
+            if stop_flag.load(std::sync::atomic::Ordering::Relaxed) {
+                stop = Some(StopReason::Interrupted {
+                    time_s: k as f64 * scenario.period_s(),
+                });
+                break;
+            }
             if let Err(reason) = run.tick(k, controller, sink) {
                 stop = Some(reason);
                 break;

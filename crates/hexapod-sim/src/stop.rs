@@ -82,6 +82,11 @@ pub enum StopReason {
         /// When [s].
         time_s: f64,
     },
+    /// The user asked the run to stop (Ctrl-C).
+    Interrupted {
+        /// When [s].
+        time_s: f64,
+    },
 }
 
 impl fmt::Display for StopReason {
@@ -141,6 +146,9 @@ impl fmt::Display for StopReason {
             }
             StopReason::RecordingFailed { message, time_s } => {
                 write!(f, "recording failed at t = {time_s:.4} s: {message}")
+            }
+            StopReason::Interrupted { time_s } => {
+                write!(f, "interrupted at t = {time_s:.4} s")
             }
         }
     }

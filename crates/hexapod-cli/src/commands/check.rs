@@ -85,9 +85,9 @@ pub fn run(args: &CheckArgs) -> Result<Outcome> {
         reflected_mass_kg: first.drive.reflected_mass_kg(),
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&figures)?);
+        crate::output::line(format_args!("{}", serde_json::to_string_pretty(&figures)?))?;
     } else {
-        println!("{}", text(&figures, model.description()));
+        crate::output::line(format_args!("{}", text(&figures, model.description())))?;
     }
     Ok(Outcome::Success)
 }

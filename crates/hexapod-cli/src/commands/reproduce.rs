@@ -37,6 +37,17 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         .iter()
         .map(|f| Scenario::load(f).map_err(anyhow::Error::from))
         .collect::<Result<Vec<_>>>()?;
+    // each scenario writes into the folder of its name: two may not share one
+    for (i, a) in scenarios.iter().enumerate() {
+        if let Some(b) = scenarios[..i].iter().find(|b| b.name == a.name) {
+            bail!(
+                "scenarios '{}' and '{}' are both named '{}' and would write into one folder: give one another `name`",
+                b.path.display(),
+                a.path.display(),
+                a.name
+            );
+        }
+    }
     // the papers' table, when the scenario folder says which runs make it
     let claims_path = args
         .claims
@@ -91,6 +102,9 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| loop {
+                if crate::INTERRUPT.load(Ordering::SeqCst) {
+                    break;
+                }
                 let k = next.fetch_add(1, Ordering::SeqCst);
                 let Some(s) = scenarios.get(k) else { break };
                 let dir = args.out.join(&s.name);
@@ -112,7 +126,8 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         .iter()
         .zip(results.into_inner().expect("workers are done"))
     {
-        let r = r.expect("every scenario was taken by a worker");
+        // a scenario no worker took (the run was interrupted) has no runs
+        let Some(r) = r else { continue };
         runs.extend(r.with_context(|| format!("scenario '{}'", s.name))?);
     }
     let notes = vec![format!(
@@ -132,19 +147,22 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         &notes,
         claims.as_ref(),
     )?;
-    println!("report: {}", args.out.join("index.html").display());
+    crate::output::line(format_args!(
+        "report: {}",
+        args.out.join("index.html").display()
+    ))?;
     for run in &runs {
         let s = &run.summary;
-        println!(
+        crate::output::line(format_args!(
             "  {:<46} {:<40} RMS position error {:.3e} m  {}",
             s.scenario,
             s.controller,
             s.tracking.rms_position_error_m,
             s.stopped.as_deref().unwrap_or("")
-        );
+        ))?;
     }
     if let Some(c) = &claims {
-        println!("the papers:");
+        crate::output::line(format_args!("the papers:"))?;
         for row in hexapod_report::claims::rows(c, &runs) {
             let show = |f: &Option<(&RunReport, Option<f64>)>| match f {
                 Some((_, Some(v))) => {
@@ -158,15 +176,39 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
                 Some(false) => "MISSED",
                 None => "",
             };
-            println!(
+            crate::output::line(format_args!(
                 "  {:<36} {:<58} paper's law {:>12}   hexapod {:>12}   target {:<10} {met}",
                 row.claim.paper,
                 row.claim.claim,
                 show(&row.theirs),
                 show(&row.ours),
                 hexapod_report::claims::target_text(row.claim),
-            );
+            ))?;
         }
+    }
+    let stopped: Vec<String> = runs
+        .iter()
+        .filter_map(|r| {
+            let s = &r.summary;
+            s.stopped
+                .as_ref()
+                .map(|why| format!("{} ({}): {why}", s.scenario, s.controller))
+        })
+        .collect();
+    if crate::INTERRUPT.load(Ordering::SeqCst) {
+        crate::output::warn(format_args!(
+            "hexapod: interrupted: the report holds the {} runs done or stopped so far",
+            runs.len()
+        ));
+        return Ok(Outcome::Interrupted);
+    }
+    if !stopped.is_empty() {
+        crate::output::warn(format_args!(
+            "hexapod: {} runs stopped early (the report says so beside each): {}",
+            stopped.len(),
+            stopped.join("; ")
+        ));
+        return Ok(Outcome::SomeLinesFailed);
     }
     Ok(Outcome::Success)
 }

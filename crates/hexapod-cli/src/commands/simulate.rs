@@ -37,12 +37,18 @@ pub fn run_into(
         } else {
             (dir.to_path_buf(), folder.to_string())
         };
+        if crate::INTERRUPT.load(std::sync::atomic::Ordering::SeqCst) {
+            break;
+        }
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create '{}'", dir.display()))?;
         let mut memory = MemorySink::with_capacity(scenario.ticks());
         let mut controller = entry.build(&scenario.model);
         let mut last = 0;
-        let outcome = hexapod_sim::run(
+        // what an earlier run left in this folder goes first, so that nothing
+        // of it can pass for this run's
+        clear_outputs(&dir)?;
+        let outcome = hexapod_sim::run_until(
             scenario,
             controller.as_mut(),
             &mut memory,
@@ -50,6 +56,7 @@ pub fn run_into(
                 progress((done - last) as u64);
                 last = done;
             },
+            &crate::INTERRUPT,
         );
         let mut summary = Summary::new(scenario, entry, &outcome);
         summary.add_extras(scenario, controller.as_ref(), &memory);
@@ -64,6 +71,29 @@ pub fn run_into(
         runs.push((outcome, report));
     }
     Ok(runs)
+}
+
+/// Remove the files a run writes from `dir` (not its sub-folders: the
+/// runs of a scenario with several controllers live there).
+fn clear_outputs(dir: &Path) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = name == "summary.json"
+            || name == hexapod_report::timeseries::FILE
+            || name == hexapod_report::replay::FILE
+            || name.ends_with(".svg")
+            || name.ends_with(".part");
+        if ours && path.is_file() {
+            std::fs::remove_file(&path).with_context(|| {
+                format!("cannot remove the earlier output '{}'", path.display())
+            })?;
+        }
+    }
+    Ok(())
 }
 
 /// A progress bar on a terminal; hidden when stderr is not one.
@@ -91,7 +121,11 @@ pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
         progress.inc(n)
     })?;
     progress.finish_and_clear();
-    let mut result = CommandOutcome::Success;
+    let mut result = if crate::INTERRUPT.load(std::sync::atomic::Ordering::SeqCst) {
+        CommandOutcome::Interrupted
+    } else {
+        CommandOutcome::Success
+    };
     for (outcome, report) in &runs {
         let s = &report.summary;
         let folder = dir.join(
@@ -100,29 +134,36 @@ pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
                 .trim_start_matches('.')
                 .trim_start_matches('/'),
         );
-        println!("{} ({}): {}", s.scenario, s.controller, folder.display());
-        println!(
+        crate::output::line(format_args!(
+            "{} ({}): {}",
+            s.scenario,
+            s.controller,
+            folder.display()
+        ))?;
+        crate::output::line(format_args!(
             "  simulated {:.3} s in {:.4} s ({:.0}× real time)",
             s.duration_s, s.wall_time_s, s.timing.real_time_factor
-        );
-        println!(
+        ))?;
+        crate::output::line(format_args!(
             "  position error RMS {:.3e} m, max {:.3e} m; orientation error RMS {:.3e} rad, max {:.3e} rad",
             s.tracking.rms_position_error_m,
             s.tracking.max_position_error_m,
             s.tracking.rms_orientation_error_rad,
             s.tracking.max_orientation_error_rad
-        );
-        println!(
+        ))?;
+        crate::output::line(format_args!(
             "  peak force {:.1} N, saturated {:.3} s",
             s.peak_force_n, s.saturation_time_s
-        );
+        ))?;
         if let Some(reason) = &outcome.stop {
-            eprintln!(
+            crate::output::warn(format_args!(
                 "hexapod: the run of {} stopped early: {reason} (outputs so far are in {})",
                 s.controller,
                 folder.display()
-            );
-            result = CommandOutcome::SomeLinesFailed;
+            ));
+            if result == CommandOutcome::Success {
+                result = CommandOutcome::SomeLinesFailed;
+            }
         }
     }
     Ok(result)

@@ -25,6 +25,19 @@ use crate::trajectory::{Component, Plane, Trajectory, Window};
 /// Time step at which the reference is checked against the joint ranges [s].
 const RANGE_CHECK_STEP_S: f64 = 1e-3;
 
+/// The reference is checked at no more than this many instants (for runs
+/// longer than 1000 s, every `duration/RANGE_CHECK_SAMPLES`), so that the
+/// check stays within about a second; the loop checks every step anyway.
+const RANGE_CHECK_SAMPLES: f64 = 1e6;
+
+/// The most memory a run's recording may take [bytes]: every tick's row is
+/// kept until the run ends.
+const MAX_RECORDING_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Columns a row holds beyond the standard ones, at most, for the estimate
+/// (a controller's signals).
+const SIGNAL_COLUMNS_ESTIMATE: usize = 64;
+
 pub(super) fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioError> {
     parse_toml(text, path)
 }
@@ -58,13 +71,27 @@ pub(super) fn validate(
 ) -> Result<Scenario, ScenarioError> {
     let ck = Ck::new(path);
     let name = match &file.name {
-        Some(n) if !n.trim().is_empty() => n.clone(),
-        Some(_) => return Err(ck.invalid("name", "\"\"", "a non-empty name")),
+        Some(n) => n.clone(),
         None => path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "scenario".to_string()),
     };
+    // the name becomes a folder: letters, digits, `.`, `_`, `-`, not
+    // starting with a dot (no `..`, no separators, no absolute path)
+    let safe = !name.is_empty()
+        && name.len() <= 100
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'));
+    if !safe {
+        return Err(ck.invalid(
+            "name",
+            format!("{name:?}"),
+            "a name for the output folder: up to 100 letters, digits, '.', '_' or '-', not starting with '.'",
+        ));
+    }
 
     // the model, relative to the scenario file
     let model_path = path.parent().unwrap_or(Path::new(".")).join(&file.model);
@@ -81,6 +108,23 @@ pub(super) fn validate(
     }
     if (duration_s * control_hz).round() < 1.0 {
         return Err(ck.invalid("duration_s", duration_s, "at least one control period"));
+    }
+    // every row is kept until the run ends: bound the run before it starts
+    let ticks = (duration_s * control_hz).round();
+    let row_bytes = (8 * (crate::columns::Columns::STANDARD + SIGNAL_COLUMNS_ESTIMATE)) as f64;
+    if ticks * row_bytes > MAX_RECORDING_BYTES {
+        return Err(ck.invalid(
+            "duration_s",
+            format!(
+                "{duration_s} s at rates.control_hz = {control_hz} Hz, {ticks:.3e} ticks needing about {:.1} GB to record",
+                ticks * row_bytes / 1e9
+            ),
+            &format!(
+                "a run of at most {:.3e} ticks (duration_s × control_hz), whose recording fits in {:.1} GB",
+                (MAX_RECORDING_BYTES / row_bytes).floor(),
+                MAX_RECORDING_BYTES / 1e9
+            ),
+        ));
     }
 
     let trajectory = trajectory(&ck, &file.trajectory, &model)?;
@@ -104,11 +148,26 @@ pub(super) fn validate(
     let mut controllers: Vec<ControllerEntry> = Vec::new();
     for (key, table) in tables {
         let entry = controller(path, text, &key, table, &model)?;
-        if controllers.iter().any(|e| e.label == entry.label) {
+        if entry.slug().is_empty() {
             return Err(ck.invalid(
                 &format!("{key}.label"),
                 format!("\"{}\"", entry.label),
-                "a label no other controller has",
+                "a label with a letter or a digit (it names the run's folder)",
+            ));
+        }
+        if let Some(other) = controllers
+            .iter()
+            .find(|e| e.label == entry.label || e.slug() == entry.slug())
+        {
+            return Err(ck.invalid(
+                &format!("{key}.label"),
+                format!("\"{}\"", entry.label),
+                &format!(
+                    "a label no other controller has, nor one that names the same folder \
+                     (\"{}\" and this one both write to '{}')",
+                    other.label,
+                    entry.slug()
+                ),
             ));
         }
         controllers.push(entry);
@@ -366,9 +425,10 @@ fn check_reference_in_range(
     duration_s: f64,
 ) -> Result<(), ScenarioError> {
     let mut data = model.make_data();
-    let steps = (duration_s / RANGE_CHECK_STEP_S).ceil() as usize;
+    let step = RANGE_CHECK_STEP_S.max(duration_s / RANGE_CHECK_SAMPLES);
+    let steps = (duration_s / step).ceil() as usize;
     for k in 0..=steps {
-        let t = (k as f64 * RANGE_CHECK_STEP_S).min(duration_s);
+        let t = (k as f64 * step).min(duration_s);
         let (x, _, _) = traj.evaluate(t);
         if let Err(e) =
             inverse_position(model, &mut data, &hexapod_core::Pose::from_coordinates(&x))

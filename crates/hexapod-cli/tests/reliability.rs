@@ -1,0 +1,320 @@
+//! The classes of hostile input and interruption the binary must survive:
+//! closed pipes and full disks, bad bytes and shapes in batch lines,
+//! results that overflow, runs too large to start, folder names that would
+//! escape or collide, Ctrl-C in the middle of a run, runs that stop early
+//! in `reproduce`.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+
+const MODEL: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../models/flight-sim-6-3.toml"
+);
+
+fn hexapod(args: &[&str], stdin: &[u8]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hexapod-rel-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn scenario(dir: &std::path::Path, file: &str, body: &str) -> String {
+    let path = dir.join(file);
+    std::fs::write(&path, format!("model = {MODEL:?}\n{body}")).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+const SINE: &str = "[[trajectory.sine]]\namplitude = [0.02, 0, 0, 0, 0, 0]\nperiod_s = 1.0\n";
+const CT: &str = "[controller]\nkind = \"computed-torque\"\nnatural_frequency_hz = 15.0\n";
+
+/// A reader that closes the pipe early ends the program quietly with the
+/// conventional 141; a full disk is an error that says so.
+#[test]
+fn closed_pipes_end_quietly_and_full_disks_are_errors() {
+    let many = "{\"position\":[0,0,1.05],\"rpy\":[0,0,0]}\n".repeat(200_000);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(["ik", MODEL])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(many.as_bytes());
+    });
+    // read one line, then close our end
+    let mut stdout = child.stdout.take().unwrap();
+    let mut first = [0u8; 64];
+    std::io::Read::read_exact(&mut stdout, &mut first).unwrap();
+    drop(stdout);
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(141),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    if std::path::Path::new("/dev/full").exists() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+            .args(["check", MODEL])
+            .stdout(full)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("cannot write standard output"), "{err}");
+    }
+}
+
+/// Each batch line is decoded on its own: bad bytes, an array, an array of
+/// the wrong length, a result that overflows — each gets its error line,
+/// the batch goes on, the status says some failed.
+#[test]
+fn every_bad_batch_line_gets_its_own_error() {
+    let mut input = b"{\"position\":[0,0,1.05],\"rpy\":[0,0,0]}\n".to_vec();
+    input.extend_from_slice(b"\xff\xfe\n");
+    input.extend_from_slice(b"[1,2,3]\n");
+    input.extend_from_slice(b"{\"position\":[0,0,1,4],\"rpy\":[0,0,0]}\n");
+    input.extend_from_slice(b"{\"position\":[0,0],\"rpy\":[0,0,0]}\n");
+    input.extend_from_slice(b"{\"position\":[1e308,0,1],\"rpy\":[0,0,0]}\n");
+    input.extend_from_slice(b"{\"position\":[0,0,1.05],\"rpy\":[0,0,0]}\n");
+    let out = hexapod(&["ik", MODEL], &input);
+    assert_eq!(out.status.code(), Some(1));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 7);
+    let error = |k: usize| lines[k]["error"].as_str().unwrap_or("").to_string();
+    assert!(lines[0]["joints"].is_array() && lines[6]["joints"].is_array());
+    assert!(error(1).contains("line 2: not UTF-8"), "{}", error(1));
+    assert!(error(2).contains("expected a JSON object"), "{}", error(2));
+    assert!(
+        error(3).contains("\"position\": got 4 numbers"),
+        "{}",
+        error(3)
+    );
+    assert!(
+        error(4).contains("\"position\": expected 3 numbers, got 2"),
+        "{}",
+        error(4)
+    );
+    assert!(
+        error(5).contains("not finite") && error(5).contains("overflow"),
+        "{}",
+        error(5)
+    );
+    // no output number is ever null
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("null"));
+}
+
+/// A run too large to record is refused before it starts, naming the limit;
+/// a long run's reference check stays bounded in time.
+#[test]
+fn runs_are_bounded_before_they_start() {
+    let dir = scratch("bounds");
+    let big = scenario(&dir, "big.toml", &format!("duration_s = 1e9\n{SINE}{CT}"));
+    let start = std::time::Instant::now();
+    let out = hexapod(
+        &["simulate", &big, "--out", dir.join("o").to_str().unwrap()],
+        b"",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("key `duration_s`") && err.contains("GB"),
+        "{err}"
+    );
+    assert!(start.elapsed().as_secs_f64() < 10.0);
+    let fast = scenario(
+        &dir,
+        "fast.toml",
+        &format!("duration_s = 1e9\n[rates]\ncontrol_hz = 1e9\n{SINE}{CT}"),
+    );
+    let out = hexapod(
+        &["simulate", &fast, "--out", dir.join("o").to_str().unwrap()],
+        b"",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Names that become folders may not escape the output folder, and two runs
+/// may not write into one.
+#[test]
+fn folder_names_are_safe_and_unique() {
+    let dir = scratch("names");
+    let escape = scenario(
+        &dir,
+        "escape.toml",
+        &format!("name = \"..\"\nduration_s = 0.1\n{SINE}{CT}"),
+    );
+    let out = hexapod(&["simulate", &escape], b"");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("key `name` = \"..\""));
+    let pd = "kind = \"joint-pd\"\nstiffness_n_m = 1e5\ndamping_n_s_m = 1e3\n";
+    let twins = scenario(
+        &dir,
+        "twins.toml",
+        &format!("duration_s = 0.1\n{SINE}[[controllers]]\nlabel = \"PD a\"\n{pd}[[controllers]]\nlabel = \"pd-a\"\n{pd}"),
+    );
+    let out = hexapod(&["simulate", &twins], b"");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("\"PD a\" and this one both write to 'pd-a'"),
+        "{err}"
+    );
+
+    // two scenario files of one name in reproduce
+    let folder = scratch("same-name");
+    scenario(
+        &folder,
+        "a.toml",
+        &format!("name = \"same\"\nduration_s = 0.1\n{SINE}{CT}"),
+    );
+    scenario(
+        &folder,
+        "b.toml",
+        &format!("name = \"same\"\nduration_s = 0.1\n{SINE}{CT}"),
+    );
+    let out = hexapod(
+        &[
+            "reproduce",
+            "--scenarios",
+            folder.to_str().unwrap(),
+            "--out",
+            dir.join("r").to_str().unwrap(),
+        ],
+        b"",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("a.toml") && err.contains("b.toml") && err.contains("'same'"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::remove_dir_all(&folder).ok();
+}
+
+/// `reproduce` writes the whole report and then says, with its status, that
+/// a run stopped early.
+#[test]
+fn reproduce_fails_when_a_run_stopped() {
+    let folder = scratch("stops");
+    scenario(&folder, "ok.toml", &format!("duration_s = 0.1\n{SINE}{CT}"));
+    // a joint PD too soft to hold the platform: it sinks out of its strokes
+    scenario(
+        &folder,
+        "sinks.toml",
+        &format!("duration_s = 3.0\n{SINE}[controller]\nkind = \"joint-pd\"\nstiffness_n_m = 10.0\ndamping_n_s_m = 1.0\ngravity_compensation = false\n"),
+    );
+    let out_dir = scratch("stops-out");
+    let out = hexapod(
+        &[
+            "reproduce",
+            "--scenarios",
+            folder.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ],
+        b"",
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("runs stopped early") && err.contains("sinks"),
+        "{err}"
+    );
+    assert!(out_dir.join("index.html").exists() && out_dir.join("ok/summary.json").exists());
+    std::fs::remove_dir_all(&folder).ok();
+    std::fs::remove_dir_all(&out_dir).ok();
+}
+
+/// Ctrl-C in the middle of a run: it stops at the next tick, writes what it
+/// has with `"stopped": "interrupted …"`, clears what an earlier run left,
+/// and ends with 130.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_keeps_what_it_has_and_says_so() {
+    let dir = scratch("interrupt");
+    let long = scenario(
+        &dir,
+        "long.toml",
+        &format!("duration_s = 3000\n[rates]\nsubsteps = 4\n{SINE}{CT}"),
+    );
+    let out_dir = dir.join("out");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    // what an earlier run left
+    std::fs::write(out_dir.join("errors.svg"), "old").unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(["simulate", &long, "--out", out_dir.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        summary["stopped"]
+            .as_str()
+            .unwrap()
+            .starts_with("interrupted at t ="),
+        "{summary}"
+    );
+    let simulated = summary["duration_s"].as_f64().unwrap();
+    assert!(simulated > 0.0 && simulated < 3000.0, "{simulated}");
+    assert_ne!(
+        std::fs::read_to_string(out_dir.join("errors.svg")).unwrap(),
+        "old"
+    );
+    assert!(out_dir.join("timeseries.csv.gz").exists());
+    assert!(!out_dir.join("timeseries.csv.gz.part").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
