@@ -38,6 +38,30 @@ fn one_line(message: &str) -> String {
     out
 }
 
+/// The largest magnitude a value of the key's unit may have, by the key's
+/// suffix (an index like `[2]` ignored), and the unit.
+pub fn plausible_bound(key: &str) -> Option<(f64, &'static str)> {
+    let key = key.split('[').next().unwrap_or(key);
+    // longest suffixes first
+    const BOUNDS: [(&str, f64, &str); 11] = [
+        ("_kg_m2", 1e7, "kg·m²"),
+        ("_n_s_m", 1e9, "N·s/m"),
+        ("_m_s2", 1e4, "m/s²"),
+        ("_m_s", 1e3, "m/s"),
+        ("_n_m", 1e9, "N/m or N·m"),
+        ("_kg", 1e6, "kg"),
+        ("_deg", 1e5, "°"),
+        ("_hz", 1e7, "Hz"),
+        ("_m", 1e3, "m"),
+        ("_n", 1e8, "N"),
+        ("_s", 1e9, "s"),
+    ];
+    BOUNDS
+        .iter()
+        .find(|(suffix, _, _)| key.ends_with(suffix))
+        .map(|(_, b, u)| (*b, *u))
+}
+
 /// Range checks on the values of one file, with errors of type `E`.
 pub struct Checker<'a, E> {
     path: &'a Path,
@@ -63,30 +87,43 @@ impl<'a, E: InvalidInput> Checker<'a, E> {
         E::invalid(self.path, key, value.to_string(), expected)
     }
 
-    /// `x` if it is finite.
+    /// `x` if it is finite and of a size the key's unit can physically have.
     pub fn finite(&self, key: &str, x: f64) -> Result<f64, E> {
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a finite number"))
+        if !x.is_finite() {
+            return Err(self.invalid(key, x, "a finite number"));
         }
+        self.plausible(key, x)
     }
 
-    /// `x` if it is finite and above zero.
+    /// `x` if it is finite, above zero and plausible.
     pub fn positive(&self, key: &str, x: f64) -> Result<f64, E> {
         if x.is_finite() && x > 0.0 {
-            Ok(x)
+            self.plausible(key, x)
         } else {
             Err(self.invalid(key, x, "a positive number"))
         }
     }
 
-    /// `x` if it is finite and not negative.
+    /// `x` if it is finite, not negative and plausible.
     pub fn non_negative(&self, key: &str, x: f64) -> Result<f64, E> {
         if x.is_finite() && x >= 0.0 {
-            Ok(x)
+            self.plausible(key, x)
         } else {
             Err(self.invalid(key, x, "a number >= 0"))
+        }
+    }
+
+    /// `x` unless its magnitude is past what its unit (the key's suffix) can
+    /// be on a machine of this kind: a mass of 1e300 kg or a stroke of 1e6 m
+    /// is a slip of the keyboard, not a design.
+    fn plausible(&self, key: &str, x: f64) -> Result<f64, E> {
+        match plausible_bound(key) {
+            Some((bound, unit)) if x.abs() > bound => Err(self.invalid(
+                key,
+                format!("{x:e}"),
+                &format!("a plausible value, at most {bound:e} {unit} in magnitude"),
+            )),
+            _ => Ok(x),
         }
     }
 

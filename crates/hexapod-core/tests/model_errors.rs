@@ -285,3 +285,18 @@ fn unknown_leg_kind_is_rejected() {
 fn non_finite_numbers_are_rejected() {
     expect("nan_gravity", &["key `gravity_m_s2[1]` = NaN", "finite"]);
 }
+
+#[test]
+fn implausible_sizes_are_rejected() {
+    expect(
+        "implausible_mass",
+        &[
+            "key `platform.mass_kg` = 1e300",
+            "a plausible value, at most 1e6 kg",
+        ],
+    );
+    expect(
+        "implausible_stroke",
+        &["key `legs.stroke_max_m` = 1e6", "at most 1e3 m"],
+    );
+}

@@ -302,13 +302,14 @@ impl Summary {
                 let after = controller.estimates(model);
                 let from = t.iter().position(|&x| x >= *at_s).unwrap_or(t.len());
                 let (_, stays) = settle_times(&t, &after, &series, from, 0.01);
-                self.extra.insert(
-                    "payload_switch".into(),
-                    serde_json::json!({
-                        "at_s": at_s,
-                        "reidentified_after_s": stays.map(|s| s - at_s),
-                    }),
-                );
+                let mut value = serde_json::json!({
+                    "at_s": at_s,
+                    "reidentified_after_s": stays.map(|s| s - at_s),
+                });
+                if *at_s >= end_s {
+                    value["note"] = "the run ended before the payload changed".into();
+                }
+                self.extra.insert("payload_switch".into(), value);
             }
         }
 
