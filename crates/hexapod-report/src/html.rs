@@ -55,9 +55,13 @@ pub fn index(
         h.push_str(&format!("<p class=\"note\">{}</p>\n", escape(n)));
     }
     h.push_str(
-        "<nav><a href=\"#papers\">The papers</a><a href=\"#comparison\">Controllers side by side</a>\
-         <a href=\"#runs\">Every run</a></nav>\n",
+        "<nav><a href=\"#papers\">The papers</a><a href=\"#comparison\">Controllers side by side</a>",
     );
+    let faults = table::faults(runs);
+    if !faults.is_empty() {
+        h.push_str("<a href=\"#faults\">Faults</a>");
+    }
+    h.push_str("<a href=\"#runs\">Every run</a></nav>\n");
     if let Some(c) = claims {
         papers(&mut h, c, runs);
     }
@@ -75,6 +79,10 @@ pub fn index(
     if !joints.is_empty() {
         h.push_str("<h2>Joint space and the pose by forward kinematics of the readings</h2>\n");
         h.push_str(&table::html_table(&joints, escape));
+    }
+    if !faults.is_empty() {
+        h.push_str("<h2 id=\"faults\">Faults and the supervisor</h2>\n");
+        h.push_str(&table::html_table(&faults, escape));
     }
     h.push_str("<h2 id=\"runs\">Every run</h2>\n<details><summary>All runs at a glance</summary>\n<table><tr>");
     for head in table::HEADERS {

@@ -92,6 +92,12 @@ pub fn index(
         md.push_str(&joints.join("\n"));
         md.push_str("\n\n");
     }
+    let faults = table::faults(runs);
+    if !faults.is_empty() {
+        md.push_str("## Faults and the supervisor\n\n");
+        md.push_str(&faults.join("\n"));
+        md.push_str("\n\n");
+    }
     md.push_str("## Every run\n\n");
     md.push_str(&format!("| {} |\n", table::HEADERS.join(" | ")));
     md.push_str(&format!("|{}\n", " --- |".repeat(table::HEADERS.len())));

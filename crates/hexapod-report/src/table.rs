@@ -277,7 +277,10 @@ pub fn joint_space(runs: &[RunReport]) -> Vec<String> {
     let mut out = Vec::new();
     for r in runs {
         let x = &r.summary.extra;
-        let (Some(j), Some(f)) = (x.get("joint_tracking"), x.get("fk_path")) else {
+        // a run with faults is judged in the faults' table: after a trip it
+        // no longer follows the reference by design
+        let (Some(j), Some(f), None) = (x.get("joint_tracking"), x.get("fk_path"), x.get("faults"))
+        else {
             continue;
         };
         if out.is_empty() {
@@ -298,6 +301,68 @@ pub fn joint_space(runs: &[RunReport]) -> Vec<String> {
             um(f, "max_error_to_desired_m"),
             um(f, "rms_error_to_desired_m"),
             um(f, "max_error_to_true_m"),
+        ));
+    }
+    out
+}
+
+/// A Markdown table of the runs with injected faults or a supervisor: what
+/// went wrong, whether and why the supervisor took the drives, how far the
+/// platform went after that, when it was at rest, how close any joint came
+/// to its stroke end, and how the run ended.
+pub fn faults(runs: &[RunReport]) -> Vec<String> {
+    let mut out = Vec::new();
+    for r in runs {
+        let Some(f) = r.summary.extra.get("faults") else {
+            continue;
+        };
+        if out.is_empty() {
+            out.push("| scenario | controller | faults | supervisor | tripped at [s] | why | travel after trip [mm] | at rest after [s] | least margin to stroke end [mm] | ended |".to_string());
+            out.push("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |".to_string());
+        }
+        let text = |k: &str| {
+            f[k].as_str()
+                .map_or_else(|| "–".to_string(), str::to_string)
+        };
+        let num = |k: &str, scale: f64, digits: usize| {
+            f[k].as_f64()
+                .map_or_else(|| "–".to_string(), |x| format!("{:.digits$}", x * scale))
+        };
+        let injected: Vec<&str> = f["injected"]
+            .as_array()
+            .map(|a| a.iter().filter_map(|v| v.as_str()).collect())
+            .unwrap_or_default();
+        let tripped = f["tripped"].as_bool().unwrap_or(false);
+        let rest = if tripped && f["at_rest_after_s"].is_null() {
+            "not at rest".to_string()
+        } else {
+            num("at_rest_after_s", 1.0, 3)
+        };
+        let ended = r
+            .summary
+            .stopped
+            .as_deref()
+            .map_or_else(|| "ran to the end".to_string(), |s| format!("stopped: {s}"));
+        out.push(format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.summary.scenario,
+            r.summary.controller,
+            if injected.is_empty() {
+                "none".to_string()
+            } else {
+                injected.join("; ")
+            },
+            text("supervisor"),
+            if tripped {
+                num("tripped_at_s", 1.0, 3)
+            } else {
+                "did not trip".to_string()
+            },
+            text("reason"),
+            num("travel_after_trip_m", 1e3, 1),
+            rest,
+            num("min_margin_to_range_m", 1e3, 1),
+            ended.replace('|', "/"),
         ));
     }
     out

@@ -8,6 +8,7 @@
 
 pub mod actuator;
 pub mod columns;
+pub mod fault;
 pub mod friction;
 pub mod integrator;
 pub mod joint_figures;
@@ -18,6 +19,7 @@ pub mod scenario;
 pub mod sensor;
 pub mod stop;
 pub mod summary;
+pub mod supervisor;
 pub mod trajectory;
 
 pub use record::{CsvSink, MemorySink, Sink, Tee};

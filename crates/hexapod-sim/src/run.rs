@@ -18,11 +18,13 @@ use hexapod_core::{Data, TaskVector};
 use nalgebra::{Vector3, Vector6};
 
 use crate::columns::{Columns, Tick};
+use crate::fault::Faults;
 use crate::integrator::rk4_step;
 use crate::plant::{Plant, PlantState};
 use crate::record::Sink;
 use crate::scenario::Scenario;
 use crate::sensor::Sensors;
+use crate::supervisor::Supervisor;
 
 pub use crate::stop::StopReason;
 
@@ -108,6 +110,8 @@ pub struct Outcome {
     pub final_state: PlantState,
     /// Names of the recorded columns.
     pub columns: Vec<String>,
+    /// Why and when the supervisor took the drives, if it did.
+    pub trip: Option<crate::supervisor::Trip>,
 }
 
 /// Seconds since `clock`, which moves to now.
@@ -222,6 +226,11 @@ struct Loop<'s> {
     recorded: usize,
     /// How far ahead the controller wants the reference [s].
     lookahead_s: f64,
+    /// The scenario's drive faults and command delay (the encoder faults
+    /// live in the sensors).
+    faults: Faults,
+    /// The supervisor, if the scenario has one.
+    supervisor: Option<Supervisor>,
 }
 
 impl<'s> Loop<'s> {
@@ -272,7 +281,14 @@ impl<'s> Loop<'s> {
         let columns = Columns::new(signal_names);
         Self {
             scenario,
-            sensors: Sensors::new(scenario.sensors, model, scenario.seed),
+            sensors: Sensors::with_faults(
+                scenario.sensors,
+                model,
+                scenario.seed,
+                Faults::new(&scenario.faults, scenario.period_s(), scenario.seed),
+            ),
+            faults: Faults::new(&scenario.faults, scenario.period_s(), scenario.seed),
+            supervisor: scenario.supervisor.map(|spec| Supervisor::new(spec, model)),
             plant,
             ref_data,
             state,
@@ -332,18 +348,33 @@ impl<'s> Loop<'s> {
         Ok(())
     }
 
-    /// What the sensors give of the true state.
+    /// What the sensors give of the true state. With a supervisor it watches
+    /// the readings first, and a failure of forward kinematics is its
+    /// watchdog's to answer (the measurement then holds the last good pose).
     fn measure(&mut self, t_s: f64) -> Result<Measurement, StopReason> {
         let s = &self.state;
-        self.sensors
-            .measure(
-                &s.pose,
-                &s.twist,
-                &self.q,
-                &self.qd,
-                self.scenario.period_s(),
-            )
-            .map_err(|error| StopReason::ForwardKinematicsFailed { error, time_s: t_s })
+        let period = self.scenario.period_s();
+        let result = self
+            .sensors
+            .measure_at(t_s, &s.pose, &s.twist, &self.q, &self.qd, period);
+        let Some(sup) = self.supervisor.as_mut() else {
+            return result
+                .map_err(|error| StopReason::ForwardKinematicsFailed { error, time_s: t_s });
+        };
+        let (q_m, rates) = *self.sensors.readings();
+        sup.watch(t_s, period, &q_m, &rates, result.as_ref().ok());
+        match result {
+            Ok(m) => Ok(m),
+            Err(error) if sup.trip().is_none() => {
+                Err(StopReason::ForwardKinematicsFailed { error, time_s: t_s })
+            }
+            Err(_) => Ok(Measurement {
+                q_m,
+                qd_m_s: rates,
+                pose: *self.sensors.last_pose(),
+                twist: TaskVector::zeros(),
+            }),
+        }
     }
 
     /// The reference now, at the middle of the hold and as far ahead as the
@@ -384,17 +415,43 @@ impl<'s> Loop<'s> {
             reference_mid,
             reference_ahead,
         };
-        let command = controller
-            .step(&input)
-            .map_err(|error| StopReason::ControllerFailed { error, time_s: t_s })?;
-        controller.signals(&mut self.signals);
+        let period = self.scenario.period_s();
+        if let Some(sup) = self.supervisor.as_mut() {
+            sup.follow(t_s, &measured.q_m, &reference.q_m);
+        }
+        let command = match self.supervisor.as_mut() {
+            // tripped, the supervisor has the drives: the controller rests
+            Some(sup) if sup.trip().is_some() => sup.command(
+                t_s,
+                period,
+                &measured.q_m,
+                &measured.qd_m_s,
+                &Vector6::zeros(),
+            ),
+            supervised => {
+                let command = controller
+                    .step(&input)
+                    .map_err(|error| StopReason::ControllerFailed { error, time_s: t_s })?;
+                controller.signals(&mut self.signals);
+                match supervised {
+                    Some(sup) => {
+                        sup.command(t_s, period, &measured.q_m, &measured.qd_m_s, &command)
+                    }
+                    None => command,
+                }
+            }
+        };
         if !command.iter().all(|f| f.is_finite()) {
             return Err(StopReason::NonFinite {
                 quantity: "controller output",
                 time_s: t_s,
             });
         }
-        let (target, clamped) = self.plant.actuator.saturate(&command);
+        // what reaches the drives: late if commands are delayed, clamped to
+        // the drives' limits, cut by a failing drive
+        let arriving = self.faults.delayed(t_s, &command);
+        let (mut target, clamped) = self.plant.actuator.saturate(&arriving);
+        self.faults.drives(t_s, &mut target);
         self.saturated_ticks += clamped as usize;
         self.peak_n = self.peak_n.max(command.amax());
         if let Some(previous) = self.previous_command {
@@ -559,6 +616,7 @@ impl<'s> Loop<'s> {
             initial_state: self.initial_state,
             final_state: self.state,
             columns: self.columns.names().to_vec(),
+            trip: self.supervisor.as_ref().and_then(|s| s.trip().cloned()),
         }
     }
 }

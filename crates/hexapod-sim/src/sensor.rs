@@ -5,6 +5,8 @@
 //! machine gets it, or ideal.
 
 use hexapod_control::Measurement;
+
+use crate::fault::Faults;
 use hexapod_core::kinematics::{forward, FkError, FkOptions};
 use hexapod_core::{Data, Model, Pose, TaskVector};
 use nalgebra::Vector6;
@@ -72,11 +74,20 @@ pub struct Sensors {
     filtered_rates_m_s: Vector6<f64>,
     last_pose: Pose,
     started: bool,
+    faults: Faults,
+    /// This tick's readings and rates, kept also when forward kinematics of
+    /// them fails.
+    readings: (Vector6<f64>, Vector6<f64>),
 }
 
 impl Sensors {
     /// Sensors for `model`'s geometry, with noise drawn from `seed`.
     pub fn new(spec: SensorSpec, model: &Model, seed: u64) -> Self {
+        Self::with_faults(spec, model, seed, Faults::new(&[], 1.0, seed))
+    }
+
+    /// Sensors whose encoders suffer `faults`.
+    pub fn with_faults(spec: SensorSpec, model: &Model, seed: u64, faults: Faults) -> Self {
         Self {
             spec,
             rng: ChaCha8Rng::seed_from_u64(seed),
@@ -86,7 +97,19 @@ impl Sensors {
             filtered_rates_m_s: Vector6::zeros(),
             last_pose: *model.home(),
             started: false,
+            faults,
+            readings: (Vector6::zeros(), Vector6::zeros()),
         }
+    }
+
+    /// This tick's encoder readings [m] and rate estimates [m/s].
+    pub fn readings(&self) -> &(Vector6<f64>, Vector6<f64>) {
+        &self.readings
+    }
+
+    /// The last pose forward kinematics gave (or the true one, ideal).
+    pub fn last_pose(&self) -> &Pose {
+        &self.last_pose
     }
 
     fn read_encoder(&mut self, q: f64) -> f64 {
@@ -111,7 +134,28 @@ impl Sensors {
         true_rates_m_s: &Vector6<f64>,
         period_s: f64,
     ) -> Result<Measurement, FkError> {
-        let q_m = Vector6::from_fn(|i, _| self.read_encoder(true_q_m[i]));
+        self.measure_at(
+            0.0,
+            true_pose,
+            true_twist,
+            true_q_m,
+            true_rates_m_s,
+            period_s,
+        )
+    }
+
+    /// [`Sensors::measure`] at time `t_s` [s], when the faults act.
+    pub fn measure_at(
+        &mut self,
+        t_s: f64,
+        true_pose: &Pose,
+        true_twist: &TaskVector,
+        true_q_m: &Vector6<f64>,
+        true_rates_m_s: &Vector6<f64>,
+        period_s: f64,
+    ) -> Result<Measurement, FkError> {
+        let mut q_m = Vector6::from_fn(|i, _| self.read_encoder(true_q_m[i]));
+        self.faults.readings(t_s, &mut q_m);
         if !self.started {
             // as if the sensors had been running: history consistent with the true rates
             self.previous_q_m = q_m - true_rates_m_s * period_s;
@@ -130,6 +174,7 @@ impl Sensors {
                 self.filtered_rates_m_s
             }
         };
+        self.readings = (q_m, rates_m_s);
         let (pose, twist) = match self.spec.pose {
             PoseEstimate::Ideal => (*true_pose, *true_twist),
             PoseEstimate::ForwardKinematics => {

@@ -102,6 +102,9 @@ pub struct Summary {
     /// Keys added by particular controllers or scenarios.
     #[serde(flatten)]
     pub extra: BTreeMap<String, serde_json::Value>,
+    /// Why and when the supervisor took the drives (for the faults' figures).
+    #[serde(skip)]
+    pub trip: Option<crate::supervisor::Trip>,
 }
 
 fn rms_max(v: &[f64]) -> (f64, f64) {
@@ -366,6 +369,11 @@ impl Summary {
             );
         }
 
+        if !scenario.faults.is_empty() || scenario.supervisor.is_some() {
+            self.extra
+                .insert("faults".into(), self.faults_figure(scenario, sink));
+        }
+
         if let Some(start) = scenario.wrenches.iter().map(|w| w.start_s).reduce(f64::min) {
             let from = t.iter().position(|&x| x >= start);
             let value = match from {
@@ -393,6 +401,72 @@ impl Summary {
             };
             self.extra.insert("after_disturbance".into(), value);
         }
+    }
+
+    /// `"faults"`: what was injected, whether and why the supervisor tripped,
+    /// and how far the platform went: the largest travel of a joint after
+    /// the trip, the least margin of any joint to its range over the run,
+    /// and from when after the trip every joint stays below 1 mm/s.
+    fn faults_figure(&self, scenario: &Scenario, sink: &MemorySink) -> serde_json::Value {
+        let t = sink.column("time_s").unwrap_or_default();
+        let q: Vec<Vec<f64>> = (1..=6)
+            .map(|i| sink.column(&format!("q_leg{i}_m")).unwrap_or_default())
+            .collect();
+        let n = t.len();
+        let mut margin = f64::INFINITY;
+        for (i, qi) in q.iter().enumerate() {
+            let r = scenario.model.legs()[i].range;
+            for &x in qi {
+                margin = margin.min((x - r.min_m).min(r.max_m - x));
+            }
+        }
+        let mut list: Vec<String> = scenario.faults.iter().map(|f| f.describe()).collect();
+        for (at_s, m) in scenario.plant_phases.iter().skip(1) {
+            let p = m.platform();
+            list.push(format!(
+                "payload: the platform becomes {:.1} kg, centre of mass at [{:.3}, {:.3}, {:.3}] m, from {at_s:.3} s",
+                p.mass_kg, p.com_m.x, p.com_m.y, p.com_m.z
+            ));
+        }
+        let reaction = scenario.supervisor.map(|s| match s.reaction {
+            crate::supervisor::Reaction::Hold => "hold",
+            crate::supervisor::Reaction::Home => "home",
+            crate::supervisor::Reaction::Cut => "cut",
+        });
+        let mut value = serde_json::json!({
+            "injected": list,
+            "supervisor": reaction,
+            "tripped": self.trip.is_some(),
+            "min_margin_to_range_m": if margin.is_finite() { Some(margin) } else { None },
+        });
+        if let Some(trip) = &self.trip {
+            let from = t.partition_point(|&x| x < trip.time_s).min(n);
+            let travel = q
+                .iter()
+                .filter(|qi| from < qi.len())
+                .map(|qi| {
+                    qi[from..]
+                        .iter()
+                        .fold(0.0_f64, |m, x| m.max((x - qi[from]).abs()))
+                })
+                .fold(0.0_f64, f64::max);
+            // from when on every joint moves slower than 1 mm/s
+            let period = scenario.period_s();
+            let moving = |k: usize| {
+                q.iter()
+                    .any(|qi| ((qi[k] - qi[k - 1]) / period).abs() >= 1e-3)
+            };
+            let rest = match (from.max(1)..n).rev().find(|&k| moving(k)) {
+                None => Some(0.0),
+                Some(k) if k + 1 < n => Some(t[k + 1] - trip.time_s),
+                Some(_) => None,
+            };
+            value["tripped_at_s"] = trip.time_s.into();
+            value["reason"] = trip.reason.clone().into();
+            value["travel_after_trip_m"] = travel.into();
+            value["at_rest_after_s"] = rest.into();
+        }
+        value
     }
 
     /// The summary of `outcome`, the run of `entry` in `scenario`.
@@ -439,6 +513,7 @@ impl Summary {
                 real_time_factor: outcome.simulated_s / wall,
             },
             extra: BTreeMap::new(),
+            trip: outcome.trip.clone(),
         }
     }
 }

@@ -8,13 +8,15 @@ mod mutate;
 use hexapod_sim::{run, MemorySink, Scenario};
 use proptest::prelude::*;
 
-const SCENARIOS: [&str; 6] = [
+const SCENARIOS: [&str; 8] = [
     "flight-sim-computed-torque-sine",
     "wu-gu-identification",
     "iqbal-bhatti-model-error",
     "kim-hexaslide-circle",
     "honegger-hexaglide-learning",
     "sliding-laws-drive-lag",
+    "faults-encoder-dropout",
+    "faults-drive-failure",
 ];
 
 fn path(name: &str) -> String {

@@ -185,3 +185,57 @@ fn sensors_are_checked() {
         &["key `sensors.velocity` = \"psychic\"", "\"difference\""],
     );
 }
+
+#[test]
+fn faults_are_checked() {
+    expect(
+        "fault_unknown_kind",
+        &["key `faults[0].kind` = \"gremlin\"", "\"encoder-dropout\""],
+    );
+    expect(
+        "fault_leg_seven",
+        &["key `faults[0].leg` = 7", "from 1 to 6"],
+    );
+    expect(
+        "fault_missing_offset",
+        &["key `faults[0].offset_m`", "missing", "\"encoder-jump\""],
+    );
+    expect(
+        "fault_key_of_another_kind",
+        &["key `faults[0].limit_n`", "not with \"encoder-dropout\""],
+    );
+    expect(
+        "fault_after_the_run",
+        &["key `faults[0].at_s` = 5", "duration_s = 2"],
+    );
+    expect(
+        "fault_fraction_one",
+        &["key `faults[0].fraction` = 1", "below 1"],
+    );
+}
+
+#[test]
+fn the_supervisor_is_checked() {
+    expect(
+        "supervisor_unknown_reaction",
+        &[
+            "key `supervisor.reaction` = \"pray\"",
+            "\"hold\", \"home\" or \"cut\"",
+        ],
+    );
+    expect(
+        "supervisor_hold_without_stiffness",
+        &["key `supervisor.stiffness_n_m`", "missing"],
+    );
+    expect(
+        "supervisor_cut_with_gains",
+        &[
+            "key `supervisor.stiffness_n_m`",
+            "only with reaction = \"hold\" or \"home\"",
+        ],
+    );
+    expect(
+        "supervisor_negative_braking",
+        &["key `supervisor.braking_m_s2` = -3", "positive"],
+    );
+}

@@ -49,6 +49,62 @@ pub struct ScenarioFile {
     /// The part of the run the joint-space and forward-kinematics figures measure.
     #[serde(default)]
     pub evaluation: EvaluationFile,
+    /// Faults injected during the run.
+    #[serde(default)]
+    pub faults: Vec<FaultFile>,
+    /// A supervisor between the controller and the drives.
+    pub supervisor: Option<SupervisorFile>,
+}
+
+/// `[[faults]]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultFile {
+    /// `"encoder-freeze"`, `"encoder-jump"`, `"encoder-dropout"`,
+    /// `"noise-burst"`, `"drive-loss"`, `"drive-saturation"`, `"command-delay"`.
+    pub kind: String,
+    /// The leg, 1-based (encoder and drive faults).
+    pub leg: Option<i64>,
+    /// From when [s].
+    pub at_s: f64,
+    /// For how long [s]; default to the end.
+    pub duration_s: Option<f64>,
+    /// `"encoder-jump"`: the offset [m].
+    pub offset_m: Option<f64>,
+    /// `"noise-burst"`: the standard deviation [m].
+    pub noise_m: Option<f64>,
+    /// `"drive-loss"`: the share of the force delivered [-].
+    pub fraction: Option<f64>,
+    /// `"drive-saturation"`: the force limit [N].
+    pub limit_n: Option<f64>,
+    /// `"command-delay"`: the delay [s].
+    pub delay_s: Option<f64>,
+}
+
+/// `[supervisor]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SupervisorFile {
+    /// Soft limits inside the range [m]; default 0.02.
+    pub soft_margin_m: Option<f64>,
+    /// Braking deceleration [m/s²]; default 5.
+    pub braking_m_s2: Option<f64>,
+    /// Fastest joint [m/s].
+    pub max_joint_speed_m_s: Option<f64>,
+    /// Fastest command change [N/s].
+    pub max_force_rate_n_s: Option<f64>,
+    /// Largest following error [m].
+    pub max_following_error_m: Option<f64>,
+    /// Trip when forward kinematics fails; default true.
+    pub watchdog: Option<bool>,
+    /// `"hold"`, `"home"` or `"cut"`.
+    pub reaction: String,
+    /// Stiffness of hold and home [N/m].
+    pub stiffness_n_m: Option<f64>,
+    /// Damping of hold and home [N·s/m].
+    pub damping_n_s_m: Option<f64>,
+    /// Time of the ramp home [s]; default 3.
+    pub home_time_s: Option<f64>,
 }
 
 /// `[evaluation]`.

@@ -120,6 +120,10 @@ pub struct Scenario {
     /// The window `[from, to)` [s] that the joint-space and forward-kinematics
     /// figures of the summary measure (the whole run by default).
     pub evaluation_s: (f64, f64),
+    /// Faults injected during the run.
+    pub faults: Vec<crate::fault::Fault>,
+    /// The supervisor, if the scenario has one.
+    pub supervisor: Option<crate::supervisor::SupervisorSpec>,
 }
 
 impl Scenario {
