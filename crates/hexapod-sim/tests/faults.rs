@@ -186,7 +186,7 @@ fn a_frozen_encoder_is_named_but_its_leg_cannot_be_stopped_blind() {
         frozen(t).replace("at_s = 2.0", "at_s = 5.999")
     }));
     assert!(healthy.out.stop.is_none());
-    assert!(healthy.out.trip.map_or(true, |t| t.time_s > 5.99));
+    assert!(healthy.out.trip.is_none_or(|t| t.time_s > 5.99));
 }
 
 #[test]
