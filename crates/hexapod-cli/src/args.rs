@@ -30,8 +30,10 @@ pub enum Command {
     Fk(FkArgs),
     /// Run one scenario: time series CSV, summary.json and plots in --out.
     Simulate(SimulateArgs),
-    /// Run every scenario in scenarios/ and write a report (index.md, index.html).
+    /// Run every scenario in scenarios/ and every sweep in sweeps/, and write a report (index.md, index.html).
     Reproduce(ReproduceArgs),
+    /// Run a scenario's [sweep]: every draw of the plant through every controller, on all cores; a table (sweep.parquet) and a page (sweep.html).
+    Sweep(SweepArgs),
     /// Forward and inverse dynamics.
     Dynamics {
         /// Which direction.
@@ -142,8 +144,58 @@ pub struct ReproduceArgs {
     /// when it exists.
     #[arg(long)]
     pub claims: Option<PathBuf>,
+    /// Folder of the sweep files to run (skipped when it does not exist).
+    #[arg(long, default_value = "sweeps")]
+    pub sweeps: PathBuf,
     /// How much of each run timeseries.csv.gz keeps: at the plots' resolution
     /// by default, to keep the report small; every tick on request.
     #[arg(long, value_enum, default_value_t = Timeseries::Plots)]
     pub timeseries: Timeseries,
+}
+
+/// `hexapod sweep`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct SweepArgs {
+    /// Join the folders of a sweep's shards into the table and page of one run.
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
+    /// The scenario file with a [sweep] table.
+    #[arg(required = true)]
+    pub scenario: Option<PathBuf>,
+    /// Folder for the outputs; default `runs/<scenario name>-sweep`
+    /// (with --draw, `runs/<scenario name>-draw-K`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only draws K, K+M, K+2M, … (0 ≤ K < M), for a batch scheduler to
+    /// spread one sweep over machines; `hexapod sweep merge` joins them.
+    #[arg(long, value_name = "K/M")]
+    pub shard: Option<String>,
+    /// Keep the draws already finished in --out and run the rest.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run draw K alone and write every output of a single run.
+    #[arg(long, value_name = "K")]
+    pub draw: Option<usize>,
+    /// How many draws run at once; default the number of cores.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+}
+
+/// `hexapod sweep merge`.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Join shards: `hexapod sweep merge DIR… --out DIR`.
+    Merge(MergeArgs),
+}
+
+/// `hexapod sweep merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shards' output folders.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Folder for the joined table and page.
+    #[arg(long)]
+    pub out: PathBuf,
 }

@@ -49,6 +49,7 @@ fn main() -> ExitCode {
         Command::Fk(a) => commands::fk::run(&a),
         Command::Simulate(a) => commands::simulate::run(&a),
         Command::Reproduce(a) => commands::reproduce::run(&a),
+        Command::Sweep(a) => commands::sweep::run(&a),
         Command::Dynamics { command } => match command {
             DynamicsCommand::Forward(a) => commands::dynamics::forward(&a),
             DynamicsCommand::Inverse(a) => commands::dynamics::inverse(&a),

@@ -10,7 +10,7 @@ use crate::{table, RunReport};
 /// The replay viewer and the self-test, as the page embeds them.
 const VIEWER: &str = include_str!("viewer.js");
 
-const STYLE: &str = "\
+pub(crate) const STYLE: &str = "\
 body{font-family:system-ui,sans-serif;margin:0 auto;padding:1.5em 2em;max-width:1320px;color:#222;line-height:1.4}\
 h1{margin-bottom:.2em}h2{margin-top:1.6em;border-bottom:1px solid #ddd;padding-bottom:.2em}\
 nav a{margin-right:1.2em}p.note{color:#555;max-width:70em}\
@@ -31,7 +31,7 @@ img{max-width:100%;height:auto;display:block;border:1px solid #f0f0f0}\
 .plot .cursor{position:absolute;top:0;bottom:0;width:1px;background:rgba(200,0,0,.55);pointer-events:none}\
 pre#selftest{display:none}body.only>*:not(.chosen){display:none}";
 
-fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -44,6 +44,7 @@ pub fn index(
     runs: &[RunReport],
     notes: &[String],
     claims: Option<&ClaimsFile>,
+    sweeps: &[crate::sweep::SweepReport],
 ) -> String {
     let mut h = format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
@@ -60,6 +61,10 @@ pub fn index(
     let faults = table::faults(runs);
     if !faults.is_empty() {
         h.push_str("<a href=\"#faults\">Faults</a>");
+    }
+    let swept = crate::sweep::index_table(sweeps);
+    if !swept.is_empty() {
+        h.push_str("<a href=\"#sweeps\">Sweeps</a>");
     }
     h.push_str("<a href=\"#runs\">Every run</a></nav>\n");
     if let Some(c) = claims {
@@ -83,6 +88,10 @@ pub fn index(
     if !faults.is_empty() {
         h.push_str("<h2 id=\"faults\">Faults and the supervisor</h2>\n");
         h.push_str(&table::html_table(&faults, escape));
+    }
+    if !swept.is_empty() {
+        h.push_str("<h2 id=\"sweeps\">Sweeps</h2>\n");
+        h.push_str(&sweep_table(&swept));
     }
     h.push_str("<h2 id=\"runs\">Every run</h2>\n<details><summary>All runs at a glance</summary>\n<table><tr>");
     for head in table::HEADERS {
@@ -111,6 +120,33 @@ pub fn index(
     h.push_str("<pre id=\"selftest\"></pre>\n<script>\n");
     h.push_str(VIEWER);
     h.push_str("</script>\n</body></html>\n");
+    h
+}
+
+/// The sweeps' Markdown table as HTML, the `[name](link)` cells as links.
+fn sweep_table(lines: &[String]) -> String {
+    let mut h = String::from("<table>");
+    for (i, line) in lines.iter().enumerate() {
+        if i == 1 {
+            continue;
+        }
+        let tag = if i == 0 { "th" } else { "td" };
+        h.push_str("<tr>");
+        for cell in line.trim().trim_matches('|').split('|') {
+            let cell = cell.trim();
+            let inner = match cell.strip_prefix('[').and_then(|c| c.split_once("](")) {
+                Some((name, link)) => format!(
+                    "<a href=\"{}\">{}</a>",
+                    escape(link.trim_end_matches(')')),
+                    escape(name)
+                ),
+                None => escape(cell),
+            };
+            h.push_str(&format!("<{tag}>{inner}</{tag}>"));
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
     h
 }
 

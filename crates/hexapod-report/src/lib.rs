@@ -8,6 +8,7 @@ pub mod html;
 pub mod markdown;
 pub mod plot;
 pub mod replay;
+pub mod sweep;
 pub mod table;
 pub mod timeseries;
 pub mod units;
@@ -33,6 +34,14 @@ pub enum ReportError {
         /// The file.
         path: PathBuf,
         /// What the plotting library said.
+        message: String,
+    },
+    /// A sweep's folder holds something it should not.
+    #[error("sweep file '{path}': {message}")]
+    Sweep {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
         message: String,
     },
     /// The claims file of the papers' table is not valid.
@@ -123,20 +132,21 @@ pub fn write_run(
 }
 
 /// Write `index.md` and `index.html` for `runs` into `dir`, with the papers'
-/// table of `claims` on top when there is one.
+/// table of `claims` on top when there is one and a table of `sweeps`.
 pub fn write_index(
     dir: &Path,
     title: &str,
     runs: &[RunReport],
     notes: &[String],
     claims: Option<&claims::ClaimsFile>,
+    sweeps: &[sweep::SweepReport],
 ) -> Result<(), ReportError> {
     write_file(
         &dir.join("index.md"),
-        markdown::index(title, runs, notes, claims).as_bytes(),
+        markdown::index(title, runs, notes, claims, sweeps).as_bytes(),
     )?;
     write_file(
         &dir.join("index.html"),
-        html::index(title, runs, notes, claims).as_bytes(),
+        html::index(title, runs, notes, claims, sweeps).as_bytes(),
     )
 }

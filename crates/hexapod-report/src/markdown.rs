@@ -63,6 +63,7 @@ pub fn index(
     runs: &[RunReport],
     notes: &[String],
     claims: Option<&ClaimsFile>,
+    sweeps: &[crate::sweep::SweepReport],
 ) -> String {
     let mut md = format!("# {title}\n\n");
     for n in notes {
@@ -96,6 +97,12 @@ pub fn index(
     if !faults.is_empty() {
         md.push_str("## Faults and the supervisor\n\n");
         md.push_str(&faults.join("\n"));
+        md.push_str("\n\n");
+    }
+    let swept = crate::sweep::index_table(sweeps);
+    if !swept.is_empty() {
+        md.push_str("## Sweeps\n\n");
+        md.push_str(&swept.join("\n"));
         md.push_str("\n\n");
     }
     md.push_str("## Every run\n\n");

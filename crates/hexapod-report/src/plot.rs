@@ -77,7 +77,7 @@ const AXES: [(&str, &str); 6] = [
     ("pitch_rad", "pitch [rad]"),
     ("yaw_rad", "yaw [rad]"),
 ];
-const COLORS: [RGBColor; 6] = [
+pub(crate) const COLORS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),

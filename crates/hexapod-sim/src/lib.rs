@@ -20,6 +20,7 @@ pub mod sensor;
 pub mod stop;
 pub mod summary;
 pub mod supervisor;
+pub mod sweep;
 pub mod trajectory;
 
 pub use record::{CsvSink, MemorySink, Sink, Tee};

@@ -89,6 +89,41 @@ pub enum StopReason {
     },
 }
 
+impl StopReason {
+    /// The kind of stop in a few words, without the numbers (to count stops
+    /// by kind across many runs).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            StopReason::JointOutOfRange { .. } => "joint out of range",
+            StopReason::LegUnreachable { .. } => "leg cannot reach",
+            StopReason::ReferenceUnreachable { .. } => "reference unreachable",
+            StopReason::ControllerFailed { .. } => "controller failed",
+            StopReason::PlantFailed { .. } => "plant failed",
+            StopReason::ForwardKinematicsFailed { .. } => "forward kinematics failed",
+            StopReason::NonFinite { .. } => "not finite",
+            StopReason::LimitExceeded { .. } => "limit exceeded",
+            StopReason::RecordingFailed { .. } => "recording failed",
+            StopReason::Interrupted { .. } => "interrupted",
+        }
+    }
+
+    /// When the run stopped [s].
+    pub fn time_s(&self) -> f64 {
+        match self {
+            StopReason::JointOutOfRange { time_s, .. }
+            | StopReason::LegUnreachable { time_s, .. }
+            | StopReason::ReferenceUnreachable { time_s, .. }
+            | StopReason::ControllerFailed { time_s, .. }
+            | StopReason::PlantFailed { time_s, .. }
+            | StopReason::ForwardKinematicsFailed { time_s, .. }
+            | StopReason::NonFinite { time_s, .. }
+            | StopReason::LimitExceeded { time_s, .. }
+            | StopReason::RecordingFailed { time_s, .. }
+            | StopReason::Interrupted { time_s } => *time_s,
+        }
+    }
+}
+
 impl fmt::Display for StopReason {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -194,3 +194,35 @@ fn reaching_the_serial_singularity_stops_the_run() {
         .to_string()
         .contains("at the serial singularity"));
 }
+
+/// A lagging drive integrates exactly over each step: a lag 100 times
+/// shorter than the 1 ms step (which RK4 on the drive's own equation cannot
+/// take: it is stable only for lags above h/2.785, and blew up within 6 ms)
+/// tracks within a micrometre, as a 10 µs delay should, and a 2 ms lag
+/// matches a run with ten times as many steps.
+#[test]
+fn drive_lag_of_any_length_is_stable_and_converges() {
+    let with = |lag: &str, substeps: &str| {
+        let s = common::variant(
+            "flight-sim-computed-torque-sine",
+            "substeps = 1",
+            &format!("substeps = {substeps}\n\n[plant.actuator]\nlag_s = {lag}"),
+        );
+        let (out, _) = common::simulate(&s);
+        assert!(out.stop.is_none(), "lag {lag}: {:?}", out.stop);
+        out
+    };
+    let none = common::simulate(&common::shipped("flight-sim-computed-torque-sine")).0;
+    let tiny = with("1.0e-5", "1");
+    let d = (tiny.tracking.position_m.rms() - none.tracking.position_m.rms()).abs();
+    assert!(
+        d < 1e-6,
+        "1e-5 s lag: RMS {} vs {}",
+        tiny.tracking.position_m.rms(),
+        none.tracking.position_m.rms()
+    );
+    let coarse = with("2.0e-3", "1");
+    let fine = with("2.0e-3", "10");
+    let d = (coarse.final_state.pose.position_m - fine.final_state.pose.position_m).norm();
+    assert!(d < 1e-7, "2 ms lag: {d} m between 1 and 10 substeps");
+}

@@ -6,6 +6,7 @@ pub mod fk;
 pub mod ik;
 pub mod reproduce;
 pub mod simulate;
+pub mod sweep;
 
 use anyhow::{Context, Result};
 use hexapod_core::Model;

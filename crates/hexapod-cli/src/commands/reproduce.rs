@@ -1,5 +1,5 @@
 //! `hexapod reproduce [--out DIR]`: every scenario in `scenarios/`, in
-//! parallel, and one report of them all.
+//! parallel, every sweep in `sweeps/`, and one report of them all.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -130,6 +130,48 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         let Some(r) = r else { continue };
         runs.extend(r.with_context(|| format!("scenario '{}'", s.name))?);
     }
+    // the sweeps, each on all cores, after the scenarios
+    let mut sweeps = Vec::new();
+    if args.sweeps.is_dir() && !crate::INTERRUPT.load(Ordering::SeqCst) {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&args.sweeps)
+            .with_context(|| format!("cannot read the sweep folder '{}'", args.sweeps.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        for f in files {
+            let sweep = hexapod_sim::sweep::Sweep::load(&f)?;
+            if scenarios.iter().any(|s| s.name == sweep.nominal.name) {
+                bail!(
+                    "sweep '{}' is named '{}' like a scenario: give it another `name`",
+                    f.display(),
+                    sweep.nominal.name
+                );
+            }
+            let folder = format!("sweeps/{}", sweep.nominal.name);
+            let info = hexapod_report::sweep::SweepInfo::of(&sweep, &f.display().to_string());
+            let ran = super::sweep::run_sweep(
+                &sweep,
+                &info,
+                &args.out.join(&folder),
+                (0, 1),
+                false,
+                args.jobs.unwrap_or(cores),
+            )?;
+            if ran.draws.len() < info.draws && !crate::INTERRUPT.load(Ordering::SeqCst) {
+                bail!(
+                    "sweep '{}' finished {} of {} draws",
+                    f.display(),
+                    ran.draws.len(),
+                    info.draws
+                );
+            }
+            sweeps.push(hexapod_report::sweep::SweepReport::new(
+                &info, &folder, &ran.draws,
+            ));
+        }
+    }
     let notes = vec![format!(
         "{} runs of {} scenarios from '{}', run by hexapod {} with {} workers. Errors are reference \
          minus actual, from the true plant state at every control tick; forces are the commanded ones; \
@@ -146,6 +188,7 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         &runs,
         &notes,
         claims.as_ref(),
+        &sweeps,
     )?;
     crate::output::line(format_args!(
         "report: {}",
@@ -160,6 +203,25 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
             s.tracking.rms_position_error_m,
             s.stopped.as_deref().unwrap_or("")
         ))?;
+    }
+    for s in &sweeps {
+        let target = s
+            .info
+            .target
+            .as_ref()
+            .map_or_else(String::new, |(f, m)| format!("{f} ≤ {m:e}"));
+        crate::output::line(format_args!(
+            "sweep {} ({} draws): {}/{}",
+            s.info.name,
+            s.done,
+            args.out.join(&s.folder).display(),
+            hexapod_report::sweep::PAGE
+        ))?;
+        for (c, held, stopped, of) in &s.controllers {
+            crate::output::line(format_args!(
+                "  {c:<40} {target} on {held} of {of}, {stopped} stopped early"
+            ))?;
+        }
     }
     if let Some(c) = &claims {
         crate::output::line(format_args!("the papers:"))?;

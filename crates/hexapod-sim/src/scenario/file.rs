@@ -54,6 +54,9 @@ pub struct ScenarioFile {
     pub faults: Vec<FaultFile>,
     /// A supervisor between the controller and the drives.
     pub supervisor: Option<SupervisorFile>,
+    /// The draws of a sweep (read by `crate::sweep`; a single run ignores it
+    /// and runs the nominal plant).
+    pub sweep: Option<toml::Table>,
 }
 
 /// `[[faults]]`.
@@ -250,6 +253,8 @@ pub struct PayloadFile {
     pub com_m: Option<[f64; 3]>,
     /// Moments of inertia about the centre of mass [kg·m²]; default the model's.
     pub inertia_kg_m2: Option<[f64; 3]>,
+    /// Factor on that inertia [-]; default 1.
+    pub inertia_scale: Option<f64>,
 }
 
 /// `[plant.friction]`: the plant's friction where it differs from the model's.
@@ -266,6 +271,9 @@ pub struct PlantFrictionFile {
     pub stribeck_velocity_m_s: Option<f64>,
     /// Sign regularization [m/s]; default the model's.
     pub smoothing_m_s: Option<f64>,
+    /// Factor on every force coefficient (Coulomb, static, viscous) [-];
+    /// default 1.
+    pub scale: Option<f64>,
     /// Relative drift amplitude; default 0.
     pub drift_amplitude: Option<f64>,
     /// Drift period [s]; default 1.

@@ -185,6 +185,7 @@ pub(super) fn validate(
         viscous_n_s_m: 0.0,
         smoothing_m_s: 0.0,
     }; 6];
+    let scale = ck.non_negative("plant.friction.scale", fr.scale.unwrap_or(1.0))?;
     for (joint, leg) in joints.iter_mut().zip(model.legs()) {
         let m = leg.friction;
         let coulomb_n = ck.non_negative(
@@ -212,6 +213,9 @@ pub(super) fn validate(
                 fr.smoothing_m_s.unwrap_or(m.smoothing_m_s),
             )?,
         };
+        joint.coulomb_n *= scale;
+        joint.static_n *= scale;
+        joint.viscous_n_s_m *= scale;
     }
     let drift_amplitude = ck.non_negative(
         "plant.friction.drift_amplitude",
@@ -643,7 +647,10 @@ fn payloads(
                 Matrix3::from_diagonal(&Vector3::from(d))
             }
             None => base.inertia_com_kg_m2,
-        };
+        } * ck.positive(
+            &format!("{key}.inertia_scale"),
+            p.inertia_scale.unwrap_or(1.0),
+        )?;
         let body = RigidInertia {
             mass_kg: p.mass_kg.unwrap_or(base.mass_kg),
             com_m: match p.com_m {
