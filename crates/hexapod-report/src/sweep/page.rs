@@ -85,6 +85,15 @@ fn linear(values: &[f64]) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A tick's label: the value, or 10 to it on a log axis.
+fn tick(log: bool, v: f64) -> String {
+    if log {
+        format!("{:.0e}", 10f64.powf(v))
+    } else {
+        format!("{v:.3}")
+    }
+}
+
 fn plot_err(path: &str, e: impl std::fmt::Display) -> ReportError {
     ReportError::Plot {
         path: path.into(),
@@ -137,13 +146,7 @@ fn scatter(
                 .y_label_area_size(70)
                 .build_cartesian_2d(xlo..xhi, ylo..yhi)
                 .map_err(|e| plot_err(&file, e))?;
-            let ylabel = |v: &f64| {
-                if log {
-                    format!("{:.0e}", 10f64.powf(*v))
-                } else {
-                    format!("{v:.3}")
-                }
-            };
+            let ylabel = |v: &f64| tick(log, *v);
             chart
                 .configure_mesh()
                 .y_desc(name)
@@ -211,13 +214,7 @@ fn histogram(groups: &[(String, Vec<&Row>)], k: usize) -> Result<String, ReportE
                 .y_label_area_size(40)
                 .build_cartesian_2d(lo..hi, 0..top + 1)
                 .map_err(|e| plot_err(&file, e))?;
-            let xlabel = |v: &f64| {
-                if log {
-                    format!("{:.0e}", 10f64.powf(*v))
-                } else {
-                    format!("{v:.3}")
-                }
-            };
+            let xlabel = |v: &f64| tick(log, *v);
             chart
                 .configure_mesh()
                 .x_desc(name)

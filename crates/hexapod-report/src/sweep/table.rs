@@ -27,6 +27,13 @@ fn column(name: &str, physical: Physical, required: bool, text: bool) -> Arc<Typ
     Arc::new(b.build().expect("a plain column builds"))
 }
 
+/// A column's values, `None` where an optional one has none.
+enum Column<'a> {
+    Int(Vec<i64>),
+    Double(Vec<Option<f64>>),
+    Text(Vec<Option<&'a str>>),
+}
+
 /// Write the rows of `draws` (in draw order, controllers in the scenario's
 /// order) to `path`.
 pub fn write_table(path: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), ReportError> {
@@ -61,92 +68,57 @@ pub fn write_table(path: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), 
         let mut writer =
             SerializedFileWriter::new(&mut bytes, schema, Default::default()).map_err(err)?;
         let mut group = writer.next_row_group().map_err(err)?;
-        // the columns in the schema's order, each written whole
-        let ints: [Vec<i64>; 2] = [
-            rows.iter().map(|r| r.draw as i64).collect(),
-            rows.iter().map(|r| r.seed as i64).collect(),
-        ];
-        for values in &ints {
+        // the columns in the schema's order, each written whole; an
+        // optional one as its present values and a level per row
+        let mut put = |values: Column| -> Result<(), ReportError> {
             let mut c = group
                 .next_column()
                 .map_err(err)?
                 .expect("a column per field");
-            c.typed::<Int64Type>()
-                .write_batch(values, None, None)
-                .map_err(err)?;
-            c.close().map_err(err)?;
-        }
-        let text = |values: Vec<Option<&str>>,
-                    group: &mut parquet::file::writer::SerializedRowGroupWriter<
-            '_,
-            &mut Vec<u8>,
-        >| {
-            let levels: Vec<i16> = values.iter().map(|v| v.is_some() as i16).collect();
-            let present: Vec<ByteArray> = values
-                .iter()
-                .flatten()
-                .map(|s| ByteArray::from(*s))
-                .collect();
-            let mut c = group
-                .next_column()
-                .map_err(err)?
-                .expect("a column per field");
-            c.typed::<ByteArrayType>()
-                .write_batch(&present, Some(&levels), None)
-                .map_err(err)?;
-            c.close().map_err(err)
-        };
-        let labels: Vec<ByteArray> = rows
-            .iter()
-            .map(|r| ByteArray::from(r.controller.as_str()))
-            .collect();
-        let mut c = group
-            .next_column()
-            .map_err(err)?
-            .expect("a column per field");
-        c.typed::<ByteArrayType>()
-            .write_batch(&labels, None, None)
+            match values {
+                Column::Int(v) => c.typed::<Int64Type>().write_batch(&v, None, None),
+                Column::Double(v) => {
+                    let w = c.typed::<DoubleType>();
+                    // a required column takes no levels
+                    let levels: Vec<i16> = v.iter().map(|x| x.is_some() as i16).collect();
+                    let levels = (w.get_descriptor().max_def_level() > 0).then_some(&levels[..]);
+                    let present: Vec<f64> = v.iter().flatten().copied().collect();
+                    w.write_batch(&present, levels, None)
+                }
+                Column::Text(v) => {
+                    let w = c.typed::<ByteArrayType>();
+                    let levels: Vec<i16> = v.iter().map(|x| x.is_some() as i16).collect();
+                    let levels = (w.get_descriptor().max_def_level() > 0).then_some(&levels[..]);
+                    let present: Vec<ByteArray> =
+                        v.iter().flatten().map(|s| ByteArray::from(*s)).collect();
+                    w.write_batch(&present, levels, None)
+                }
+            }
             .map_err(err)?;
-        c.close().map_err(err)?;
-        for k in 0..info.parameters.len() {
-            let values: Vec<f64> = rows.iter().map(|r| r.values[k]).collect();
-            let mut c = group
-                .next_column()
-                .map_err(err)?
-                .expect("a column per field");
-            c.typed::<DoubleType>()
-                .write_batch(&values, None, None)
-                .map_err(err)?;
-            c.close().map_err(err)?;
-        }
-        let numbers = |values: Vec<Option<f64>>,
-                       group: &mut parquet::file::writer::SerializedRowGroupWriter<
-            '_,
-            &mut Vec<u8>,
-        >| {
-            let levels: Vec<i16> = values.iter().map(|v| v.is_some() as i16).collect();
-            let present: Vec<f64> = values.iter().flatten().copied().collect();
-            let mut c = group
-                .next_column()
-                .map_err(err)?
-                .expect("a column per field");
-            c.typed::<DoubleType>()
-                .write_batch(&present, Some(&levels), None)
-                .map_err(err)?;
             c.close().map_err(err)
         };
-        for k in 0..FIGURES.len() {
-            numbers(rows.iter().map(|r| r.figures[k]).collect(), &mut group)?;
+        put(Column::Int(rows.iter().map(|r| r.draw as i64).collect()))?;
+        put(Column::Int(rows.iter().map(|r| r.seed as i64).collect()))?;
+        put(Column::Text(
+            rows.iter().map(|r| Some(r.controller.as_str())).collect(),
+        ))?;
+        for k in 0..info.parameters.len() {
+            put(Column::Double(
+                rows.iter().map(|r| Some(r.values[k])).collect(),
+            ))?;
         }
-        text(
+        for k in 0..FIGURES.len() {
+            put(Column::Double(rows.iter().map(|r| r.figures[k]).collect()))?;
+        }
+        put(Column::Text(
             rows.iter().map(|r| r.stop_kind.as_deref()).collect(),
-            &mut group,
-        )?;
-        text(
+        ))?;
+        put(Column::Text(
             rows.iter().map(|r| r.stopped.as_deref()).collect(),
-            &mut group,
-        )?;
-        numbers(rows.iter().map(|r| r.stopped_at_s).collect(), &mut group)?;
+        ))?;
+        put(Column::Double(
+            rows.iter().map(|r| r.stopped_at_s).collect(),
+        ))?;
         group.close().map_err(err)?;
         writer.close().map_err(err)?;
     }
