@@ -96,6 +96,11 @@ impl MemorySink {
         }
     }
 
+    /// The column names and every value, row after row.
+    pub fn into_parts(self) -> (Vec<String>, Vec<f64>) {
+        (self.columns, self.data)
+    }
+
     /// Row `r`.
     pub fn row(&self, r: usize) -> &[f64] {
         let n = self.columns.len();

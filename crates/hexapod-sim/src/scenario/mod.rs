@@ -144,6 +144,46 @@ impl Scenario {
         validate::validate(&file, path, text)
     }
 
+    /// Read a scenario file with some of its keys replaced: each override
+    /// is a key path (`duration_s`, `plant.friction.scale`,
+    /// `plant.payload[0].mass_kg`) and a TOML value, set in the file's text
+    /// before it is read, so that every override is checked like the file.
+    pub fn load_with(
+        path: impl AsRef<Path>,
+        overrides: &[(String, toml::Value)],
+    ) -> Result<Scenario, ScenarioError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        if overrides.is_empty() {
+            return Self::from_toml_str(&text, path);
+        }
+        let mut table: toml::Table = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            key: String::new(),
+            message: e.to_string(),
+        })?;
+        for (key, value) in overrides {
+            let invalid = |e: String| ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                key: key.clone(),
+                line: None,
+                value: value.to_string(),
+                expected: e,
+            };
+            let steps = crate::sweep::path::parse(key).map_err(&invalid)?;
+            crate::sweep::path::set_value(&mut table, &steps, value.clone()).map_err(invalid)?;
+        }
+        let text = toml::to_string(&table).map_err(|e| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            key: String::new(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
     /// The first (often the only) controller.
     pub fn controller(&self) -> &ControllerEntry {
         &self.controllers[0]

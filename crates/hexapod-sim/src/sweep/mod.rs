@@ -7,7 +7,7 @@
 //! on which machine or thread ran it, so a sweep splits into shards freely.
 
 pub mod distribution;
-mod path;
+pub(crate) mod path;
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -42,6 +42,16 @@ pub(crate) fn parse(path: &str) -> Result<Vec<Step>, String> {
 /// made when missing; an array element must already be there (the file
 /// names the nominal one).
 pub(crate) fn set(root: &mut toml::Table, steps: &[Step], value: f64) -> Result<(), String> {
+    set_value(root, steps, toml::Value::Float(value))
+}
+
+/// Set the value at `steps` in `root` (a number replaces a number, any
+/// other value what is there or nothing), making tables on the way.
+pub(crate) fn set_value(
+    root: &mut toml::Table,
+    steps: &[Step],
+    value: toml::Value,
+) -> Result<(), String> {
     let Some((Step::Key(first), rest)) = steps.split_first() else {
         return Err("a path starts with a key".to_string());
     };
@@ -54,15 +64,18 @@ fn set_key(
     at: &str,
     key: &str,
     rest: &[Step],
-    value: f64,
+    value: toml::Value,
 ) -> Result<(), String> {
     if rest.is_empty() {
-        return match table.get(key) {
-            None | Some(toml::Value::Float(_)) | Some(toml::Value::Integer(_)) => {
-                table.insert(key.to_string(), toml::Value::Float(value));
+        return match (table.get(key), &value) {
+            (Some(old @ toml::Value::Table(_)), _)
+            | (Some(old @ toml::Value::Boolean(_)), toml::Value::Float(_)) => {
+                Err(format!("`{at}` is a {}, not a number", old.type_str()))
+            }
+            _ => {
+                table.insert(key.to_string(), value);
                 Ok(())
             }
-            Some(other) => Err(format!("`{at}` is a {}, not a number", other.type_str())),
         };
     }
     let slot = table
@@ -75,7 +88,12 @@ fn set_key(
 }
 
 /// Follow `steps` from `slot` (reached by `at`); `steps` is not empty.
-fn set_in(slot: &mut toml::Value, at: &str, steps: &[Step], value: f64) -> Result<(), String> {
+fn set_in(
+    slot: &mut toml::Value,
+    at: &str,
+    steps: &[Step],
+    value: toml::Value,
+) -> Result<(), String> {
     let (step, rest) = steps.split_first().expect("set_key passes a step");
     match (step, slot) {
         (Step::Key(k), toml::Value::Table(t)) => set_key(t, &format!("{at}.{k}"), k, rest, value),
@@ -90,7 +108,7 @@ fn set_in(slot: &mut toml::Value, at: &str, steps: &[Step], value: f64) -> Resul
             })?;
             match (rest.is_empty(), next) {
                 (true, v @ (toml::Value::Float(_) | toml::Value::Integer(_))) => {
-                    *v = toml::Value::Float(value);
+                    *v = value;
                     Ok(())
                 }
                 (true, other) => Err(format!("`{here}` is a {}, not a number", other.type_str())),
