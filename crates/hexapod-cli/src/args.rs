@@ -34,6 +34,12 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Run a scenario's [sweep]: every draw of the plant through every controller, on all cores; a table (sweep.parquet) and a page (sweep.html).
     Sweep(SweepArgs),
+    /// Write the model in another program's format: `hexapod export mjcf MODEL`.
+    Export {
+        /// Which format.
+        #[command(subcommand)]
+        command: ExportCommand,
+    },
     /// Forward and inverse dynamics.
     Dynamics {
         /// Which direction.
@@ -198,4 +204,22 @@ pub struct MergeArgs {
     /// Folder for the joined table and page.
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// `hexapod export`.
+#[derive(Debug, Subcommand)]
+pub enum ExportCommand {
+    /// MuJoCo's MJCF: the platform a free body, the legs their chains, the
+    /// loops closed by equality constraints, a motor per actuated joint.
+    Mjcf(ExportArgs),
+}
+
+/// Options of `hexapod export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The model file (TOML).
+    pub model: PathBuf,
+    /// Write here instead of to standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use args::{Cli, Command, DynamicsCommand};
+use args::{Cli, Command, DynamicsCommand, ExportCommand};
 
 /// What a command reports back when it did not fail outright.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,6 +50,9 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(&a),
         Command::Reproduce(a) => commands::reproduce::run(&a),
         Command::Sweep(a) => commands::sweep::run(&a),
+        Command::Export { command } => match command {
+            ExportCommand::Mjcf(a) => commands::export::mjcf(&a),
+        },
         Command::Dynamics { command } => match command {
             DynamicsCommand::Forward(a) => commands::dynamics::forward(&a),
             DynamicsCommand::Inverse(a) => commands::dynamics::inverse(&a),

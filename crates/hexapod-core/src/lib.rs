@@ -32,6 +32,7 @@
 
 pub mod data;
 pub mod dynamics;
+pub mod export;
 pub mod input;
 pub mod kinematics;
 pub mod leg;

@@ -2,6 +2,7 @@
 
 pub mod check;
 pub mod dynamics;
+pub mod export;
 pub mod fk;
 pub mod ik;
 pub mod reproduce;

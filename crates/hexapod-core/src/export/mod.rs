@@ -1,0 +1,3 @@
+//! The model in other programs' formats.
+
+pub mod mjcf;
