@@ -34,6 +34,14 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Run a scenario's [sweep]: every draw of the plant through every controller, on all cores; a table (sweep.parquet) and a page (sweep.html).
     Sweep(SweepArgs),
+    /// Where the platform can go from a pose: travel along and about each axis
+    /// to the first limit (and which), the distance to the nearest parallel
+    /// singularity along each axis, the Jacobian's conditioning.
+    Workspace(WorkspaceArgs),
+    /// What the actuators must give: the exact worst-case force of each over a
+    /// box of accelerations at a pose (MODEL), or along a scenario's
+    /// reference (SCENARIO): peak and RMS force, speed, power, stroke.
+    Sizing(SizingArgs),
     /// Write the model in another program's format: `hexapod export mjcf MODEL`.
     Export {
         /// Which format.
@@ -222,4 +230,52 @@ pub struct ExportArgs {
     /// Write here instead of to standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+/// `hexapod workspace`.
+#[derive(Debug, Args)]
+pub struct WorkspaceArgs {
+    /// The model file (TOML).
+    pub model: PathBuf,
+    /// The pose's orientation, roll, pitch, yaw in degrees (Z-Y-X); default home's.
+    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
+    pub rpy_deg: Option<String>,
+    /// The pose's position [m] in {B}; default home's.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub at: Option<String>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `hexapod sizing`.
+#[derive(Debug, Args)]
+pub struct SizingArgs {
+    /// A model file, or a scenario file (one with a `model` key).
+    pub file: PathBuf,
+    /// Half-widths of the acceleration box about zero: a_x, a_y, a_z [m/s²],
+    /// α_x, α_y, α_z [rad/s²] in {B} (model files only).
+    #[arg(
+        long,
+        value_name = "AX,AY,AZ,WX,WY,WZ",
+        default_value = "5,5,5,10,10,10"
+    )]
+    pub acceleration: String,
+    /// The platform's twist during it: v [m/s], ω [rad/s] in {B} (model files only).
+    #[arg(
+        long,
+        value_name = "VX,VY,VZ,WX,WY,WZ",
+        default_value = "0,0,0,0,0,0",
+        allow_hyphen_values = true
+    )]
+    pub velocity: String,
+    /// The pose's orientation, roll, pitch, yaw in degrees; default home's (model files only).
+    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
+    pub rpy_deg: Option<String>,
+    /// The pose's position [m] in {B}; default home's (model files only).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub at: Option<String>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -50,6 +50,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(&a),
         Command::Reproduce(a) => commands::reproduce::run(&a),
         Command::Sweep(a) => commands::sweep::run(&a),
+        Command::Workspace(a) => commands::design::workspace(&a),
+        Command::Sizing(a) => commands::design::sizing(&a),
         Command::Export { command } => match command {
             ExportCommand::Mjcf(a) => commands::export::mjcf(&a),
         },

@@ -273,3 +273,78 @@ fn batch_commands_work_on_a_pus_machine() {
         "{err}"
     );
 }
+
+/// `workspace --json`: travel on all six axes with the limit at each end,
+/// the singularity distances; the ends of z are where a leg's range ends.
+#[test]
+fn workspace_gives_travel_with_its_limits() {
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/flight-sim-6-3.toml"
+    );
+    let out = hexapod(&["workspace", model, "--json"], "");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"] {
+        let [lo, hi] = [
+            v["travel"][key][0].as_f64().unwrap(),
+            v["travel"][key][1].as_f64().unwrap(),
+        ];
+        assert!(lo < 0.0 && hi > 0.0, "{key}: {lo} … {hi}");
+    }
+    assert_eq!(v["travel_limits"]["z_m"][1], "leg 1 at its maximum length");
+    // a 6-3 platform is singular at a quarter turn of yaw
+    let yaw = v["parallel_singularity_distance"]["yaw_rad"][1]
+        .as_f64()
+        .unwrap();
+    assert!((yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{yaw}");
+    let bad = hexapod(&["workspace", model, "--rpy-deg", "10,0"], "");
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr)
+        .contains("--rpy-deg 10,0: expected 3 numbers separated by commas, got 2"));
+    let out = hexapod(&["workspace", model, "--at", "0,0,2"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("the pose is not feasible: leg 1 at its maximum length"));
+}
+
+/// `sizing` of a model over an acceleration box and of a scenario's reference.
+#[test]
+fn sizing_of_a_model_and_of_a_scenario() {
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hexaglide.toml");
+    let out = hexapod(
+        &["sizing", model, "--json", "--acceleration", "2,2,2,0,0,0"],
+        "",
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["peak_force_n"].as_array().unwrap().len(), 6);
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/flight-sim-computed-torque-sine.toml"
+    );
+    let out = hexapod(&["sizing", scenario, "--json"], "");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = &v["actuators"][0];
+    // Wu & Gu's sine moves leg 1 at 1.32 m/s at most; its stroke stays inside 0.95–1.6 m
+    assert!(
+        (a["peak_speed_m_s"].as_f64().unwrap() - 1.318).abs() < 1e-3,
+        "{a}"
+    );
+    assert!(a["stroke_m"][0].as_f64().unwrap() > 0.95 && a["stroke_m"][1].as_f64().unwrap() < 1.6);
+    let bad = hexapod(&["sizing", model, "--acceleration", "1,1,1,1,1,x"], "");
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("`x` is not a finite number"));
+}

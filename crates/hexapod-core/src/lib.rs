@@ -30,6 +30,7 @@
 //! `math ← pose ← leg ← model ← data ← kinematics ← dynamics ← load`.
 //! - [`input`]: TOML parsing and range checks shared by the file readers.
 
+pub mod analysis;
 pub mod data;
 pub mod dynamics;
 pub mod export;

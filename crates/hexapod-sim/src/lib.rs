@@ -17,6 +17,7 @@ pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod sensor;
+pub mod sizing;
 pub mod stop;
 pub mod summary;
 pub mod supervisor;

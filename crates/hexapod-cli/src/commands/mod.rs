@@ -1,6 +1,7 @@
 //! One file per subcommand.
 
 pub mod check;
+pub mod design;
 pub mod dynamics;
 pub mod export;
 pub mod fk;

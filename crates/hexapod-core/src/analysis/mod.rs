@@ -1,0 +1,121 @@
+//! Design analysis: what poses a machine can take and what its actuators
+//! must give, computed from the exact kinematics and dynamics.
+//!
+//! A pose is feasible when every leg reaches it (a PUS link outside its
+//! serial-singularity margin), every actuated joint is inside its range, and
+//! the Jacobian's determinant has the sign it has at home (no parallel
+//! singularity crossed: the platform cannot get to the other side of one
+//! without losing control). `limit_at` says which limit a pose breaks first.
+//!
+//! - [`travel`]: from a pose, along an axis of {B} or about one through the
+//!   {P} origin, how far until the first limit, and which.
+//! - [`singularity`]: the distance along a direction to the nearest parallel
+//!   singularity, and (UPS) the determinant along a line as a polynomial.
+//! - [`sizing`]: the exact worst-case actuator forces over a box of
+//!   accelerations at a state.
+
+pub mod singularity;
+pub mod sizing;
+pub mod travel;
+
+use std::fmt;
+
+use crate::data::Data;
+use crate::kinematics::{inverse_position, out_of_range};
+use crate::leg::{LegError, LegKind};
+use crate::model::Model;
+use crate::pose::Pose;
+
+/// The limit a pose breaks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limit {
+    /// Leg `leg` (0-based) at the lower end of its range.
+    JointMin {
+        /// The leg, 0-based.
+        leg: usize,
+        /// Whether its joint is a slider on a rail (PUS) rather than a leg that changes length.
+        slider: bool,
+    },
+    /// Leg `leg` at the upper end of its range.
+    JointMax {
+        /// The leg, 0-based.
+        leg: usize,
+        /// As for [`Limit::JointMin`].
+        slider: bool,
+    },
+    /// Leg `leg` cannot reach the platform joint (PUS: further than its link).
+    Unreachable {
+        /// The leg, 0-based.
+        leg: usize,
+    },
+    /// Leg `leg`'s link within the model's margin of its serial singularity.
+    SerialSingularity {
+        /// The leg, 0-based.
+        leg: usize,
+    },
+    /// The Jacobian's determinant changes sign: a parallel singularity.
+    ParallelSingularity,
+}
+
+impl fmt::Display for Limit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Limit::JointMin { leg, slider: false } => {
+                write!(f, "leg {} at its minimum length", leg + 1)
+            }
+            Limit::JointMax { leg, slider: false } => {
+                write!(f, "leg {} at its maximum length", leg + 1)
+            }
+            Limit::JointMin { leg, slider: true } => {
+                write!(f, "slider {} at the start of its rail", leg + 1)
+            }
+            Limit::JointMax { leg, slider: true } => {
+                write!(f, "slider {} at the end of its rail", leg + 1)
+            }
+            Limit::Unreachable { leg } => {
+                write!(f, "leg {} cannot reach the platform joint", leg + 1)
+            }
+            Limit::SerialSingularity { leg } => {
+                write!(f, "link {} at its serial singularity margin", leg + 1)
+            }
+            Limit::ParallelSingularity => write!(f, "parallel singularity"),
+        }
+    }
+}
+
+/// The determinant of the Jacobian in `data` (after position kinematics).
+pub fn jacobian_determinant(data: &Data) -> f64 {
+    data.jacobian.determinant()
+}
+
+/// The sign of the Jacobian's determinant at home (+1 or −1).
+pub fn home_sign(model: &Model, data: &mut Data) -> f64 {
+    match inverse_position(model, data, model.home()) {
+        Ok(_) => jacobian_determinant(data).signum(),
+        Err(_) => 1.0,
+    }
+}
+
+/// The first limit `pose` breaks, or `None` when it is feasible; `sign` is
+/// [`home_sign`]. Allocates nothing.
+pub fn limit_at(model: &Model, data: &mut Data, pose: &Pose, sign: f64) -> Option<Limit> {
+    if let Err(e) = inverse_position(model, data, pose) {
+        return Some(match e.error {
+            LegError::SerialSingularity { .. } => Limit::SerialSingularity { leg: e.leg },
+            _ => Limit::Unreachable { leg: e.leg },
+        });
+    }
+    if let Some((leg, q)) = out_of_range(model, data) {
+        let slider = matches!(model.legs()[leg].kind, LegKind::Pus(_));
+        let r = model.legs()[leg].range;
+        return Some(if (q - r.min_m).abs() <= (q - r.max_m).abs() {
+            Limit::JointMin { leg, slider }
+        } else {
+            Limit::JointMax { leg, slider }
+        });
+    }
+    if jacobian_determinant(data) * sign <= 0.0 {
+        return Some(Limit::ParallelSingularity);
+    }
+    None
+}

@@ -1,0 +1,198 @@
+//! Design analysis against answers found another way: travel against
+//! bisection on each leg's own length, the UPS determinant along a line
+//! against its cubic, worst-case forces against every corner of the box.
+
+use hexapod_core::analysis::singularity::{distance_along, ups_determinant_polynomial};
+use hexapod_core::analysis::sizing::peak_forces;
+use hexapod_core::analysis::travel::{travel, Axis};
+use hexapod_core::analysis::Limit;
+use hexapod_core::dynamics::{self, FrictionMode};
+use hexapod_core::kinematics::inverse_position;
+use hexapod_core::{Model, Pose, TaskVector};
+use nalgebra::Vector3;
+
+fn shipped(name: &str) -> Model {
+    Model::load(format!(
+        "{}/../../models/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+/// Along z from home every leg of the flight simulator lengthens alike:
+/// travel ends where the first leg reaches its maximum (up) or minimum
+/// (down), found here by bisecting each leg's own length.
+#[test]
+fn travel_along_z_ends_where_a_leg_reaches_its_range_end() {
+    let m = shipped("flight-sim-6-3");
+    let mut d = m.make_data();
+    let [down, up] = travel(&m, &mut d, m.home(), Axis::Z);
+    let length = |d: &mut hexapod_core::Data, z: f64, k: usize| {
+        inverse_position(&m, d, &Axis::Z.moved(m.home(), z)).unwrap()[k]
+    };
+    let solve = |d: &mut hexapod_core::Data, target: f64, k: usize, mut lo: f64, mut hi: f64| {
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if (length(d, mid, k) - target) * (length(d, lo, k) - target) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let r = m.legs()[0].range;
+    let top = (0..6)
+        .map(|k| solve(&mut d, r.max_m, k, 0.0, 1.0))
+        .fold(f64::INFINITY, f64::min);
+    let bottom = (0..6)
+        .map(|k| solve(&mut d, r.min_m, k, -1.0, 0.0))
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!((up.at - top).abs() < 1e-9, "{} vs {top}", up.at);
+    assert!((down.at - bottom).abs() < 1e-9, "{} vs {bottom}", down.at);
+    assert!(
+        matches!(up.limit, Some(Limit::JointMax { slider: false, .. })),
+        "{:?}",
+        up.limit
+    );
+    assert!(
+        matches!(down.limit, Some(Limit::JointMin { slider: false, .. })),
+        "{:?}",
+        down.limit
+    );
+    assert_eq!(
+        up.limit
+            .unwrap()
+            .to_string()
+            .split(' ')
+            .skip(2)
+            .collect::<Vec<_>>()
+            .join(" "),
+        "at its maximum length"
+    );
+}
+
+/// Every axis of every machine: the end is feasible, a hair beyond is not,
+/// and the limit named is the one found there.
+#[test]
+fn every_travel_end_is_the_edge_of_the_feasible_poses() {
+    use hexapod_core::analysis::{home_sign, limit_at};
+    for name in ["flight-sim-6-3", "hexaslide", "hexaglide"] {
+        let m = shipped(name);
+        let mut d = m.make_data();
+        let sign = home_sign(&m, &mut d);
+        for axis in Axis::ALL {
+            for end in travel(&m, &mut d, m.home(), axis) {
+                let Some(limit) = end.limit else { continue };
+                let inside = axis.moved(m.home(), end.at * (1.0 - 1e-9));
+                let beyond = axis.moved(m.home(), end.at + end.at.signum() * 1e-9);
+                assert_eq!(limit_at(&m, &mut d, &inside, sign), None, "{name} {axis:?}");
+                assert_eq!(
+                    limit_at(&m, &mut d, &beyond, sign),
+                    Some(limit),
+                    "{name} {axis:?}"
+                );
+            }
+        }
+    }
+}
+
+/// The UPS determinant along a line at a fixed (tilted) orientation is a
+/// cubic: the interpolated degree-4 to 6 coefficients vanish, and the
+/// nearest sign change found by search is the cubic's nearest root.
+#[test]
+fn ups_determinant_along_a_line_is_a_cubic_whose_root_the_search_finds() {
+    let m = shipped("flight-sim-6-3");
+    let tilted = Pose::from_rpy(
+        Vector3::new(0.02, -0.01, 1.05),
+        Vector3::new(0.1, -0.2, 0.3),
+    );
+    // downwards the platform meets the base's plane, where it is singular
+    for dir in [-Vector3::z(), Vector3::new(0.3, -0.5, -0.8).normalize()] {
+        let c = ups_determinant_polynomial(&m, &tilted, &dir).unwrap();
+        let big = c.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        for (k, ck) in c.iter().enumerate().skip(4) {
+            assert!(ck.abs() < 1e-9 * big, "c{k} = {ck:e} of {big:e}");
+        }
+        // the smallest positive root of c0 + c1 s + c2 s² + c3 s³ (here in
+        // units of 0.1 m, as interpolated: s in metres then)
+        let p = |s: f64| c[0] + s * (c[1] + s * (c[2] + s * c[3]));
+        let mut root = None;
+        let mut s = 0.0;
+        while s < 3.0 {
+            if p(s) * p(s + 1e-3) <= 0.0 {
+                let (mut lo, mut hi) = (s, s + 1e-3);
+                for _ in 0..100 {
+                    let mid = 0.5 * (lo + hi);
+                    if p(lo) * p(mid) <= 0.0 {
+                        hi = mid
+                    } else {
+                        lo = mid
+                    }
+                }
+                root = Some(lo);
+                break;
+            }
+            s += 1e-3;
+        }
+        let mut d = m.make_data();
+        let found = distance_along(&m, &mut d, &tilted, &dir, false, 3.0);
+        match (root, found) {
+            (Some(r), Some(f)) => assert!((r - f).abs() < 1e-9 && f > 0.5, "{r} vs {f}"),
+            other => panic!("expected a singularity within 3 m: {other:?}"),
+        }
+    }
+}
+
+/// The worst case over the box is attained at a corner, and no corner
+/// exceeds it: checked against all 64 corners through inverse dynamics.
+#[test]
+fn peak_forces_are_the_worst_corner_of_the_box() {
+    for name in ["flight-sim-6-3", "hexaslide", "hexaglide"] {
+        let m = shipped(name);
+        let mut d = m.make_data();
+        let pose = m
+            .home()
+            .perturbed(&TaskVector::new(0.01, -0.01, 0.005, 0.02, 0.01, -0.02));
+        let twist = TaskVector::new(0.1, 0.0, -0.05, 0.0, 0.2, 0.1);
+        let center = TaskVector::new(0.5, 0.0, 0.0, 0.0, 1.0, 0.0);
+        let half = TaskVector::new(5.0, 5.0, 5.0, 10.0, 10.0, 10.0);
+        let peaks = peak_forces(&m, &mut d, &pose, &twist, &center, &half).unwrap();
+        let none = TaskVector::zeros();
+        let mut worst = [0.0_f64; 6];
+        for corner in 0..64 {
+            let a = TaskVector::from_fn(|j, _| {
+                center[j]
+                    + if corner >> j & 1 == 1 {
+                        half[j]
+                    } else {
+                        -half[j]
+                    }
+            });
+            let f = dynamics::inverse(&m, &mut d, &pose, &twist, &a, &none, FrictionMode::Included)
+                .unwrap();
+            for i in 0..6 {
+                worst[i] = worst[i].max(f[i].abs());
+            }
+        }
+        for i in 0..6 {
+            assert!(
+                (peaks[i].force_n - worst[i]).abs() <= 1e-9 * worst[i],
+                "{name} {i}: {} vs {}",
+                peaks[i].force_n,
+                worst[i]
+            );
+            let f = dynamics::inverse(
+                &m,
+                &mut d,
+                &pose,
+                &twist,
+                &peaks[i].corner,
+                &none,
+                FrictionMode::Included,
+            )
+            .unwrap();
+            assert!((f[i].abs() - peaks[i].force_n).abs() <= 1e-9 * worst[i]);
+        }
+    }
+}
