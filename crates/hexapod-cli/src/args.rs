@@ -243,6 +243,10 @@ pub struct WorkspaceArgs {
     /// The pose's position [m] in {B}; default home's.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub at: Option<String>,
+    /// Relative accuracy of the constant-orientation workspace's volume (a
+    /// PUS machine takes seconds at 1e-4, a tenth of that at 1e-3).
+    #[arg(long, value_name = "REL", default_value_t = 1e-4)]
+    pub volume_tolerance: f64,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,

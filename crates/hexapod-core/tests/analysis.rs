@@ -196,3 +196,80 @@ fn peak_forces_are_the_worst_corner_of_the_box() {
         }
     }
 }
+
+/// The slice integrator on one spherical shell, whose line lengths are
+/// known in closed form: 4/3·π·(R³ − r³).
+#[test]
+fn slices_integrate_a_shell_to_its_volume() {
+    use hexapod_core::analysis::volume::{integrate, Bounds};
+    let (r, big) = (0.95, 1.6);
+    let mut length = |x: f64, z: f64| {
+        let rho2 = x * x + z * z;
+        let outer = (big * big - rho2).max(0.0).sqrt();
+        let inner = (r * r - rho2).max(0.0).sqrt();
+        2.0 * (outer - inner)
+    };
+    let b = Bounds {
+        min: Vector3::repeat(-big),
+        max: Vector3::repeat(big),
+    };
+    let v = integrate(&mut length, &b, 1e-6);
+    let exact = 4.0 / 3.0 * std::f64::consts::PI * (big.powi(3) - r.powi(3));
+    assert!((v / exact - 1.0).abs() < 1e-5, "{v} vs {exact}");
+}
+
+/// The constant-orientation workspace's volume by slices against a Monte
+/// Carlo estimate of 10⁷ samples, within four of its standard errors.
+#[test]
+fn workspace_volume_agrees_with_monte_carlo() {
+    use hexapod_core::analysis::volume::{bounds, volume};
+    use hexapod_core::analysis::{home_sign, limit_at};
+    for name in ["flight-sim-6-3", "hexaslide"] {
+        let m = shipped(name);
+        let mut d = m.make_data();
+        let rotation = m.home().rotation;
+        let v = volume(&m, &mut d, &rotation, 1e-5);
+        let b = bounds(&m, &rotation);
+        let sign = home_sign(&m, &mut d);
+        // a fixed low-discrepancy-free generator: SplitMix64
+        let mut state = 0x1234_5678_9abc_def0_u64;
+        let mut next = || {
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 10_000_000;
+        let mut hits = 0usize;
+        for _ in 0..n {
+            let p = Vector3::new(
+                b.min.x + (b.max.x - b.min.x) * next(),
+                b.min.y + (b.max.y - b.min.y) * next(),
+                b.min.z + (b.max.z - b.min.z) * next(),
+            );
+            if limit_at(
+                &m,
+                &mut d,
+                &Pose {
+                    position_m: p,
+                    rotation,
+                },
+                sign,
+            )
+            .is_none()
+            {
+                hits += 1;
+            }
+        }
+        let box_v = (b.max - b.min).product();
+        let frac = hits as f64 / n as f64;
+        let mc = box_v * frac;
+        let sigma = box_v * (frac * (1.0 - frac) / n as f64).sqrt();
+        eprintln!("{name}: slices {v:.6e} m³, Monte Carlo {mc:.6e} ± {sigma:.1e} m³");
+        assert!(
+            (v - mc).abs() < 4.0 * sigma,
+            "{name}: {v} vs {mc} ± {sigma}"
+        );
+    }
+}

@@ -56,6 +56,15 @@ pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
         bail!("the pose is not feasible: {limit}");
     }
     let condition = inverse_condition(&data, model.characteristic_length_m());
+    let tol = args.volume_tolerance;
+    if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+        bail!(
+            "--volume-tolerance {tol}: expected a relative accuracy between 0 and 1, such as 1e-4"
+        );
+    }
+    let clock = std::time::Instant::now();
+    let volume = hexapod_core::analysis::volume::volume(&model, &mut data, &pose.rotation, tol);
+    let volume_s = clock.elapsed().as_secs_f64();
     let mut travel_json = serde_json::Map::new();
     let mut limits_json = serde_json::Map::new();
     let mut singular_json = serde_json::Map::new();
@@ -103,6 +112,8 @@ pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
             "travel_limits": limits_json,
             "parallel_singularity_distance": singular_json,
             "inverse_condition": condition,
+            "volume_m3": volume,
+            "volume_relative_tolerance": tol,
             "characteristic_length_m": model.characteristic_length_m(),
         });
         crate::output::line(out)?;
@@ -121,6 +132,10 @@ pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
     for l in lines {
         crate::output::line(l)?;
     }
+    crate::output::line(format_args!(
+        "  constant-orientation workspace at this orientation: {volume:.6} m³ (to {tol:e}, in {:.3} s)",
+        volume_s
+    ))?;
     crate::output::line(format_args!(
         "  Jacobian: smallest over largest singular value {condition:.4} (rotations scaled by {:.4} m)",
         model.characteristic_length_m()

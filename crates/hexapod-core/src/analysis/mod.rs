@@ -17,6 +17,7 @@
 pub mod singularity;
 pub mod sizing;
 pub mod travel;
+pub mod volume;
 
 use std::fmt;
 
