@@ -102,6 +102,24 @@ pub fn same_n(args: &[(&str, &Rows)]) -> PyResult<(usize, bool)> {
     Ok((r.n, args.iter().all(|(_, r)| r.single)))
 }
 
+/// Every argument's rows (name, object, width), checked to have one row
+/// count: the rows, that count, and whether all were given as single rows.
+pub fn all_rows<const K: usize>(
+    py: Python<'_>,
+    args: [(&str, &Bound<'_, PyAny>, usize); K],
+) -> PyResult<([Rows; K], usize, bool)> {
+    let mut parsed = Vec::with_capacity(K);
+    for (name, obj, width) in args {
+        parsed.push(rows(py, name, obj, width)?);
+    }
+    let named: Vec<(&str, &Rows)> = args.iter().map(|a| a.0).zip(parsed.iter()).collect();
+    let (n, single) = same_n(&named)?;
+    let parsed: [Rows; K] = parsed
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("K rows for K arguments"));
+    Ok((parsed, n, single))
+}
+
 /// Why a row failed.
 #[derive(Debug, Clone)]
 pub struct RowError {

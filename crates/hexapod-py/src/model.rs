@@ -303,9 +303,10 @@ impl PyModel {
         errors: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nan = nan_mode(errors)?;
-        let p = batch::rows(py, "position", position, 3)?;
-        let q = batch::rows(py, "quaternion", quaternion, 4)?;
-        let (n, single) = batch::same_n(&[("position", &p), ("quaternion", &q)])?;
+        let ([p, q], n, single) = batch::all_rows(
+            py,
+            [("position", position, 3), ("quaternion", quaternion, 4)],
+        )?;
         let model = &self.model;
         let done = batch::run(py, model, &self.scratch, n, 6, |data, i, out| {
             let pose = pose(p.row(i), q.row(i))?;
@@ -328,9 +329,10 @@ impl PyModel {
         errors: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nan = nan_mode(errors)?;
-        let p = batch::rows(py, "position", position, 3)?;
-        let q = batch::rows(py, "quaternion", quaternion, 4)?;
-        let (n, single) = batch::same_n(&[("position", &p), ("quaternion", &q)])?;
+        let ([p, q], n, single) = batch::all_rows(
+            py,
+            [("position", position, 3), ("quaternion", quaternion, 4)],
+        )?;
         let model = &self.model;
         let done = batch::run(py, model, &self.scratch, n, 36, |data, i, out| {
             let pose = pose(p.row(i), q.row(i))?;
@@ -469,18 +471,16 @@ impl PyModel {
         errors: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nan = nan_mode(errors)?;
-        let p = batch::rows(py, "position", position, 3)?;
-        let q = batch::rows(py, "quaternion", quaternion, 4)?;
-        let v = batch::rows(py, "velocity", velocity, 3)?;
-        let w = batch::rows(py, "angular_velocity", angular_velocity, 3)?;
-        let f = batch::rows(py, "forces", forces, 6)?;
-        let (n, single) = batch::same_n(&[
-            ("position", &p),
-            ("quaternion", &q),
-            ("velocity", &v),
-            ("angular_velocity", &w),
-            ("forces", &f),
-        ])?;
+        let ([p, q, v, w, f], n, single) = batch::all_rows(
+            py,
+            [
+                ("position", position, 3),
+                ("quaternion", quaternion, 4),
+                ("velocity", velocity, 3),
+                ("angular_velocity", angular_velocity, 3),
+                ("forces", forces, 6),
+            ],
+        )?;
         let ef = optional(py, "external_force", external_force, 3, n, single)?;
         let em = optional(py, "external_moment", external_moment, 3, n, single)?;
         batch::same_n(&[
@@ -540,20 +540,17 @@ impl PyModel {
         errors: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nan = nan_mode(errors)?;
-        let p = batch::rows(py, "position", position, 3)?;
-        let q = batch::rows(py, "quaternion", quaternion, 4)?;
-        let v = batch::rows(py, "velocity", velocity, 3)?;
-        let w = batch::rows(py, "angular_velocity", angular_velocity, 3)?;
-        let a = batch::rows(py, "linear_acceleration", linear_acceleration, 3)?;
-        let al = batch::rows(py, "angular_acceleration", angular_acceleration, 3)?;
-        let (n, single) = batch::same_n(&[
-            ("position", &p),
-            ("quaternion", &q),
-            ("velocity", &v),
-            ("angular_velocity", &w),
-            ("linear_acceleration", &a),
-            ("angular_acceleration", &al),
-        ])?;
+        let ([p, q, v, w, a, al], n, single) = batch::all_rows(
+            py,
+            [
+                ("position", position, 3),
+                ("quaternion", quaternion, 4),
+                ("velocity", velocity, 3),
+                ("angular_velocity", angular_velocity, 3),
+                ("linear_acceleration", linear_acceleration, 3),
+                ("angular_acceleration", angular_acceleration, 3),
+            ],
+        )?;
         let ef = optional(py, "external_force", external_force, 3, n, single)?;
         let em = optional(py, "external_moment", external_moment, 3, n, single)?;
         batch::same_n(&[
@@ -610,20 +607,17 @@ impl PyModel {
         errors: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nan = nan_mode(errors)?;
-        let p = batch::rows(py, "position", position, 3)?;
-        let q = batch::rows(py, "quaternion", quaternion, 4)?;
-        let v = batch::rows(py, "velocity", velocity, 3)?;
-        let w = batch::rows(py, "angular_velocity", angular_velocity, 3)?;
-        let a = batch::rows(py, "linear_acceleration", linear_acceleration, 3)?;
-        let al = batch::rows(py, "angular_acceleration", angular_acceleration, 3)?;
-        let (n, single) = batch::same_n(&[
-            ("position", &p),
-            ("quaternion", &q),
-            ("velocity", &v),
-            ("angular_velocity", &w),
-            ("linear_acceleration", &a),
-            ("angular_acceleration", &al),
-        ])?;
+        let ([p, q, v, w, a, al], n, single) = batch::all_rows(
+            py,
+            [
+                ("position", position, 3),
+                ("quaternion", quaternion, 4),
+                ("velocity", velocity, 3),
+                ("angular_velocity", angular_velocity, 3),
+                ("linear_acceleration", linear_acceleration, 3),
+                ("angular_acceleration", angular_acceleration, 3),
+            ],
+        )?;
         let cols = self.model.layout().len();
         let model = &self.model;
         let done = batch::run(py, model, &self.scratch, n, 6 * cols, |data, i, out| {

@@ -239,3 +239,15 @@ fn the_supervisor_is_checked() {
         &["key `supervisor.braking_m_s2` = -3", "positive"],
     );
 }
+
+#[test]
+fn a_reference_through_a_parallel_singularity_is_refused() {
+    expect(
+        "reference_through_singularity",
+        &[
+            "key `trajectory`",
+            "past a parallel singularity",
+            "the sign it has at home",
+        ],
+    );
+}

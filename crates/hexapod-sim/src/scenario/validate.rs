@@ -427,8 +427,8 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
     })
 }
 
-/// The reference must be reachable by every leg and keep every joint inside
-/// its range for the whole run.
+/// The reference must be reachable by every leg, keep every joint inside
+/// its range and stay clear of parallel singularities for the whole run.
 fn check_reference_in_range(
     ck: &Ck,
     model: &Model,
@@ -436,6 +436,7 @@ fn check_reference_in_range(
     duration_s: f64,
 ) -> Result<(), ScenarioError> {
     let mut data = model.make_data();
+    let sign = hexapod_core::analysis::home_sign(model, &mut data);
     let step = RANGE_CHECK_STEP_S.max(duration_s / RANGE_CHECK_SAMPLES);
     let steps = (duration_s / step).ceil() as usize;
     for k in 0..=steps {
@@ -459,6 +460,15 @@ fn check_reference_in_range(
                     "a reference inside the joint range [{}, {}] m",
                     range.min_m, range.max_m
                 ),
+            ));
+        }
+        // a reference through a parallel singularity asks for forces no leg
+        // can give (the Jacobian's determinant changes sign from home's)
+        if data.jacobian.determinant() * sign <= 0.0 {
+            return Err(ck.invalid(
+                "trajectory",
+                format!("a pose at t = {t:.3} s past a parallel singularity"),
+                "a reference that keeps the Jacobian's determinant the sign it has at home",
             ));
         }
     }
