@@ -152,6 +152,33 @@ fn optional(
     }
 }
 
+/// The external force and moment rows (zeros where not given), one per
+/// row of `position`.
+fn wrench_rows(
+    py: Python<'_>,
+    force: Option<&Bound<'_, PyAny>>,
+    moment: Option<&Bound<'_, PyAny>>,
+    position: &Rows,
+) -> PyResult<(Rows, Rows)> {
+    let (n, single) = (position.n, position.single);
+    let ef = optional(py, "external_force", force, 3, n, single)?;
+    let em = optional(py, "external_moment", moment, 3, n, single)?;
+    batch::same_n(&[
+        ("position", position),
+        ("external_force", &ef),
+        ("external_moment", &em),
+    ])?;
+    Ok((ef, em))
+}
+
+fn friction_mode(friction: bool) -> FrictionMode {
+    if friction {
+        FrictionMode::Included
+    } else {
+        FrictionMode::Excluded
+    }
+}
+
 impl PyModel {
     fn wrap(model: Model) -> Self {
         let scratch = Mutex::new(model.make_data());
@@ -481,18 +508,8 @@ impl PyModel {
                 ("forces", forces, 6),
             ],
         )?;
-        let ef = optional(py, "external_force", external_force, 3, n, single)?;
-        let em = optional(py, "external_moment", external_moment, 3, n, single)?;
-        batch::same_n(&[
-            ("position", &p),
-            ("external_force", &ef),
-            ("external_moment", &em),
-        ])?;
-        let mode = if friction {
-            FrictionMode::Included
-        } else {
-            FrictionMode::Excluded
-        };
+        let (ef, em) = wrench_rows(py, external_force, external_moment, &p)?;
+        let mode = friction_mode(friction);
         let model = &self.model;
         let done = batch::run(py, model, &self.scratch, n, 6, |data, i, out| {
             let pose = pose(p.row(i), q.row(i))?;
@@ -551,18 +568,8 @@ impl PyModel {
                 ("angular_acceleration", angular_acceleration, 3),
             ],
         )?;
-        let ef = optional(py, "external_force", external_force, 3, n, single)?;
-        let em = optional(py, "external_moment", external_moment, 3, n, single)?;
-        batch::same_n(&[
-            ("position", &p),
-            ("external_force", &ef),
-            ("external_moment", &em),
-        ])?;
-        let mode = if friction {
-            FrictionMode::Included
-        } else {
-            FrictionMode::Excluded
-        };
+        let (ef, em) = wrench_rows(py, external_force, external_moment, &p)?;
+        let mode = friction_mode(friction);
         let model = &self.model;
         let done = batch::run(py, model, &self.scratch, n, 6, |data, i, out| {
             let pose = pose(p.row(i), q.row(i))?;

@@ -54,6 +54,63 @@ fn z_onto(u: &Vector3<f64>) -> UnitQuaternion<f64> {
     })
 }
 
+/// The actuated slide joint `legN_q` along the body's z, its coordinate
+/// hexapod's `q`, with a comment on the friction it leaves out.
+fn slide_joint(
+    w: &mut String,
+    indent: &str,
+    n: usize,
+    leg: &crate::model::Leg,
+    reflected_mass_kg: f64,
+    what: &str,
+) {
+    let _ = writeln!(
+        w,
+        "{indent}<!-- {what}; the drive's reflected mass as armature; viscous friction as damping (hexapod's Coulomb force with its Stribeck rise, a tanh of q̇/{} m/s, is not MuJoCo's frictionloss and is left out) -->",
+        num(leg.friction.smoothing_m_s)
+    );
+    let _ = writeln!(
+        w,
+        "{indent}<joint name=\"leg{n}_q\" type=\"slide\" axis=\"0 0 1\" range=\"{} {}\" armature=\"{}\" damping=\"{}\"/>",
+        num(leg.range.min_m),
+        num(leg.range.max_m),
+        num(reflected_mass_kg),
+        num(leg.friction.viscous_n_s_m)
+    );
+}
+
+/// The universal joint: hinges about the body's x, then its turned y.
+fn universal_joint(w: &mut String, indent: &str, n: usize) {
+    let _ = writeln!(
+        w,
+        "{indent}<joint name=\"leg{n}_u1\" type=\"hinge\" axis=\"1 0 0\"/>"
+    );
+    let _ = writeln!(
+        w,
+        "{indent}<joint name=\"leg{n}_u2\" type=\"hinge\" axis=\"0 1 0\"/>"
+    );
+}
+
+/// A slender body's inertia: centre `com_z_m` along its z, `transverse`
+/// about the axes across it, none to speak of about its own.
+fn slender_inertial(
+    w: &mut String,
+    indent: &str,
+    com_z_m: f64,
+    mass_kg: f64,
+    transverse_kg_m2: f64,
+) {
+    let _ = writeln!(
+        w,
+        "{indent}<inertial pos=\"0 0 {}\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
+        num(com_z_m),
+        num(mass_kg),
+        num(transverse_kg_m2),
+        num(transverse_kg_m2),
+        num(NEGLIGIBLE_INERTIA_KG_M2)
+    );
+}
+
 /// Why a model cannot be written as MJCF.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MjcfError {
@@ -162,7 +219,7 @@ pub fn mjcf(model: &Model) -> Result<String, MjcfError> {
     for (k, leg) in legs.iter().enumerate() {
         let n = k + 1;
         let a_home = home.position_m + rotation * leg.platform_joint_p_m;
-        let (min, max) = (leg.range.min_m, leg.range.max_m);
+        let min = leg.range.min_m;
         match &leg.kind {
             LegKind::Ups(ups) => {
                 let b = ups.base_joint_b_m;
@@ -175,22 +232,13 @@ pub fn mjcf(model: &Model) -> Result<String, MjcfError> {
                     v3(&b),
                     quat(&z_onto(&u))
                 );
-                let _ = writeln!(
+                universal_joint(w, "      ", n);
+                slender_inertial(
                     w,
-                    "      <joint name=\"leg{n}_u1\" type=\"hinge\" axis=\"1 0 0\"/>"
-                );
-                let _ = writeln!(
-                    w,
-                    "      <joint name=\"leg{n}_u2\" type=\"hinge\" axis=\"0 1 0\"/>"
-                );
-                let _ = writeln!(
-                    w,
-                    "      <inertial pos=\"0 0 {}\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
-                    num(lo.com_from_joint_m),
-                    num(lo.mass_kg),
-                    num(lo.transverse_inertia_kg_m2),
-                    num(lo.transverse_inertia_kg_m2),
-                    num(NEGLIGIBLE_INERTIA_KG_M2)
+                    "      ",
+                    lo.com_from_joint_m,
+                    lo.mass_kg,
+                    lo.transverse_inertia_kg_m2,
                 );
                 let _ = writeln!(
                     w,
@@ -198,27 +246,20 @@ pub fn mjcf(model: &Model) -> Result<String, MjcfError> {
                     num(min)
                 );
                 let _ = writeln!(w, "      <body name=\"leg{n}_upper\">");
-                let _ = writeln!(
+                slide_joint(
                     w,
-                    "        <!-- the leg length q; the rotor's reflected mass as armature; viscous friction as damping (hexapod's Coulomb force with its Stribeck rise, a tanh of q̇/{} m/s, is not MuJoCo's frictionloss and is left out) -->",
-                    num(leg.friction.smoothing_m_s)
+                    "        ",
+                    n,
+                    leg,
+                    ups.reflected_mass_kg,
+                    "the leg length q",
                 );
-                let _ = writeln!(
+                slender_inertial(
                     w,
-                    "        <joint name=\"leg{n}_q\" type=\"slide\" axis=\"0 0 1\" range=\"{} {}\" armature=\"{}\" damping=\"{}\"/>",
-                    num(min),
-                    num(max),
-                    num(ups.reflected_mass_kg),
-                    num(leg.friction.viscous_n_s_m)
-                );
-                let _ = writeln!(
-                    w,
-                    "        <inertial pos=\"0 0 {}\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
-                    num(-up.com_from_joint_m),
-                    num(up.mass_kg),
-                    num(up.transverse_inertia_kg_m2),
-                    num(up.transverse_inertia_kg_m2),
-                    num(NEGLIGIBLE_INERTIA_KG_M2)
+                    "        ",
+                    -up.com_from_joint_m,
+                    up.mass_kg,
+                    up.transverse_inertia_kg_m2,
                 );
                 let _ = writeln!(w, "        <geom type=\"capsule\" fromto=\"0 0 {} 0 0 0\" size=\"0.02\" rgba=\"0.8 0.5 0.2 1\"/>", num(-min * 0.6));
                 let _ = writeln!(w, "        <site name=\"leg{n}_end\" size=\"0.02\"/>");
@@ -250,18 +291,13 @@ pub fn mjcf(model: &Model) -> Result<String, MjcfError> {
                     v3(&rail.start_b_m),
                     quat(&slider_frame)
                 );
-                let _ = writeln!(
+                slide_joint(
                     w,
-                    "      <!-- the slider position q from the rail's start; the drive's reflected mass as armature; viscous friction as damping (hexapod's Coulomb force with its Stribeck rise, a tanh of q̇/{} m/s, is not MuJoCo's frictionloss and is left out) -->",
-                    num(leg.friction.smoothing_m_s)
-                );
-                let _ = writeln!(
-                    w,
-                    "      <joint name=\"leg{n}_q\" type=\"slide\" axis=\"0 0 1\" range=\"{} {}\" armature=\"{}\" damping=\"{}\"/>",
-                    num(min),
-                    num(max),
-                    num(pus.reflected_mass_kg),
-                    num(leg.friction.viscous_n_s_m)
+                    "      ",
+                    n,
+                    leg,
+                    pus.reflected_mass_kg,
+                    "the slider position q from the rail's start",
                 );
                 let _ = writeln!(
                     w,
@@ -280,22 +316,13 @@ pub fn mjcf(model: &Model) -> Result<String, MjcfError> {
                     "      <body name=\"leg{n}_link\" quat=\"{}\">",
                     quat(&link_frame)
                 );
-                let _ = writeln!(
+                universal_joint(w, "        ", n);
+                slender_inertial(
                     w,
-                    "        <joint name=\"leg{n}_u1\" type=\"hinge\" axis=\"1 0 0\"/>"
-                );
-                let _ = writeln!(
-                    w,
-                    "        <joint name=\"leg{n}_u2\" type=\"hinge\" axis=\"0 1 0\"/>"
-                );
-                let _ = writeln!(
-                    w,
-                    "        <inertial pos=\"0 0 {}\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
-                    num(link.com_from_slider_joint_m),
-                    num(link.mass_kg),
-                    num(link.transverse_inertia_kg_m2),
-                    num(link.transverse_inertia_kg_m2),
-                    num(NEGLIGIBLE_INERTIA_KG_M2)
+                    "        ",
+                    link.com_from_slider_joint_m,
+                    link.mass_kg,
+                    link.transverse_inertia_kg_m2,
                 );
                 let _ = writeln!(
                     w,

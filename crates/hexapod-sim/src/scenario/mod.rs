@@ -4,6 +4,7 @@
 
 mod error;
 pub mod file;
+pub(crate) mod path;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -63,6 +64,14 @@ impl ControllerEntry {
         }
         out.trim_matches('-').to_string()
     }
+}
+
+/// The text of a scenario file; the error names it.
+pub(crate) fn read_text(path: &Path) -> Result<String, ScenarioError> {
+    std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Limits that stop a run when passed; `None` means no limit.
@@ -130,11 +139,7 @@ impl Scenario {
     /// Read and validate a scenario file (its model path is relative to it).
     pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text, path)
+        Self::from_toml_str(&read_text(path)?, path)
     }
 
     /// Validate scenario TOML text; `path` names it and anchors the model path.
@@ -153,10 +158,7 @@ impl Scenario {
         overrides: &[(String, toml::Value)],
     ) -> Result<Scenario, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         if overrides.is_empty() {
             return Self::from_toml_str(&text, path);
         }
@@ -173,10 +175,16 @@ impl Scenario {
                 value: value.to_string(),
                 expected: e,
             };
-            let steps = crate::sweep::path::parse(key).map_err(&invalid)?;
-            crate::sweep::path::set_value(&mut table, &steps, value.clone()).map_err(invalid)?;
+            let steps = path::parse(key).map_err(&invalid)?;
+            path::set_value(&mut table, &steps, value.clone()).map_err(invalid)?;
         }
-        let text = toml::to_string(&table).map_err(|e| ScenarioError::Parse {
+        Self::from_table(&table, path)
+    }
+
+    /// The scenario a TOML table describes, read as if it were the file at
+    /// `path` (a file with keys set by path: overrides, a sweep's draws).
+    pub(crate) fn from_table(table: &toml::Table, path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = toml::to_string(table).map_err(|e| ScenarioError::Parse {
             path: path.to_path_buf(),
             key: String::new(),
             message: e.to_string(),

@@ -7,7 +7,6 @@
 //! on which machine or thread ran it, so a sweep splits into shards freely.
 
 pub mod distribution;
-pub(crate) mod path;
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -19,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 pub use distribution::Distribution;
 
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{path, Scenario, ScenarioError};
 use crate::{run_until, MemorySink, StopReason, Summary};
 
 /// The figures a sweep keeps of every run, in the table's order.
@@ -144,11 +143,7 @@ impl Sweep {
     /// Read a scenario file with a `[sweep]` table.
     pub fn load(path: impl AsRef<Path>) -> Result<Sweep, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text, path)
+        Self::from_toml_str(&crate::scenario::read_text(path)?, path)
     }
 
     /// A sweep from scenario TOML text; `path` names it and anchors the model.
@@ -337,12 +332,7 @@ impl Sweep {
             "name".into(),
             toml::Value::String(self.nominal.name.clone()),
         );
-        let text = toml::to_string(&table).map_err(|e| ScenarioError::Parse {
-            path: self.nominal.path.clone(),
-            key: String::new(),
-            message: e.to_string(),
-        })?;
-        Scenario::from_toml_str(&text, &self.nominal.path)
+        Scenario::from_table(&table, &self.nominal.path)
     }
 
     /// The draws of shard `index` of `count` (`k ≡ index mod count`).
