@@ -26,8 +26,15 @@ impl Model {
     pub fn from_toml_str(text: &str, source: impl AsRef<Path>) -> Result<Model, ModelError> {
         let source = source.as_ref();
         let file = validate::parse(text, source)?;
-        let model = validate::validate(&file, source)?;
+        let mut model = validate::validate(&file, source)?;
         check_home(&Checker::new(source), &model)?;
+        if model.passive_limits().is_some() {
+            let mut data = model.make_data();
+            let home = *model.home();
+            kinematics::inverse_position(&model, &mut data, &home).expect("home was just checked");
+            let axes = data.legs.map(|l| l.axis_b);
+            model.set_passive_axes(axes);
+        }
         Ok(model)
     }
 }

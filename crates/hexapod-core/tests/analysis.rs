@@ -219,15 +219,49 @@ fn slices_integrate_a_shell_to_its_volume() {
 }
 
 /// The constant-orientation workspace's volume by slices against a Monte
-/// Carlo estimate of 10⁷ samples, within four of its standard errors.
+/// Carlo estimate of 10⁷ samples, within four of its standard errors,
+/// with and without passive limits.
 #[test]
 fn workspace_volume_agrees_with_monte_carlo() {
     use hexapod_core::analysis::volume::{bounds, volume};
     use hexapod_core::analysis::{home_sign, limit_at};
-    for name in ["flight-sim-6-3", "hexaslide"] {
-        let m = shipped(name);
+    // the shipped machines, and with tight passive limits (cones and links
+    // that bind at these orientations: the edges found by their quadratics
+    // for UPS, bracketed for PUS and for the links)
+    let tight = |name: &str, extra: &str| {
+        let path = format!("{}/../../models/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap() + extra;
+        Model::from_toml_str(&text, &path).unwrap()
+    };
+    let cases = [
+        ("flight-sim-6-3", shipped("flight-sim-6-3"), [0.0; 3]),
+        ("hexaslide", shipped("hexaslide"), [0.0; 3]),
+        // lines along its rails, where the Jacobian is constant
+        ("hexaglide", shipped("hexaglide"), [0.0; 3]),
+        (
+            "flight-sim-6-3, 25° cones, 0.1 m legs",
+            tight(
+                "flight-sim-6-3",
+                "\n[passive_limits]\nbase_cone_deg = 25.0\nplatform_cone_deg = 25.0\nlink_radius_m = 0.1\n",
+            ),
+            [5.0, 5.0, 5.0],
+        ),
+        (
+            "hexaslide, 30° cones, 0.03 m links",
+            tight(
+                "hexaslide",
+                "\n[passive_limits]\nbase_cone_deg = 30.0\nplatform_cone_deg = 30.0\nlink_radius_m = 0.03\n",
+            ),
+            [0.0; 3],
+        ),
+    ];
+    for (name, m, rpy_deg) in cases {
         let mut d = m.make_data();
-        let rotation = m.home().rotation;
+        let rotation = Pose::from_rpy(
+            Vector3::zeros(),
+            Vector3::from(rpy_deg).map(f64::to_radians),
+        )
+        .rotation;
         let v = volume(&m, &mut d, &rotation, 1e-5);
         let b = bounds(&m, &rotation);
         let sign = home_sign(&m, &mut d);
@@ -272,4 +306,117 @@ fn workspace_volume_agrees_with_monte_carlo() {
             "{name}: {v} vs {mc} ± {sigma}"
         );
     }
+}
+
+/// The segments' distance against a dense search over both parameters,
+/// refined: never above it, and within its resolution.
+#[test]
+fn segment_distance_is_the_closest_approach() {
+    use hexapod_core::analysis::passive::segment_distance;
+    let mut state = 7_u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    for case in 0..300 {
+        let mut v = || Vector3::new(next(), next(), next());
+        let (p0, mut p1, q0, mut q1) = (v(), v(), v(), v());
+        // parallel and degenerate segments too
+        if case % 10 == 0 {
+            q1 = q0 + (p1 - p0) * 0.7;
+        }
+        if case % 17 == 0 {
+            p1 = p0;
+        }
+        let d = segment_distance(&p0, &p1, &q0, &q1);
+        let at = |s: f64, t: f64| ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t)).norm();
+        let n = 200;
+        let mut best = (f64::INFINITY, 0.0, 0.0);
+        for i in 0..=n {
+            for j in 0..=n {
+                let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+                let x = at(s, t);
+                if x < best.0 {
+                    best = (x, s, t);
+                }
+            }
+        }
+        assert!(
+            d <= best.0 + 1e-12,
+            "case {case}: {d} above the search's {}",
+            best.0
+        );
+        assert!(
+            best.0 - d < 2e-2,
+            "case {case}: {d} far below the search's {}",
+            best.0
+        );
+        // the minimum is attained: a point pair at distance d exists (refine the search)
+        let (mut s, mut t, mut h) = (best.1, best.2, 1.0 / n as f64);
+        for _ in 0..60 {
+            let mut moved = false;
+            for (ds, dt) in [(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)] {
+                let (s2, t2) = ((s + ds).clamp(0.0, 1.0), (t + dt).clamp(0.0, 1.0));
+                if at(s2, t2) < at(s, t) {
+                    (s, t) = (s2, t2);
+                    moved = true;
+                }
+            }
+            if !moved {
+                h *= 0.5;
+            }
+        }
+        let refined = at(s, t);
+        assert!(
+            d <= refined + 1e-12 && refined - d < 1e-7,
+            "case {case}: {d} vs refined {refined}"
+        );
+    }
+}
+
+/// Where travel ends at a joint's cone, the angle between the leg and the
+/// cone's axis — from the geometry of the model's legs, not from `Data` —
+/// is the cone's half-angle.
+#[test]
+fn travel_ends_at_the_cone_where_the_joint_angle_is_its_half_angle() {
+    use hexapod_core::leg::LegKind;
+    let m = shipped("flight-sim-6-3-limits");
+    let mut d = m.make_data();
+    let home = *m.home();
+    let leg_vector = |pose: &Pose, i: usize| {
+        let leg = &m.legs()[i];
+        let LegKind::Ups(u) = &leg.kind else {
+            unreachable!()
+        };
+        pose.position_m + pose.rotation * leg.platform_joint_p_m - u.base_joint_b_m
+    };
+    let mut seen = 0;
+    for axis in [Axis::Roll, Axis::Pitch] {
+        for end in travel(&m, &mut d, &home, axis) {
+            let Some(Limit::PlatformJointCone { leg }) = end.limit else {
+                continue;
+            };
+            let pose = axis.moved(&home, end.at);
+            // the cone's axis: the leg's direction at home, turning with the platform
+            let axis_p = home.rotation.inverse() * leg_vector(&home, leg).normalize();
+            let angle = (pose.rotation * axis_p).angle(&leg_vector(&pose, leg));
+            assert!(
+                (angle - 45f64.to_radians()).abs() < 1e-9,
+                "{axis:?} end {}: leg {} at {}°",
+                end.at,
+                leg + 1,
+                angle.to_degrees()
+            );
+            seen += 1;
+        }
+    }
+    assert!(seen >= 3, "the 45° platform cones stop roll and pitch");
+    // the same machine without its passive limits goes further
+    let free = shipped("flight-sim-6-3");
+    let mut df = free.make_data();
+    let [lo, hi] = travel(&free, &mut df, &home, Axis::Roll);
+    let [llo, lhi] = travel(&m, &mut d, &home, Axis::Roll);
+    assert!(lo.at < llo.at && hi.at > lhi.at);
 }

@@ -300,3 +300,19 @@ fn implausible_sizes_are_rejected() {
         &["key `legs.stroke_max_m` = 1e6", "at most 1e3 m"],
     );
 }
+
+#[test]
+fn passive_limits_are_checked() {
+    expect(
+        "passive_cone_too_wide",
+        &[
+            "key `passive_limits.base_cone_deg` = 180",
+            "between 0 and 180",
+        ],
+    );
+    expect(
+        "passive_negative_radius",
+        &["key `passive_limits.link_radius_m` = -0.02"],
+    );
+    expect("passive_unknown_key", &["link_radius_mm"]);
+}

@@ -251,3 +251,15 @@ fn a_reference_through_a_parallel_singularity_is_refused() {
         ],
     );
 }
+
+#[test]
+fn a_reference_past_a_joint_cone_is_refused() {
+    expect(
+        "reference_past_a_joint_cone",
+        &[
+            "key `trajectory`",
+            "platform joint at the edge of its cone",
+            "passive limits",
+        ],
+    );
+}

@@ -5,7 +5,9 @@
 //! serial-singularity margin), every actuated joint is inside its range, and
 //! the Jacobian's determinant has the sign it has at home (no parallel
 //! singularity crossed: the platform cannot get to the other side of one
-//! without losing control). `limit_at` says which limit a pose breaks first.
+//! without losing control). Where the model gives them, the passive joints'
+//! cones and the links' interference follow ([`passive`]). `limit_at` says
+//! which limit a pose breaks first.
 //!
 //! - [`travel`]: from a pose, along an axis of {B} or about one through the
 //!   {P} origin, how far until the first limit, and which.
@@ -14,6 +16,7 @@
 //! - [`sizing`]: the exact worst-case actuator forces over a box of
 //!   accelerations at a state.
 
+pub mod passive;
 pub mod singularity;
 pub mod sizing;
 pub mod travel;
@@ -56,6 +59,21 @@ pub enum Limit {
     },
     /// The Jacobian's determinant changes sign: a parallel singularity.
     ParallelSingularity,
+    /// Leg `leg`'s base joint (PUS: the joint on the slider) at the edge of its cone.
+    BaseJointCone {
+        /// The leg, 0-based.
+        leg: usize,
+    },
+    /// Leg `leg`'s platform joint at the edge of its cone.
+    PlatformJointCone {
+        /// The leg, 0-based.
+        leg: usize,
+    },
+    /// Two legs (0-based) closer than twice the links' radius.
+    LinkInterference {
+        /// The two legs, the lower first.
+        legs: (usize, usize),
+    },
 }
 
 impl fmt::Display for Limit {
@@ -80,6 +98,19 @@ impl fmt::Display for Limit {
                 write!(f, "link {} at its serial singularity margin", leg + 1)
             }
             Limit::ParallelSingularity => write!(f, "parallel singularity"),
+            Limit::BaseJointCone { leg } => {
+                write!(f, "leg {}'s base joint at the edge of its cone", leg + 1)
+            }
+            Limit::PlatformJointCone { leg } => {
+                write!(
+                    f,
+                    "leg {}'s platform joint at the edge of its cone",
+                    leg + 1
+                )
+            }
+            Limit::LinkInterference { legs: (a, b) } => {
+                write!(f, "legs {} and {} touching", a + 1, b + 1)
+            }
         }
     }
 }
@@ -118,5 +149,5 @@ pub fn limit_at(model: &Model, data: &mut Data, pose: &Pose, sign: f64) -> Optio
     if jacobian_determinant(data) * sign <= 0.0 {
         return Some(Limit::ParallelSingularity);
     }
-    None
+    passive::passive_limit(model, data)
 }

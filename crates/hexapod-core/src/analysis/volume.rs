@@ -7,8 +7,9 @@
 //! spherical shell about `bᵢ − R aᵢ` (two square roots); a PUS leg's slider
 //! reaches the ends of its rail and its link the serial margin where
 //! quadratics in y vanish; the UPS determinant is a cubic along the line
-//! (`singularity`), and a PUS determinant's sign changes are bracketed on a
-//! fine grid and bisected. Between consecutive boundary points the whole
+//! (`singularity`) and a UPS joint's cone edge a quadratic; a PUS
+//! determinant's sign changes, a PUS joint's cone and the links'
+//! interference are bracketed on a fine grid and bisected. Between consecutive boundary points the whole
 //! feasibility test decides, so `L` is exact to the roots' precision; the
 //! two outer integrals are adaptive Simpson quadratures to a relative
 //! tolerance.
@@ -56,6 +57,19 @@ pub fn bounds(model: &Model, rotation: &nalgebra::UnitQuaternion<f64>) -> Bounds
         max = max.inf(&hi);
     }
     Bounds { min, max }
+}
+
+impl Bounds {
+    /// The box with its axes reordered so that `axis` comes second: the
+    /// order [`integrate`] takes (its lines run along the second axis).
+    pub fn across(&self, axis: usize) -> Bounds {
+        let (i, j) = Line::across(axis);
+        let pick = |v: &Vector3<f64>| Vector3::new(v[i], v[axis], v[j]);
+        Bounds {
+            min: pick(&self.min),
+            max: pick(&self.max),
+        }
+    }
 }
 
 /// Real roots of `a y² + b y + c = 0`.
@@ -109,71 +123,134 @@ fn cubic(c: [f64; 4], out: &mut Vec<f64>) {
     }
 }
 
-/// The feasible length of the line along y at `(x, z)` between `y0` and
-/// `y1`, at `rotation`; `sign` is [`home_sign`]; `points` is scratch for
-/// the boundary points.
+/// A line along a coordinate axis of {B}: the points `origin + t·e_axis`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Line {
+    /// Which axis it runs along: 0 (x), 1 (y) or 2 (z).
+    pub axis: usize,
+    /// The point at `t = 0` (its coordinate along the axis is 0) [m].
+    pub origin: Vector3<f64>,
+}
+
+impl Line {
+    /// The line along `axis` through the point whose other two coordinates,
+    /// in the order x, y, z, are `u` and `v` [m].
+    pub fn along(axis: usize, u: f64, v: f64) -> Line {
+        let (i, j) = Line::across(axis);
+        let mut origin = Vector3::zeros();
+        origin[i] = u;
+        origin[j] = v;
+        Line { axis, origin }
+    }
+
+    /// The two axes across `axis`, in the order x, y, z.
+    pub fn across(axis: usize) -> (usize, usize) {
+        match axis {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
+        }
+    }
+
+    /// The point at `t` [m].
+    pub fn at(&self, t: f64) -> Vector3<f64> {
+        let mut p = self.origin;
+        p[self.axis] += t;
+        p
+    }
+}
+
+/// The feasible intervals `(t₀, t₁)` of `line` between `span.0` and
+/// `span.1`, at `rotation`, into `out`; `sign` is [`home_sign`]; `points`
+/// is scratch for the boundary points.
 #[allow(clippy::too_many_arguments)]
-pub fn line_length(
+pub fn line_intervals(
     model: &Model,
     data: &mut Data,
     rotation: &nalgebra::UnitQuaternion<f64>,
-    x: f64,
-    z: f64,
+    line: &Line,
     (y0, y1): (f64, f64),
     sign: f64,
     points: &mut Vec<f64>,
-) -> f64 {
+    out: &mut Vec<(f64, f64)>,
+) {
     points.clear();
+    out.clear();
     points.push(y0);
     points.push(y1);
+    let k = line.axis;
     let mut ups = true;
-    for leg in model.legs() {
+    let passive = model.passive_limits();
+    for (i, leg) in model.legs().iter().enumerate() {
         let ra = rotation * leg.platform_joint_p_m;
         match &leg.kind {
             LegKind::Ups(u) => {
-                let c = u.base_joint_b_m - ra;
-                let rho2 = (x - c.x).powi(2) + (z - c.z).powi(2);
+                // the leg L(t) = L₀ + t·e: its range is a shell, |L|² = r²
+                let l0 = line.origin + ra - u.base_joint_b_m;
+                let (le, l2) = (l0[k], l0.norm_squared());
                 for r in [leg.range.min_m, leg.range.max_m] {
-                    let h = r * r - rho2;
+                    let h = le * le - (l2 - r * r);
                     if h >= 0.0 {
-                        points.push(c.y - h.sqrt());
-                        points.push(c.y + h.sqrt());
+                        points.push(-le - h.sqrt());
+                        points.push(-le + h.sqrt());
+                    }
+                }
+                // a cone about n holds the leg where n·L ≥ cos θ·|L|: its
+                // edge is where (n·L)² = cos²θ·|L|²
+                if let Some(p) = passive {
+                    let cones = [
+                        (p.base_cone_rad, p.base_axes_b[i]),
+                        (p.platform_cone_rad, rotation * p.platform_axes_p[i]),
+                    ];
+                    for (cone, n) in cones {
+                        let Some(theta) = cone else { continue };
+                        let c2 = theta.cos().powi(2);
+                        let nl = n.dot(&l0);
+                        quadratic(
+                            n[k] * n[k] - c2,
+                            2.0 * (nl * n[k] - c2 * le),
+                            nl * nl - c2 * l2,
+                            points,
+                        );
                     }
                 }
             }
             LegKind::Pus(p) => {
                 ups = false;
-                // d(y) = x_i − A₀ = d0 + y·e_y
-                let d0 = Vector3::new(x, 0.0, z) + ra - p.rail.start_b_m;
+                // d(t) = x_i − A₀ = d0 + t·e
+                let d0 = line.origin + ra - p.rail.start_b_m;
                 let a = p.rail.direction_b;
                 let l = p.link_length_m;
-                // k(y) = (a·d)² − d·d + l² = ka y² + kb y + kc
-                let (ad0, ay) = (a.dot(&d0), a.y);
+                // k(t) = (a·d)² − d·d + l² = ka t² + kb t + kc
+                let (ad0, ae) = (a.dot(&d0), a[k]);
                 let (ka, kb, kc) = (
-                    ay * ay - 1.0,
-                    2.0 * (ad0 * ay - d0.y),
+                    ae * ae - 1.0,
+                    2.0 * (ad0 * ae - d0[k]),
                     ad0 * ad0 - d0.dot(&d0) + l * l,
                 );
                 let margin = (l * p.singularity_margin_rad.sin()).powi(2);
                 quadratic(ka, kb, kc - margin, points);
                 quadratic(ka, kb, kc, points);
-                // q(y) = q* ⇔ (q* − a·d)² = k(y): (q* − ad0 − ay y)² − k(y) = 0
+                // q(t) = q* ⇔ (q* − a·d)² = k(t): (q* − ad0 − ae t)² − k(t) = 0
                 for qs in [leg.range.min_m, leg.range.max_m] {
                     let e = qs - ad0;
-                    quadratic(ay * ay - ka, -2.0 * e * ay - kb, e * e - kc, points);
+                    quadratic(ae * ae - ka, -2.0 * e * ae - kb, e * e - kc, points);
                 }
             }
         }
     }
-    let at = |y: f64| Pose {
-        position_m: Vector3::new(x, y, z),
+    let at = |t: f64| Pose {
+        position_m: line.at(t),
         rotation: *rotation,
     };
-    // the determinant's sign changes: the UPS cubic, or a fine grid for PUS
+    let arms: [Vector3<f64>; 6] =
+        std::array::from_fn(|i| rotation * model.legs()[i].platform_joint_p_m);
+    let hold = |t: f64| legs_hold(model, &arms.map(|a| line.at(t) + a));
+    // the UPS determinant's sign changes: its cubic
     if ups {
         let r = rotation.to_rotation_matrix();
-        let det_n = |y: f64| {
-            let p = Vector3::new(x, y, z);
+        let det_n = |t: f64| {
+            let p = line.at(t);
             Matrix6::from_fn(|i, j| {
                 let leg = &model.legs()[i];
                 let LegKind::Ups(u) = &leg.kind else {
@@ -189,7 +266,7 @@ pub fn line_length(
             })
             .determinant()
         };
-        // the cubic through four values, in a local variable t = y − mid
+        // the cubic through four values, in a local variable s = (t − mid)/h
         let mid = 0.5 * (y0 + y1);
         let h = 0.5 * (y1 - y0).max(1e-3);
         let f = [
@@ -207,78 +284,245 @@ pub fn line_length(
                 *y = mid + h * *y;
             }
         }
-    } else {
-        // the PUS determinant is no polynomial: bracket its sign changes on
-        // a grid over each stretch where every other limit holds
+    }
+    // limits with no closed form along the line: the links' interference,
+    // traced (UPS); the PUS determinant and cones, bracketed
+    let interference = passive.is_some_and(|p| p.link_radius_m.is_some());
+    let pus_cones =
+        !ups && passive.is_some_and(|p| p.base_cone_rad.is_some() || p.platform_cone_rad.is_some());
+    // along rails parallel to the line the sliders all move with the
+    // platform and the Jacobian does not change: its sign is the midpoint's
+    let pus_constant = !ups
+        && model.legs().iter().all(|leg| match &leg.kind {
+            LegKind::Pus(p) => p.rail.direction_b[k].abs() >= 1.0 - 1e-12,
+            LegKind::Ups(_) => false,
+        });
+    let grid = (!ups && !pus_constant) || pus_cones || (!ups && interference);
+    let trace = ups && interference;
+    if grid || trace {
+        let bracketed = |l: super::Limit| {
+            use super::Limit::*;
+            match l {
+                LinkInterference { .. } => true,
+                ParallelSingularity | BaseJointCone { .. } | PlatformJointCone { .. } => !ups,
+                _ => false,
+            }
+        };
         points.retain(|y| y.is_finite() && *y >= y0 && *y <= y1);
         points.sort_by(f64::total_cmp);
-        let det = |data: &mut Data, y: f64| -> Option<f64> {
-            crate::kinematics::inverse_position(model, data, &at(y)).ok()?;
-            Some(data.jacobian.determinant())
-        };
-        let stretches: Vec<(f64, f64)> = points
-            .windows(2)
-            .filter(|w| w[1] > w[0])
-            .filter(|w| {
-                matches!(
-                    limit_at(model, data, &at(0.5 * (w[0] + w[1])), sign),
-                    None | Some(super::Limit::ParallelSingularity)
-                )
-            })
-            .map(|w| (w[0], w[1]))
-            .collect();
-        const GRID: usize = 32;
-        for (a, b) in stretches {
-            let mut last: Option<(f64, f64)> = None;
-            for k in 0..=GRID {
-                let y = a + (b - a) * k as f64 / GRID as f64;
-                let d = det(data, y);
-                if let (Some((yl, dl)), Some(d)) = (last, d) {
-                    if dl * d < 0.0 {
-                        let (mut lo, mut hi) = (yl, y);
-                        for _ in 0..60 {
-                            let m = 0.5 * (lo + hi);
-                            match det(data, m) {
-                                Some(dm) if dm * dl > 0.0 => lo = m,
-                                _ => hi = m,
-                            }
-                        }
-                        points.push(0.5 * (lo + hi));
-                    }
-                }
-                last = d.map(|d| (y, d));
+        let n = points.len();
+        for w in 0..n.saturating_sub(1) {
+            let (a, b) = (points[w], points[w + 1]);
+            if b <= a || !hold(0.5 * (a + b)) {
+                continue;
+            }
+            match limit_at(model, data, &at(0.5 * (a + b)), sign) {
+                None => {}
+                Some(l) if bracketed(l) => {}
+                Some(_) => continue,
+            }
+            if trace {
+                trace_clearance(model, data, &at, (a, b), points);
+            } else {
+                bracket_on_grid(model, data, &at, (a, b), sign, points);
             }
         }
     }
     points.retain(|y| y.is_finite() && *y >= y0 && *y <= y1);
     points.sort_by(f64::total_cmp);
-    let mut length = 0.0;
     for w in points.windows(2) {
         let (a, b) = (w[0], w[1]);
-        if b - a > 0.0 && limit_at(model, data, &at(0.5 * (a + b)), sign).is_none() {
-            length += b - a;
+        let m = 0.5 * (a + b);
+        if b - a > 0.0 && hold(m) && limit_at(model, data, &at(m), sign).is_none() {
+            match out.last_mut() {
+                Some(last) if last.1 == a => last.1 = b,
+                _ => out.push((a, b)),
+            }
         }
     }
-    length
 }
 
-/// Adaptive Simpson of `f` on `[a, b]` to relative tolerance `tol` of
-/// `scale` (at most `depth` halvings).
-fn simpson(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
-    // start from panels fine enough that no part of the set falls between
-    // the first samples (the workspace need not reach the box's centre)
-    const PANELS: usize = 24;
+/// Whether every leg reaches the platform joints `joints` (in {B}, [m]) and
+/// keeps its actuated joint in range (PUS: its link outside the serial
+/// margin) — the cheap part of [`limit_at`], which tells most stretches of a
+/// line apart without kinematics.
+fn legs_hold(model: &Model, joints: &[Vector3<f64>; 6]) -> bool {
+    model
+        .legs()
+        .iter()
+        .zip(joints)
+        .all(|(leg, x)| match &leg.kind {
+            LegKind::Ups(u) => leg.range.contains((x - u.base_joint_b_m).norm()),
+            LegKind::Pus(p) => {
+                let d = x - p.rail.start_b_m;
+                let ad = p.rail.direction_b.dot(&d);
+                let l = p.link_length_m;
+                let k = ad * ad - d.norm_squared() + l * l;
+                k >= (l * p.singularity_margin_rad.sin()).powi(2)
+                    && leg.range.contains(ad + p.branch * k.sqrt())
+            }
+        })
+}
+
+/// Points per stretch on which limits with no closed form are bracketed.
+const GRID: usize = 16;
+
+/// The changes of feasibility on `(a, b)` found on a grid of [`GRID`]
+/// points, each bisected to the last bit, pushed to `points`.
+fn bracket_on_grid(
+    model: &Model,
+    data: &mut Data,
+    at: &dyn Fn(f64) -> Pose,
+    (a, b): (f64, f64),
+    sign: f64,
+    points: &mut Vec<f64>,
+) {
+    let mut last: Option<(f64, bool)> = None;
+    for g in 0..=GRID {
+        let y = a + (b - a) * g as f64 / GRID as f64;
+        let ok = limit_at(model, data, &at(y), sign).is_none();
+        if let Some((yl, okl)) = last {
+            if ok != okl {
+                let (mut lo, mut hi) = (yl, y);
+                for _ in 0..60 {
+                    let m = 0.5 * (lo + hi);
+                    if (limit_at(model, data, &at(m), sign).is_none()) == okl {
+                        lo = m;
+                    } else {
+                        hi = m;
+                    }
+                }
+                points.push(0.5 * (lo + hi));
+            }
+        }
+        last = Some((y, ok));
+    }
+}
+
+/// The zeros of the legs' clearance on `(a, b)`, pushed to `points`. At a
+/// fixed orientation every point of a UPS leg moves at most as far as the
+/// platform, so two legs' distance changes at most twice as fast: a step of
+/// half the clearance's magnitude cannot cross a zero. Steps shorter than
+/// [`TRACE_RESOLUTION_M`] are taken at that length (a touch shorter than it
+/// may be missed); each sign change is bisected.
+fn trace_clearance(
+    model: &Model,
+    data: &mut Data,
+    at: &dyn Fn(f64) -> Pose,
+    (a, b): (f64, f64),
+    points: &mut Vec<f64>,
+) {
+    let clearance = |data: &mut Data, t: f64| -> f64 {
+        match crate::kinematics::inverse_position(model, data, &at(t)) {
+            Ok(_) => super::passive::link_clearance(model, data).map_or(f64::INFINITY, |c| c.0),
+            Err(_) => f64::NAN,
+        }
+    };
+    let mut t = a;
+    let mut c = clearance(data, t);
+    while t < b && c.is_finite() {
+        let next = (t + (0.5 * c.abs()).max(TRACE_RESOLUTION_M)).min(b);
+        let cn = clearance(data, next);
+        if !cn.is_finite() {
+            return;
+        }
+        if (cn < 0.0) != (c < 0.0) {
+            let (mut lo, mut hi) = (t, next);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if (clearance(data, m) < 0.0) == (c < 0.0) {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            points.push(0.5 * (lo + hi));
+        }
+        (t, c) = (next, cn);
+    }
+}
+
+/// The shortest step [m] of [`trace_clearance`].
+const TRACE_RESOLUTION_M: f64 = 1e-4;
+
+/// The feasible length [m] of `line` between `span.0` and `span.1` (see
+/// [`line_intervals`]); `intervals` is scratch.
+#[allow(clippy::too_many_arguments)]
+pub fn line_length(
+    model: &Model,
+    data: &mut Data,
+    rotation: &nalgebra::UnitQuaternion<f64>,
+    line: &Line,
+    span: (f64, f64),
+    sign: f64,
+    points: &mut Vec<f64>,
+    intervals: &mut Vec<(f64, f64)>,
+) -> f64 {
+    line_intervals(model, data, rotation, line, span, sign, points, intervals);
+    intervals.iter().map(|(a, b)| b - a).sum()
+}
+
+/// The axis the volume's lines run along: for PUS legs the coordinate axis
+/// nearest the rails' mean direction (along parallel rails the slider
+/// positions are linear in the line's parameter, and the Jacobian constant),
+/// y for UPS legs.
+pub fn line_axis(model: &Model) -> usize {
+    let mut mean = Vector3::zeros();
+    for leg in model.legs() {
+        match &leg.kind {
+            LegKind::Ups(_) => return 1,
+            LegKind::Pus(p) => mean += p.rail.direction_b.abs(),
+        }
+    }
+    mean.imax()
+}
+
+/// Panels every Simpson quadrature starts from: fine enough that no part of
+/// the set falls between the first samples (the workspace need not reach the
+/// box's centre).
+const PANELS: usize = 24;
+
+/// Which of the [`PANELS`] a quadrature takes: all in order, or the next
+/// one a shared counter hands out (threads sharing one quadrature).
+#[derive(Debug, Clone, Copy)]
+enum Panels<'a> {
+    All,
+    Shared(&'a std::sync::atomic::AtomicUsize),
+}
+
+/// Adaptive Simpson of `f` over the panels `panels` of `[a, b]` cut in
+/// [`PANELS`], to absolute tolerance `tol` over the whole (at most `depth`
+/// halvings).
+fn simpson(
+    f: &mut dyn FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    tol: f64,
+    depth: u32,
+    panels: Panels,
+) -> f64 {
     let h = (b - a) / PANELS as f64;
     let mut total = 0.0;
-    let mut fa = f(a);
-    for k in 0..PANELS {
+    let mut last: Option<(usize, f64)> = None;
+    loop {
+        let k = match panels {
+            Panels::All => last.map_or(0, |(k, _)| k + 1),
+            Panels::Shared(next) => next.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        };
+        if k >= PANELS {
+            return total;
+        }
         let (x0, x1) = (a + k as f64 * h, a + (k + 1) as f64 * h);
+        // the panel before's right end, when it was this thread's
+        let fa = match last {
+            Some((j, fb)) if j + 1 == k => fb,
+            _ => f(x0),
+        };
         let (fm, fb) = (f(0.5 * (x0 + x1)), f(x1));
         let whole = h / 6.0 * (fa + 4.0 * fm + fb);
         total += step(f, x0, x1, fa, fm, fb, whole, tol / PANELS as f64, depth);
-        fa = fb;
+        last = Some((k, fb));
     }
-    total
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -305,39 +549,84 @@ fn step(
         + step(f, m, b, fm, rm, fb, right, tol / 2.0, depth - 1)
 }
 
-/// The integral of a line length `length(x, z)` over the box's x and z: a
-/// volume [m³], to about `relative` of itself.
-pub fn integrate(length: &mut dyn FnMut(f64, f64) -> f64, b: &Bounds, relative: f64) -> f64 {
-    // a first coarse pass sets the absolute tolerance of the fine one
-    let mut pass = |tol_of: f64| {
-        let mut area = |z: f64| {
-            let mut line = |x: f64| length(x, z);
-            simpson(
-                &mut line,
-                b.min.x,
-                b.max.x,
-                tol_of * (b.max.x - b.min.x) * (b.max.y - b.min.y),
-                10,
-            )
-        };
+/// One pass of the double quadrature over the outer panels `panels`, to
+/// `tol_of` of the box's volume.
+fn pass(length: &mut dyn FnMut(f64, f64) -> f64, b: &Bounds, tol_of: f64, panels: Panels) -> f64 {
+    let w = b.max - b.min;
+    let mut area = |z: f64| {
+        let mut line = |x: f64| length(x, z);
         simpson(
-            &mut area,
-            b.min.z,
-            b.max.z,
-            tol_of * (b.max.x - b.min.x) * (b.max.y - b.min.y) * (b.max.z - b.min.z),
+            &mut line,
+            b.min.x,
+            b.max.x,
+            tol_of * w.x * w.y,
             10,
+            Panels::All,
         )
     };
-    let box_volume = (b.max - b.min).product();
-    let rough = pass(1e-3);
+    simpson(
+        &mut area,
+        b.min.z,
+        b.max.z,
+        tol_of * w.product(),
+        10,
+        panels,
+    )
+}
+
+/// The integral of a line length `length(x, z)` over the box's x and z
+/// (the lines along its y): a volume [m³], to about `relative` of itself.
+pub fn integrate(length: &mut dyn FnMut(f64, f64) -> f64, b: &Bounds, relative: f64) -> f64 {
+    // a first coarse pass sets the absolute tolerance of the fine one
+    let rough = pass(length, b, 1e-3, Panels::All);
     if rough <= 0.0 {
         return 0.0;
     }
-    pass(relative * rough / box_volume)
+    pass(
+        length,
+        b,
+        relative * rough / (b.max - b.min).product(),
+        Panels::All,
+    )
+}
+
+/// [`integrate`] on `threads` threads, each with the line length `make`
+/// gives it (its own scratch), each taking the next outer panel left (the
+/// workspace fills the box unevenly): the same quadrature, so the same
+/// result but for the order of the sum.
+pub fn integrate_parallel<F, L>(make: &F, b: &Bounds, relative: f64, threads: usize) -> f64
+where
+    F: Fn() -> L + Sync,
+    L: FnMut(f64, f64) -> f64,
+{
+    let threads = threads.clamp(1, PANELS);
+    let run = |tol_of: f64| -> f64 {
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        std::thread::scope(|s| {
+            let handles: Vec<_> = (0..threads)
+                .map(|_| {
+                    let next = &next;
+                    s.spawn(move || {
+                        let mut length = make();
+                        pass(&mut length, b, tol_of, Panels::Shared(next))
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("a quadrature thread does not panic"))
+                .sum()
+        })
+    };
+    let rough = run(1e-3);
+    if rough <= 0.0 {
+        return 0.0;
+    }
+    run(relative * rough / (b.max - b.min).product())
 }
 
 /// The volume [m³] of the constant-orientation workspace at `rotation`, to
-/// about `relative` of itself.
+/// about `relative` of itself, on every core.
 pub fn volume(
     model: &Model,
     data: &mut Data,
@@ -349,18 +638,24 @@ pub fn volume(
         return 0.0;
     }
     let sign = home_sign(model, data);
-    let mut points = Vec::with_capacity(64);
-    let mut length = |x: f64, z: f64| {
-        line_length(
-            model,
-            data,
-            rotation,
-            x,
-            z,
-            (b.min.y, b.max.y),
-            sign,
-            &mut points,
-        )
+    let axis = line_axis(model);
+    let make = || {
+        let mut data = model.make_data();
+        let mut points = Vec::with_capacity(64);
+        let mut intervals = Vec::with_capacity(16);
+        move |u: f64, v: f64| {
+            line_length(
+                model,
+                &mut data,
+                rotation,
+                &Line::along(axis, u, v),
+                (b.min[axis], b.max[axis]),
+                sign,
+                &mut points,
+                &mut intervals,
+            )
+        }
     };
-    integrate(&mut length, &b, relative)
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    integrate_parallel(&make, &b.across(axis), relative, threads)
 }

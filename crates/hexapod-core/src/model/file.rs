@@ -32,6 +32,8 @@ pub struct ModelFileOf<L> {
     pub platform: RigidBodyFile,
     /// The six legs.
     pub legs: L,
+    /// Optional limits of the passive joints and the links.
+    pub passive_limits: Option<PassiveLimitsFile>,
 }
 
 impl<L> ModelFileOf<L> {
@@ -44,6 +46,7 @@ impl<L> ModelFileOf<L> {
             home: self.home,
             platform: self.platform,
             legs: f(self.legs),
+            passive_limits: self.passive_limits,
         }
     }
 }
@@ -93,6 +96,22 @@ pub struct RigidBodyFile {
     pub inertia_kg_m2: [f64; 3],
     /// Products of inertia `[Ixy, Ixz, Iyz]` (tensor entries) [kg·m²]; default zero.
     pub products_of_inertia_kg_m2: Option<[f64; 3]>,
+}
+
+/// `[passive_limits]`: what the passive joints and the links allow, each
+/// key optional.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PassiveLimitsFile {
+    /// Half-angle of each base joint's cone [deg] (PUS: the joint on the
+    /// slider), about the leg's direction at home.
+    pub base_cone_deg: Option<f64>,
+    /// Half-angle of each platform joint's cone [deg], about the leg's
+    /// direction at home, fixed to the platform.
+    pub platform_cone_deg: Option<f64>,
+    /// Radius of every leg (PUS: link) as a cylinder [m]: two legs that do
+    /// not share a joint stay at least twice it apart.
+    pub link_radius_m: Option<f64>,
 }
 
 /// `[legs]`, one variant per kind.

@@ -10,6 +10,7 @@ pub mod file;
 pub mod inertia;
 pub mod layout;
 pub mod leg;
+pub mod passive;
 pub(crate) mod validate;
 
 use std::path::{Path, PathBuf};
@@ -21,6 +22,7 @@ pub use error::ModelError;
 pub use inertia::RigidInertia;
 pub use layout::{ParameterLayout, MAX_PARAMETERS};
 pub use leg::{BallScrew, Drive, JointFriction, JointRange, Leg, LinearMotor};
+pub use passive::PassiveLimits;
 
 use crate::pose::Pose;
 
@@ -76,6 +78,7 @@ pub struct Model {
     home: Pose,
     characteristic_length_m: f64,
     layout: ParameterLayout,
+    passive_limits: Option<PassiveLimits>,
 }
 
 impl Model {
@@ -161,6 +164,21 @@ impl Model {
     /// Jacobian: the RMS distance of the platform joints from the {P} origin [m].
     pub fn characteristic_length_m(&self) -> f64 {
         self.characteristic_length_m
+    }
+
+    /// The passive joints' cones and the links' radius, where the file gives them.
+    pub fn passive_limits(&self) -> Option<&PassiveLimits> {
+        self.passive_limits.as_ref()
+    }
+
+    /// Set the cones' axes to the legs' directions at home (`load.rs`, which
+    /// has the kinematics to find them).
+    pub(crate) fn set_passive_axes(&mut self, axes_b: [Vector3<f64>; LEGS]) {
+        let r = self.home.rotation_matrix();
+        if let Some(p) = self.passive_limits.as_mut() {
+            p.base_axes_b = axes_b;
+            p.platform_axes_p = axes_b.map(|a| r.transpose() * a);
+        }
     }
 
     /// Where each block of the regressor's parameter vector starts.

@@ -12,12 +12,12 @@ use crate::pose::Pose;
 
 use super::file::{
     BallScrewFile, DriveFile, FrictionFile, Kinds, LegBodyFile, LegsFile, LinearMotorFile,
-    ModelFile, ModelFileOf, PusLegsFile, RigidBodyFile, UpsLegsFile,
+    ModelFile, ModelFileOf, PassiveLimitsFile, PusLegsFile, RigidBodyFile, UpsLegsFile,
 };
 use super::inertia::{check_physical, InertiaDefect, RigidInertia};
 use super::layout::ParameterLayout;
 use super::leg::{BallScrew, Drive, JointFriction, JointRange, Leg, LinearMotor};
-use super::{Model, ModelError, LEGS, NEXT_MODEL_ID};
+use super::{Model, ModelError, PassiveLimits, LEGS, NEXT_MODEL_ID};
 
 /// Stribeck velocity assumed where the file gives no Stribeck rise [m/s]; it
 /// then multiplies a zero force and only shapes a regressor column.
@@ -137,6 +137,10 @@ pub(crate) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelErro
         ));
     }
     let layout = ParameterLayout::new(&legs);
+    let passive_limits = match &file.passive_limits {
+        Some(raw) => Some(passive_limits(&ck, raw, &legs)?),
+        None => None,
+    };
     Ok(Model {
         id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         name: file.name.clone(),
@@ -148,6 +152,58 @@ pub(crate) fn validate(file: &ModelFile, path: &Path) -> Result<Model, ModelErro
         home,
         characteristic_length_m,
         layout,
+        passive_limits,
+    })
+}
+
+/// `[passive_limits]`: cones of 0 to 180° (exclusive), a positive radius;
+/// the cones' axes are set from the home pose by `load.rs`.
+fn passive_limits(
+    ck: &Checker,
+    raw: &PassiveLimitsFile,
+    legs: &[Leg; LEGS],
+) -> Result<PassiveLimits, ModelError> {
+    let cone = |key: &str, deg: Option<f64>| -> Result<Option<f64>, ModelError> {
+        match deg {
+            None => Ok(None),
+            Some(d) if d.is_finite() && d > 0.0 && d < 180.0 => Ok(Some(d.to_radians())),
+            Some(d) => Err(ck.invalid(
+                key,
+                d,
+                "a half-angle in degrees between 0 and 180 (exclusive)",
+            )),
+        }
+    };
+    let base_cone_rad = cone("passive_limits.base_cone_deg", raw.base_cone_deg)?;
+    let platform_cone_rad = cone("passive_limits.platform_cone_deg", raw.platform_cone_deg)?;
+    let link_radius_m = match raw.link_radius_m {
+        None => None,
+        Some(r) => Some(ck.positive("passive_limits.link_radius_m", r)?),
+    };
+    // legs that share a joint centre (a 6-3 platform's pairs) touch there by design
+    let base_of = |leg: &Leg| match &leg.kind {
+        LegKind::Ups(u) => Some(u.base_joint_b_m),
+        LegKind::Pus(_) => None,
+    };
+    let mut pairs = Vec::new();
+    for i in 0..LEGS {
+        for j in i + 1..LEGS {
+            let same = |a: Vector3<f64>, b: Vector3<f64>| (a - b).norm() <= 1e-9;
+            let share_platform = same(legs[i].platform_joint_p_m, legs[j].platform_joint_p_m);
+            let share_base =
+                matches!((base_of(&legs[i]), base_of(&legs[j])), (Some(a), Some(b)) if same(a, b));
+            if !(share_platform || share_base) {
+                pairs.push((i, j));
+            }
+        }
+    }
+    Ok(PassiveLimits {
+        base_cone_rad,
+        platform_cone_rad,
+        link_radius_m,
+        base_axes_b: [Vector3::z(); LEGS],
+        platform_axes_p: [Vector3::z(); LEGS],
+        pairs,
     })
 }
 

@@ -428,7 +428,8 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
 }
 
 /// The reference must be reachable by every leg, keep every joint inside
-/// its range and stay clear of parallel singularities for the whole run.
+/// its range, stay clear of parallel singularities and (where the model
+/// gives them) inside its passive limits for the whole run.
 fn check_reference_in_range(
     ck: &Ck,
     model: &Model,
@@ -469,6 +470,13 @@ fn check_reference_in_range(
                 "trajectory",
                 format!("a pose at t = {t:.3} s past a parallel singularity"),
                 "a reference that keeps the Jacobian's determinant the sign it has at home",
+            ));
+        }
+        if let Some(limit) = hexapod_core::analysis::passive::passive_limit(model, &data) {
+            return Err(ck.invalid(
+                "trajectory",
+                format!("a pose at t = {t:.3} s with {limit}"),
+                "a reference inside the model's passive limits (joint cones, link clearance)",
             ));
         }
     }
