@@ -161,6 +161,10 @@ pub struct ReproduceArgs {
     /// Folder of the sweep files to run (skipped when it does not exist).
     #[arg(long, default_value = "sweeps")]
     pub sweeps: PathBuf,
+    /// Folder of the model files whose workspaces the report analyses
+    /// (skipped when it does not exist).
+    #[arg(long, default_value = "models")]
+    pub models: PathBuf,
     /// How much of each run timeseries.csv.gz keeps: at the plots' resolution
     /// by default, to keep the report small; every tick on request.
     #[arg(long, value_enum, default_value_t = Timeseries::Plots)]
@@ -243,10 +247,18 @@ pub struct WorkspaceArgs {
     /// The pose's position [m] in {B}; default home's.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub at: Option<String>,
-    /// Relative accuracy of the constant-orientation workspace's volume (a
-    /// PUS machine takes seconds at 1e-4, a tenth of that at 1e-3).
+    /// Relative accuracy of the constant-orientation workspace's volume
+    /// (tenths of a second at 1e-4).
     #[arg(long, value_name = "REL", default_value_t = 1e-4)]
     pub volume_tolerance: f64,
+    /// Also the distance to the nearest parallel singularity along this
+    /// direction of translation in {B} (normalized).
+    #[arg(long, value_name = "DX,DY,DZ", allow_hyphen_values = true)]
+    pub direction: Option<String>,
+    /// Draw the workspace's slices and orientation workspace (SVG) and
+    /// write workspace.json into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -273,6 +285,18 @@ pub struct SizingArgs {
         allow_hyphen_values = true
     )]
     pub velocity: String,
+    /// Half-widths of a box of twists about `--velocity`: v [m/s], ω
+    /// [rad/s]; the forces are then bounded (they are quadratic in the
+    /// twist) beside the largest reached at the box's corners (model files only).
+    #[arg(long, value_name = "VX,VY,VZ,WX,WY,WZ")]
+    pub velocity_box: Option<String>,
+    /// The envelope over the workspace: the worst case at rest over a grid
+    /// of N³ positions at the pose's orientation, on all cores (model files only).
+    #[arg(long, value_name = "N")]
+    pub envelope: Option<usize>,
+    /// Draw the envelope's map (SVG) into this folder (with `--envelope`).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// The pose's orientation, roll, pitch, yaw in degrees; default home's (model files only).
     #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
     pub rpy_deg: Option<String>,

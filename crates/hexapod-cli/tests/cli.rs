@@ -302,6 +302,57 @@ fn workspace_gives_travel_with_its_limits() {
         .as_f64()
         .unwrap();
     assert!((yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{yaw}");
+    assert!(v["largest_cube_half_side_m"].as_f64().unwrap() > 0.1);
+    assert!(v["largest_tilt_cone_rad"].as_f64().unwrap() > 0.5);
+    assert_eq!(v["volume_pieces"], 1);
+    assert_eq!(
+        v["orientation_workspace"]["max_tilt_rad"]
+            .as_array()
+            .unwrap()
+            .len(),
+        v["orientation_workspace"]["torsion_rad"]
+            .as_array()
+            .unwrap()
+            .len()
+    );
+    // along a direction, and the pictures into a folder
+    let dir = std::env::temp_dir().join(format!("hexapod-workspace-{}", std::process::id()));
+    let out = hexapod(
+        &[
+            "workspace",
+            model,
+            "--json",
+            "--direction",
+            "0,0,-2",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // straight down, the 6-3 platform is singular in the base plane, 1 m below
+    let down = v["parallel_singularity_along"]["distance_m"]
+        .as_f64()
+        .unwrap();
+    assert!((down - 1.0).abs() < 1e-9, "{down}");
+    for f in [
+        "slice-xy-3.svg",
+        "slice-xz.svg",
+        "orientation.svg",
+        "workspace.json",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    let bad = hexapod(&["workspace", model, "--direction", "0,0,0"], "");
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("--direction 0,0,0: expected a direction")
+    );
     let bad = hexapod(&["workspace", model, "--rpy-deg", "10,0"], "");
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr)
@@ -327,6 +378,44 @@ fn sizing_of_a_model_and_of_a_scenario() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["peak_force_n"].as_array().unwrap().len(), 6);
+    // a box of twists too, and the envelope over the workspace
+    let out = hexapod(
+        &[
+            "sizing",
+            model,
+            "--json",
+            "--acceleration",
+            "2,2,2,0,0,0",
+            "--velocity-box",
+            "0.5,0.5,0.5,0,0,0",
+            "--envelope",
+            "12",
+        ],
+        "",
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for i in 0..6 {
+        let at_rest = v["peak_force_n"][i].as_f64().unwrap();
+        let bound = w["velocity_box"]["force_bound_n"][i].as_f64().unwrap();
+        let reached = w["velocity_box"]["reached_at_corners_n"][i]
+            .as_f64()
+            .unwrap();
+        assert!(
+            reached <= bound && at_rest <= bound,
+            "leg {i}: {at_rest} {reached} {bound}"
+        );
+        assert!(w["envelope"]["peak_force_n"][i].as_f64().unwrap() >= at_rest * 0.5);
+    }
+    assert_eq!(w["envelope"]["positions"], 12 * 12 * 12);
+    let bad = hexapod(&["sizing", model, "--envelope", "1"], "");
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("--envelope 1: expected between 2 and 400")
+    );
     let scenario = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../scenarios/flight-sim-computed-torque-sine.toml"

@@ -420,3 +420,280 @@ fn travel_ends_at_the_cone_where_the_joint_angle_is_its_half_angle() {
     let [llo, lhi] = travel(&m, &mut d, &home, Axis::Roll);
     assert!(lo.at < llo.at && hi.at > lhi.at);
 }
+
+/// The piece of the workspace that holds home, where the answer is known:
+/// the Hexaglide's platform cannot rise through the plane of rails 1 and 3
+/// (z = 0), where all its joints and those two rails are coplanar and the
+/// Jacobian is singular — its determinant only touches zero there, without
+/// changing sign. So home's piece is the feasible set below z = 0, checked
+/// against 10⁷ samples.
+#[test]
+fn the_connected_volume_stops_at_a_singular_plane() {
+    use hexapod_core::analysis::volume::{bounds, connected_volume};
+    use hexapod_core::analysis::{home_sign, limit_at, relative_determinant};
+    let m = shipped("hexaglide");
+    let mut d = m.make_data();
+    let home = *m.home();
+    let v = connected_volume(&m, &mut d, &home, 1e-4);
+    assert_eq!(v.pieces, 2, "{v:?}");
+    let b = bounds(&m, &home.rotation);
+    let sign = home_sign(&m, &mut d);
+    let mut state = 0x5151_2020_7373_abcd_u64;
+    let mut next = || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    // the plane is singular wherever the legs reach it
+    let mut on_plane = 0;
+    for _ in 0..2000 {
+        let p = Vector3::new(
+            b.min.x + (b.max.x - b.min.x) * next(),
+            b.min.y + (b.max.y - b.min.y) * next(),
+            0.0,
+        );
+        let pose = Pose {
+            position_m: p,
+            rotation: home.rotation,
+        };
+        if inverse_position(&m, &mut d, &pose).is_ok() {
+            assert!(relative_determinant(&m, &d).abs() < 1e-12, "{p:?}");
+            on_plane += 1;
+        }
+    }
+    assert!(on_plane > 100);
+    let n = 10_000_000;
+    let (mut below, mut all) = (0usize, 0usize);
+    for _ in 0..n {
+        let p = Vector3::new(
+            b.min.x + (b.max.x - b.min.x) * next(),
+            b.min.y + (b.max.y - b.min.y) * next(),
+            b.min.z + (b.max.z - b.min.z) * next(),
+        );
+        let pose = Pose {
+            position_m: p,
+            rotation: home.rotation,
+        };
+        if limit_at(&m, &mut d, &pose, sign).is_none() {
+            all += 1;
+            below += usize::from(p.z < 0.0);
+        }
+    }
+    let box_v = (b.max - b.min).product();
+    let estimate = |hits: usize| {
+        let f = hits as f64 / n as f64;
+        (box_v * f, box_v * (f * (1.0 - f) / n as f64).sqrt())
+    };
+    let ((cb, sb), (ca, sa)) = (estimate(below), estimate(all));
+    eprintln!(
+        "hexaglide: home's piece {:.5} vs below the plane {cb:.5} ± {sb:.1e} m³; all {:.5} vs {ca:.5} ± {sa:.1e} m³",
+        v.connected_m3, v.all_m3
+    );
+    assert!((v.connected_m3 - cb).abs() < 4.0 * sb);
+    assert!((v.all_m3 - ca).abs() < 4.0 * sa);
+}
+
+/// A tilt towards azimuth 0 is a turn about y, towards 90° a turn about −x:
+/// the orientation workspace's largest tilts there are the travel's pitch
+/// and roll ends.
+#[test]
+fn tilts_along_the_axes_are_the_rotation_travel() {
+    use hexapod_core::analysis::home_sign;
+    use hexapod_core::analysis::region::max_tilt;
+    for name in ["flight-sim-6-3-limits", "hexaslide"] {
+        let m = shipped(name);
+        let mut d = m.make_data();
+        let home = *m.home();
+        let sign = home_sign(&m, &mut d);
+        let [_, pitch_hi] = travel(&m, &mut d, &home, Axis::Pitch);
+        let [roll_lo, _] = travel(&m, &mut d, &home, Axis::Roll);
+        let t0 = max_tilt(&m, &mut d, &home, 0.0, 0.0, sign);
+        let t90 = max_tilt(&m, &mut d, &home, std::f64::consts::FRAC_PI_2, 0.0, sign);
+        assert!(
+            (t0.tilt_rad - pitch_hi.at).abs() < 1e-9,
+            "{name}: {t0:?} vs {pitch_hi:?}"
+        );
+        assert!(
+            (t90.tilt_rad + roll_lo.at).abs() < 1e-9,
+            "{name}: {t90:?} vs {roll_lo:?}"
+        );
+        assert_eq!(t0.limit, pitch_hi.limit);
+    }
+}
+
+/// The largest cube and tilt cone are feasible throughout (10⁵ samples
+/// each inside them) and cannot grow: a slightly larger one has infeasible
+/// poses on its surface.
+#[test]
+fn the_largest_cube_and_cone_are_feasible_and_cannot_grow() {
+    use hexapod_core::analysis::region::{largest_cube, largest_tilt_cone, tilt_torsion};
+    use hexapod_core::analysis::{home_sign, limit_at};
+    let mut state = 99_u64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for name in ["flight-sim-6-3", "hexaslide", "hexaglide"] {
+        let m = shipped(name);
+        let mut d = m.make_data();
+        let home = *m.home();
+        let sign = home_sign(&m, &mut d);
+        let cube = largest_cube(&m, &mut d, &home, 25);
+        let h = cube.half_side_m;
+        assert!(
+            h > 0.05 && h < 1.0 && cube.limit.is_some(),
+            "{name}: {cube:?}"
+        );
+        let at = |p: Vector3<f64>| Pose {
+            position_m: p,
+            rotation: home.rotation,
+        };
+        for _ in 0..100_000 {
+            let p =
+                home.position_m + Vector3::new(next(), next(), next()).map(|u| (2.0 * u - 1.0) * h);
+            assert_eq!(
+                limit_at(&m, &mut d, &at(p), sign),
+                None,
+                "{name}: {p:?} in the cube"
+            );
+        }
+        // a cube a micrometre larger holds a pose that is not feasible
+        let p = cube.beyond_m.unwrap();
+        let off = (p - home.position_m).abs().max();
+        assert!(off > h && off < h + 1e-6, "{name}: {off} vs {h}");
+        assert_eq!(limit_at(&m, &mut d, &at(p), sign), cube.limit, "{name}");
+        let (cone, azimuth, _) = largest_tilt_cone(&m, &mut d, &home);
+        let tilted = |phi: f64, theta: f64| Pose {
+            position_m: home.position_m,
+            rotation: tilt_torsion(phi, theta, 0.0) * home.rotation,
+        };
+        for _ in 0..100_000 {
+            let pose = tilted(std::f64::consts::TAU * next(), cone * next().sqrt());
+            assert_eq!(
+                limit_at(&m, &mut d, &pose, sign),
+                None,
+                "{name}: inside the cone"
+            );
+        }
+        assert!(limit_at(&m, &mut d, &tilted(azimuth, cone + 1e-6), sign).is_some());
+        eprintln!(
+            "{name}: cube ±{h:.6} m, cone {:.4}° towards {:.2}°",
+            cone.to_degrees(),
+            azimuth.to_degrees()
+        );
+    }
+}
+
+/// The bound over a box of twists and accelerations is never below a force
+/// reached in the boxes — every corner of both (64 × 64) and random inner
+/// points — and the corners' largest is what `reached_n` says.
+#[test]
+fn force_bounds_hold_over_the_velocity_box() {
+    use hexapod_core::analysis::sizing::force_bounds;
+    let mut state = 5_u64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        2.0 * ((state >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+    };
+    for name in ["flight-sim-6-3", "hexaglide"] {
+        let m = shipped(name);
+        let mut d = m.make_data();
+        let home = *m.home();
+        let v0 = TaskVector::new(0.1, -0.05, 0.0, 0.0, 0.1, 0.0);
+        let s = TaskVector::new(0.4, 0.4, 0.3, 0.5, 0.5, 0.5);
+        let a0 = TaskVector::zeros();
+        let r = TaskVector::new(3.0, 3.0, 3.0, 5.0, 5.0, 5.0);
+        let bounds = force_bounds(&m, &mut d, &home, (&v0, &s), (&a0, &r)).unwrap();
+        let none = TaskVector::zeros();
+        let mut corner_max = [0.0_f64; 6];
+        let sign = |bit: u32, k: usize| if bit >> k & 1 == 1 { 1.0 } else { -1.0 };
+        for cv in 0..64_u32 {
+            let v = TaskVector::from_fn(|j, _| v0[j] + sign(cv, j) * s[j]);
+            for ca in 0..64_u32 {
+                let a = TaskVector::from_fn(|j, _| a0[j] + sign(ca, j) * r[j]);
+                let f =
+                    *dynamics::inverse(&m, &mut d, &home, &v, &a, &none, FrictionMode::Included)
+                        .unwrap();
+                for i in 0..6 {
+                    corner_max[i] = corner_max[i].max(f[i].abs());
+                    assert!(f[i].abs() <= bounds[i].force_n, "{name} leg {i}");
+                }
+            }
+        }
+        for _ in 0..20_000 {
+            let v = TaskVector::from_fn(|j, _| v0[j] + next() * s[j]);
+            let a = TaskVector::from_fn(|j, _| a0[j] + next() * r[j]);
+            let f = *dynamics::inverse(&m, &mut d, &home, &v, &a, &none, FrictionMode::Included)
+                .unwrap();
+            for i in 0..6 {
+                assert!(f[i].abs() <= bounds[i].force_n, "{name} leg {i} inside");
+            }
+        }
+        for i in 0..6 {
+            assert!(
+                (corner_max[i] - bounds[i].reached_n).abs() < 1e-9 * corner_max[i],
+                "{name} leg {i}"
+            );
+            eprintln!(
+                "{name} leg {}: bound {:.1} N, corners {:.1} N",
+                i + 1,
+                bounds[i].force_n,
+                corner_max[i]
+            );
+        }
+    }
+}
+
+/// The envelope over a grid is the largest of each pose's worst case, on
+/// however many threads.
+#[test]
+fn the_envelope_is_the_largest_worst_case_over_the_poses() {
+    use hexapod_core::analysis::sizing::envelope;
+    use hexapod_core::analysis::{home_sign, limit_at};
+    let m = shipped("hexaslide");
+    let mut d = m.make_data();
+    let home = *m.home();
+    let sign = home_sign(&m, &mut d);
+    let poses: Vec<Pose> = (0..1000)
+        .map(|k| Pose {
+            position_m: home.position_m
+                + Vector3::new((k % 10) as f64, ((k / 10) % 10) as f64, (k / 100) as f64)
+                    .map(|u| (u - 4.5) * 0.03),
+            rotation: home.rotation,
+        })
+        .collect();
+    let half = TaskVector::new(2.0, 2.0, 2.0, 4.0, 4.0, 4.0);
+    let feasible = |d: &mut hexapod_core::Data, p: &Pose| limit_at(&m, d, p, sign).is_none();
+    let one = envelope(&m, &poses, &half, 1, &feasible);
+    let three = envelope(&m, &poses, &half, 3, &feasible);
+    assert_eq!((one.peak_force_n, one.at), (three.peak_force_n, three.at));
+    let bits = |e: &hexapod_core::analysis::sizing::Envelope| {
+        e.per_pose_n.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&one), bits(&three));
+    let mut top = [0.0_f64; 6];
+    for p in &poses {
+        if limit_at(&m, &mut d, p, sign).is_none() {
+            let peaks = peak_forces(
+                &m,
+                &mut d,
+                p,
+                &TaskVector::zeros(),
+                &TaskVector::zeros(),
+                &half,
+            )
+            .unwrap();
+            for i in 0..6 {
+                top[i] = top[i].max(peaks[i].force_n);
+            }
+        }
+    }
+    assert_eq!(one.peak_force_n, top);
+    assert!(one.per_pose_n.iter().filter(|v| v.is_finite()).count() > 500);
+}

@@ -29,6 +29,7 @@ details.run[open]>summary{border-bottom:1px solid #eee;margin-bottom:.5em}\
 img{max-width:100%;height:auto;display:block;border:1px solid #f0f0f0}\
 .plot{position:relative;display:inline-block;max-width:100%;margin:1em 0}\
 .plot .cursor{position:absolute;top:0;bottom:0;width:1px;background:rgba(200,0,0,.55);pointer-events:none}\
+.gallery img{display:inline-block;width:49%;max-width:640px;margin:.2em 0}\
 pre#selftest{display:none}body.only>*:not(.chosen){display:none}";
 
 pub(crate) fn escape(s: &str) -> String {
@@ -45,6 +46,7 @@ pub fn index(
     notes: &[String],
     claims: Option<&ClaimsFile>,
     sweeps: &[crate::sweep::SweepReport],
+    design: &[crate::design::page::DesignReport],
 ) -> String {
     let mut h = format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
@@ -65,6 +67,9 @@ pub fn index(
     let swept = crate::sweep::index_table(sweeps);
     if !swept.is_empty() {
         h.push_str("<a href=\"#sweeps\">Sweeps</a>");
+    }
+    if !design.is_empty() {
+        h.push_str("<a href=\"#design\">Design analysis</a>");
     }
     h.push_str("<a href=\"#runs\">Every run</a></nav>\n");
     if let Some(c) = claims {
@@ -93,6 +98,7 @@ pub fn index(
         h.push_str("<h2 id=\"sweeps\">Sweeps</h2>\n");
         h.push_str(&sweep_table(&swept));
     }
+    h.push_str(&crate::design::page::html(design, escape));
     h.push_str("<h2 id=\"runs\">Every run</h2>\n<details><summary>All runs at a glance</summary>\n<table><tr>");
     for head in table::HEADERS {
         h.push_str(&format!("<th>{}</th>", escape(head)));

@@ -4,6 +4,7 @@
 //! self-contained `index.html` with every plot and one table of key figures).
 
 pub mod claims;
+pub mod design;
 pub mod html;
 pub mod markdown;
 pub mod plot;
@@ -132,7 +133,8 @@ pub fn write_run(
 }
 
 /// Write `index.md` and `index.html` for `runs` into `dir`, with the papers'
-/// table of `claims` on top when there is one and a table of `sweeps`.
+/// table of `claims` on top when there is one, a table of `sweeps` and the
+/// machines' design analysis (`design`).
 pub fn write_index(
     dir: &Path,
     title: &str,
@@ -140,13 +142,14 @@ pub fn write_index(
     notes: &[String],
     claims: Option<&claims::ClaimsFile>,
     sweeps: &[sweep::SweepReport],
+    design: &[design::page::DesignReport],
 ) -> Result<(), ReportError> {
     write_file(
         &dir.join("index.md"),
-        markdown::index(title, runs, notes, claims, sweeps).as_bytes(),
+        markdown::index(title, runs, notes, claims, sweeps, design).as_bytes(),
     )?;
     write_file(
         &dir.join("index.html"),
-        html::index(title, runs, notes, claims, sweeps).as_bytes(),
+        html::index(title, runs, notes, claims, sweeps, design).as_bytes(),
     )
 }

@@ -64,6 +64,7 @@ pub fn index(
     notes: &[String],
     claims: Option<&ClaimsFile>,
     sweeps: &[crate::sweep::SweepReport],
+    design: &[crate::design::page::DesignReport],
 ) -> String {
     let mut md = format!("# {title}\n\n");
     for n in notes {
@@ -105,6 +106,7 @@ pub fn index(
         md.push_str(&swept.join("\n"));
         md.push_str("\n\n");
     }
+    md.push_str(&crate::design::page::markdown(design));
     md.push_str("## Every run\n\n");
     md.push_str(&format!("| {} |\n", table::HEADERS.join(" | ")));
     md.push_str(&format!("|{}\n", " --- |".repeat(table::HEADERS.len())));

@@ -2,11 +2,11 @@
 //! command line (`docs/design-analysis.md`).
 
 use anyhow::{bail, Context, Result};
-use hexapod_core::analysis::singularity::{distance_along, inverse_condition};
-use hexapod_core::analysis::sizing::peak_forces;
-use hexapod_core::analysis::travel::{travel, Axis};
+use hexapod_core::analysis::sizing::{envelope, force_bounds, peak_forces};
+use hexapod_core::analysis::travel::Axis;
 use hexapod_core::analysis::{home_sign, limit_at};
 use hexapod_core::{Model, Pose, TaskVector};
+use hexapod_report::design::workspace_figures;
 use nalgebra::Vector3;
 
 use crate::args::{SizingArgs, WorkspaceArgs};
@@ -50,96 +50,101 @@ fn pose_of(model: &Model, at: &Option<String>, rpy_deg: &Option<String>) -> Resu
 pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
     let model = super::load(&args.model)?;
     let pose = pose_of(&model, &args.at, &args.rpy_deg)?;
-    let mut data = model.make_data();
-    let sign = home_sign(&model, &mut data);
-    if let Some(limit) = limit_at(&model, &mut data, &pose, sign) {
-        bail!("the pose is not feasible: {limit}");
-    }
-    let condition = inverse_condition(&data, model.characteristic_length_m());
     let tol = args.volume_tolerance;
     if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
         bail!(
             "--volume-tolerance {tol}: expected a relative accuracy between 0 and 1, such as 1e-4"
         );
     }
-    let clock = std::time::Instant::now();
-    let volume = hexapod_core::analysis::volume::volume(&model, &mut data, &pose.rotation, tol);
-    let volume_s = clock.elapsed().as_secs_f64();
-    let mut travel_json = serde_json::Map::new();
-    let mut limits_json = serde_json::Map::new();
-    let mut singular_json = serde_json::Map::new();
-    let mut lines = Vec::new();
-    for (k, axis) in Axis::ALL.iter().enumerate() {
-        let [lo, hi] = travel(&model, &mut data, &pose, *axis);
-        let name = |l: &Option<hexapod_core::analysis::Limit>| {
-            l.map_or_else(|| "none within reach".to_string(), |l| l.to_string())
-        };
-        travel_json.insert(axis.key().into(), serde_json::json!([lo.at, hi.at]));
-        limits_json.insert(
-            axis.key().into(),
-            serde_json::json!([name(&lo.limit), name(&hi.limit)]),
-        );
-        let mut dir = Vector3::zeros();
-        dir[k % 3] = 1.0;
-        let rotation = k >= 3;
-        let reach = if rotation { std::f64::consts::PI } else { 3.0 };
-        let minus = distance_along(&model, &mut data, &pose, &-dir, rotation, reach);
-        let plus = distance_along(&model, &mut data, &pose, &dir, rotation, reach);
-        singular_json.insert(
-            axis.key().into(),
-            serde_json::json!([minus.map(|d| -d), plus]),
-        );
-        let unit = if rotation { "rad" } else { "m" };
-        let show = |d: Option<f64>| d.map_or_else(|| "none".to_string(), |d| format!("{d:.6}"));
-        lines.push(format!(
-            "  {:<9} {:>11.6} … {:<11.6} {unit:<3}  ({} / {});  singular at −{} / +{} {unit}",
-            axis.key(),
-            lo.at,
-            hi.at,
-            name(&lo.limit),
-            name(&hi.limit),
-            show(minus),
-            show(plus)
-        ));
+    let direction = match &args.direction {
+        Some(t) => {
+            let d = Vector3::from(numbers::<3>("--direction", t)?);
+            if d.norm() == 0.0 {
+                bail!("--direction {t}: expected a direction, not zero");
+            }
+            Some(d.normalize())
+        }
+        None => None,
+    };
+    let f = workspace_figures(&model, &pose, tol, direction)?;
+    let mut plots = Vec::new();
+    if let Some(dir) = &args.out {
+        plots = hexapod_report::design::plots::write_workspace(&model, &pose, &f, dir)?;
+        let text = serde_json::to_string_pretty(&f).expect("figures serialize");
+        hexapod_report::write_file(&dir.join("workspace.json"), (text + "\n").as_bytes())?;
     }
     if args.json {
-        let p = pose.position_m;
-        let r = pose.rpy_rad();
-        let out = serde_json::json!({
-            "model": model.name(),
-            "pose": {"position_m": [p.x, p.y, p.z], "rpy_rad": [r.x, r.y, r.z]},
-            "travel": travel_json,
-            "travel_limits": limits_json,
-            "parallel_singularity_distance": singular_json,
-            "inverse_condition": condition,
-            "volume_m3": volume,
-            "volume_relative_tolerance": tol,
-            "characteristic_length_m": model.characteristic_length_m(),
-        });
-        crate::output::line(out)?;
+        crate::output::line(serde_json::to_string(&f).expect("figures serialize"))?;
         return Ok(Outcome::Success);
     }
+    let r = pose.rpy_rad();
     crate::output::line(format_args!(
         "{}: travel from [{:.4}, {:.4}, {:.4}] m, rpy [{:.2}, {:.2}, {:.2}]° to the first limit, each axis alone",
         model.name(),
         pose.position_m.x,
         pose.position_m.y,
         pose.position_m.z,
-        pose.rpy_rad().x.to_degrees(),
-        pose.rpy_rad().y.to_degrees(),
-        pose.rpy_rad().z.to_degrees()
+        r.x.to_degrees() + 0.0,
+        r.y.to_degrees() + 0.0,
+        r.z.to_degrees() + 0.0
     ))?;
-    for l in lines {
-        crate::output::line(l)?;
+    for (k, axis) in Axis::ALL.iter().enumerate() {
+        let [lo, hi] = f.travel[axis.key()];
+        let [llo, lhi] = &f.travel_limits[axis.key()];
+        let [minus, plus] = f.parallel_singularity_distance[axis.key()];
+        let unit = if k >= 3 { "rad" } else { "m" };
+        let show =
+            |d: Option<f64>| d.map_or_else(|| "none".to_string(), |d| format!("{:.6}", d.abs()));
+        crate::output::line(format_args!(
+            "  {:<9} {:>11.6} … {:<11.6} {unit:<3}  ({llo} / {lhi});  singular at −{} / +{} {unit}",
+            axis.key(),
+            lo,
+            hi,
+            show(minus),
+            show(plus)
+        ))?;
+    }
+    if let Some(along) = &f.parallel_singularity_along {
+        crate::output::line(format_args!(
+            "  along {}: nearest parallel singularity {}",
+            along["direction"],
+            along["distance_m"]
+                .as_f64()
+                .map_or_else(|| "none within 3 m".to_string(), |d| format!("at {d:.6} m"))
+        ))?;
     }
     crate::output::line(format_args!(
-        "  constant-orientation workspace at this orientation: {volume:.6} m³ (to {tol:e}, in {:.3} s)",
-        volume_s
+        "  largest cube about the pose: ±{:.6} m ({}); largest tilt cone: {:.4}° (narrowest towards azimuth {:.1}°, {})",
+        f.largest_cube_half_side_m,
+        f.largest_cube_limit,
+        f.largest_tilt_cone_rad.to_degrees(),
+        f.largest_tilt_cone_azimuth_rad.to_degrees(),
+        f.largest_tilt_cone_limit
+    ))?;
+    let pieces = if f.volume_pieces > 1 {
+        format!(
+            "; the piece that holds the pose, of {} with {:.6} m³ in all",
+            f.volume_pieces, f.volume_all_pieces_m3
+        )
+    } else {
+        String::new()
+    };
+    crate::output::line(format_args!(
+        "  constant-orientation workspace at this orientation: {:.6} m³ (to {tol:e}, in {:.3} s{pieces})",
+        f.volume_m3, f.volume_seconds
     ))?;
     crate::output::line(format_args!(
-        "  Jacobian: smallest over largest singular value {condition:.4} (rotations scaled by {:.4} m)",
+        "  Jacobian: smallest over largest singular value {:.4} (rotations scaled by {:.4} m)",
+        f.inverse_condition,
         model.characteristic_length_m()
     ))?;
+    if let Some(dir) = &args.out {
+        crate::output::line(format_args!(
+            "  {} pictures and workspace.json in {}",
+            plots.len(),
+            dir.display()
+        ))?;
+    }
     Ok(Outcome::Success)
 }
 
@@ -180,13 +185,53 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
         &TaskVector::zeros(),
         &half,
     )?;
+    let velocity_box = match &args.velocity_box {
+        Some(t) => {
+            let s = TaskVector::from(numbers::<6>("--velocity-box", t)?);
+            if s.iter().any(|x| *x < 0.0) {
+                bail!("--velocity-box {t}: half-widths are ≥ 0");
+            }
+            let zero = TaskVector::zeros();
+            Some(force_bounds(
+                &model,
+                &mut data,
+                &pose,
+                (&twist, &s),
+                (&zero, &half),
+            )?)
+        }
+        None => None,
+    };
+    let env = match args.envelope {
+        Some(n) if !(2..=400).contains(&n) => {
+            bail!("--envelope {n}: expected between 2 and 400 positions per axis")
+        }
+        Some(n) => Some(force_envelope(
+            &model,
+            &pose,
+            &half,
+            n,
+            args.out.as_deref(),
+        )?),
+        None => None,
+    };
     if args.json {
-        let out = serde_json::json!({
+        let mut out = serde_json::json!({
             "model": model.name(),
             "peak_force_n": peaks.iter().map(|p| p.force_n).collect::<Vec<_>>(),
             "corner": peaks.iter().map(|p| p.corner.as_slice().to_vec()).collect::<Vec<_>>(),
             "drive_peak_force_n": model.legs().iter().map(|l| l.drive.peak_force_n()).collect::<Vec<_>>(),
         });
+        if let Some(b) = &velocity_box {
+            out["velocity_box"] = serde_json::json!({
+                "half_widths": numbers::<6>("--velocity-box", args.velocity_box.as_deref().unwrap_or(""))?,
+                "force_bound_n": b.iter().map(|b| b.force_n).collect::<Vec<_>>(),
+                "reached_at_corners_n": b.iter().map(|b| b.reached_n).collect::<Vec<_>>(),
+            });
+        }
+        if let Some(e) = &env {
+            out["envelope"] = e.clone();
+        }
         crate::output::line(out)?;
         return Ok(Outcome::Success);
     }
@@ -211,7 +256,132 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
                 .join(", ")
         ))?;
     }
+    if let Some(b) = &velocity_box {
+        crate::output::line(format_args!(
+            "  with twists ±[{}] about it too (bound / largest at a corner of the velocity box):",
+            args.velocity_box.as_deref().unwrap_or("")
+        ))?;
+        for (i, b) in b.iter().enumerate() {
+            crate::output::line(format_args!(
+                "  leg {}: ≤ {:>10.1} N, {:>10.1} N reached",
+                i + 1,
+                b.force_n,
+                b.reached_n
+            ))?;
+        }
+    }
+    if let Some(e) = &env {
+        let n = |k: &str| {
+            e[k].as_f64()
+                .map_or_else(|| "–".to_string(), |x| format!("{x:.0}"))
+        };
+        crate::output::line(format_args!(
+            "  envelope over {} feasible of {} positions in {:.3} s: the largest of the six forces is {} N at the median position, {} N at the 90th percentile, {} N at the 99th",
+            e["feasible"],
+            e["positions"],
+            e["seconds"].as_f64().unwrap_or(0.0),
+            n("largest_of_six_median_n"),
+            n("largest_of_six_p90_n"),
+            n("largest_of_six_p99_n"),
+        ))?;
+        crate::output::line(format_args!(
+            "  and at worst, per leg [{}] N",
+            e["peak_force_n"]
+                .as_array()
+                .map(|a| a
+                    .iter()
+                    .map(|x| format!("{:.0}", x.as_f64().unwrap_or(f64::NAN)))
+                    .collect::<Vec<_>>()
+                    .join(", "))
+                .unwrap_or_default()
+        ))?;
+    }
     Ok(Outcome::Success)
+}
+
+/// The envelope of the worst-case forces at rest over an `n³` grid of
+/// positions in the box of the feasible positions at `pose`'s orientation
+/// (every piece), with its map drawn into `out` when given.
+fn force_envelope(
+    model: &Model,
+    pose: &Pose,
+    half: &TaskVector,
+    n: usize,
+    out: Option<&std::path::Path>,
+) -> Result<serde_json::Value> {
+    let mut data = model.make_data();
+    let Some(b) =
+        hexapod_core::analysis::volume::feasible_bounds(model, &mut data, &pose.rotation, 48)
+    else {
+        bail!("no position is feasible at this orientation");
+    };
+    let at = |k: usize, i: usize| b.min[k] + (b.max[k] - b.min[k]) * (i as f64 + 0.5) / n as f64;
+    let mut poses = Vec::with_capacity(n * n * n);
+    for iz in 0..n {
+        for iy in 0..n {
+            for ix in 0..n {
+                poses.push(Pose {
+                    position_m: Vector3::new(at(0, ix), at(1, iy), at(2, iz)),
+                    rotation: pose.rotation,
+                });
+            }
+        }
+    }
+    let sign = home_sign(model, &mut data);
+    let feasible = |d: &mut hexapod_core::Data, p: &Pose| limit_at(model, d, p, sign).is_none();
+    let threads = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let clock = std::time::Instant::now();
+    let e = envelope(model, &poses, half, threads, &feasible);
+    let seconds = clock.elapsed().as_secs_f64();
+    let mut sorted: Vec<f64> = e
+        .per_pose_n
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let feasible_count = sorted.len();
+    sorted.sort_by(f64::total_cmp);
+    // near a singularity the worst case grows without bound: the spread
+    // over the positions says how much of the workspace a drive covers
+    let quantile = |q: f64| -> Option<f64> {
+        (!sorted.is_empty()).then(|| sorted[((sorted.len() - 1) as f64 * q).round() as usize])
+    };
+    // the map: per x–y column, the largest over z
+    let mut map = vec![f64::NAN; n * n];
+    for (k, v) in e.per_pose_n.iter().enumerate() {
+        let cell = k % (n * n);
+        if v.is_finite() {
+            map[cell] = if map[cell].is_finite() {
+                map[cell].max(*v)
+            } else {
+                *v
+            };
+        }
+    }
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create '{}'", dir.display()))?;
+        hexapod_report::design::plots::envelope_svg(
+            &format!("{}: largest worst-case force over z", model.name()),
+            ((b.min.x, b.max.x), (b.min.y, b.max.y)),
+            n,
+            &map,
+            &dir.join("envelope.svg"),
+        )?;
+    }
+    Ok(serde_json::json!({
+        "positions": poses.len(),
+        "feasible": feasible_count,
+        "seconds": seconds,
+        "peak_force_n": e.peak_force_n,
+        "largest_of_six_median_n": quantile(0.5),
+        "largest_of_six_p90_n": quantile(0.9),
+        "largest_of_six_p99_n": quantile(0.99),
+        "position_m": e.at.iter().map(|&k| {
+            let p = poses[k].position_m;
+            [p.x, p.y, p.z]
+        }).collect::<Vec<_>>(),
+    }))
 }
 
 fn scenario_sizing(args: &SizingArgs) -> Result<Outcome> {

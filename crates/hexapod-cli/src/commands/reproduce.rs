@@ -1,5 +1,6 @@
 //! `hexapod reproduce [--out DIR]`: every scenario in `scenarios/`, in
-//! parallel, every sweep in `sweeps/`, and one report of them all.
+//! parallel, every sweep in `sweeps/`, the workspace of every machine in
+//! `models/`, and one report of them all.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -172,6 +173,25 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
             ));
         }
     }
+    // the shipped machines' workspaces, at home
+    let mut design = Vec::new();
+    if args.models.is_dir() && !crate::INTERRUPT.load(Ordering::SeqCst) {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&args.models)
+            .with_context(|| format!("cannot read the model folder '{}'", args.models.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        for f in files {
+            let model = super::load(&f)?;
+            let folder = format!("design/{}", model.name());
+            design.push(hexapod_report::design::page::write(
+                &model,
+                &args.out.join(&folder),
+                &folder,
+            )?);
+        }
+    }
     let notes = vec![format!(
         "{} runs of {} scenarios from '{}', run by hexapod {} with {} workers. Errors are reference \
          minus actual, from the true plant state at every control tick; forces are the commanded ones; \
@@ -189,6 +209,7 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
         &notes,
         claims.as_ref(),
         &sweeps,
+        &design,
     )?;
     crate::output::line(format_args!(
         "report: {}",
@@ -222,6 +243,18 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
                 "  {c:<40} {target} on {held} of {of}, {stopped} stopped early"
             ))?;
         }
+    }
+    for d in &design {
+        let f = &d.figures;
+        crate::output::line(format_args!(
+            "workspace {}: {:.4} m³ at home's orientation, cube ±{:.3} m, tilt cone {:.1}°: {}/{}",
+            f.model,
+            f.volume_m3,
+            f.largest_cube_half_side_m,
+            f.largest_tilt_cone_rad.to_degrees(),
+            args.out.join(&d.folder).display(),
+            "workspace.json"
+        ))?;
     }
     if let Some(c) = &claims {
         crate::output::line(format_args!("the papers:"))?;

@@ -17,8 +17,10 @@
 //!   accelerations at a state.
 
 pub mod passive;
+pub mod region;
 pub mod singularity;
 pub mod sizing;
+pub mod slice;
 pub mod travel;
 pub mod volume;
 
@@ -120,6 +122,32 @@ pub fn jacobian_determinant(data: &Data) -> f64 {
     data.jacobian.determinant()
 }
 
+/// The Jacobian's determinant relative to its largest possible value for
+/// rows of its length (Hadamard's bound), the rotation columns scaled by
+/// the model's characteristic length: in [−1, 1], 0 at a parallel
+/// singularity, ±1 where the rows are orthogonal.
+pub fn relative_determinant(model: &Model, data: &Data) -> f64 {
+    let l = model.characteristic_length_m();
+    let mut j = data.jacobian;
+    for c in 3..6 {
+        for r in 0..6 {
+            j[(r, c)] /= l;
+        }
+    }
+    let rows: f64 = (0..6).map(|r| j.row(r).norm()).product();
+    if rows > 0.0 {
+        j.determinant() / rows
+    } else {
+        0.0
+    }
+}
+
+/// Below this relative determinant ([`relative_determinant`]) a pose is
+/// at a parallel singularity: where the determinant only touches zero
+/// (a double root, as on a plane the Hexaglide's platform shares with two
+/// of its rails) its sign alone does not say so.
+pub const SINGULAR_RELATIVE_DETERMINANT: f64 = 1e-9;
+
 /// The sign of the Jacobian's determinant at home (+1 or −1).
 pub fn home_sign(model: &Model, data: &mut Data) -> f64 {
     match inverse_position(model, data, model.home()) {
@@ -146,7 +174,8 @@ pub fn limit_at(model: &Model, data: &mut Data, pose: &Pose, sign: f64) -> Optio
             Limit::JointMax { leg, slider }
         });
     }
-    if jacobian_determinant(data) * sign <= 0.0 {
+    let det = relative_determinant(model, data);
+    if det * sign <= 0.0 || det.abs() < SINGULAR_RELATIVE_DETERMINANT {
         return Some(Limit::ParallelSingularity);
     }
     passive::passive_limit(model, data)

@@ -72,6 +72,60 @@ impl Bounds {
     }
 }
 
+/// The box of the feasible positions at `rotation`, found on the exact
+/// feasible intervals of `lines`² lines across [`bounds`] and widened by
+/// one line's spacing on each side across them (a sliver between lines may
+/// stick out that far); `None` when no line holds a feasible position.
+pub fn feasible_bounds(
+    model: &Model,
+    data: &mut Data,
+    rotation: &nalgebra::UnitQuaternion<f64>,
+    lines: usize,
+) -> Option<Bounds> {
+    let b = bounds(model, rotation);
+    if (b.max - b.min).iter().any(|w| *w <= 0.0) {
+        return None;
+    }
+    let sign = home_sign(model, data);
+    let axis = line_axis(model);
+    let (i, j) = Line::across(axis);
+    let lines = lines.max(2);
+    let (mut points, mut intervals) = (Vec::with_capacity(64), Vec::with_capacity(16));
+    let mut found = Bounds {
+        min: Vector3::repeat(f64::INFINITY),
+        max: Vector3::repeat(f64::NEG_INFINITY),
+    };
+    let step = |k: usize| (b.max[k] - b.min[k]) / (lines - 1) as f64;
+    for a in 0..lines {
+        for c in 0..lines {
+            let (u, v) = (b.min[i] + a as f64 * step(i), b.min[j] + c as f64 * step(j));
+            let line = Line::along(axis, u, v);
+            line_intervals(
+                model,
+                data,
+                rotation,
+                &line,
+                (b.min[axis], b.max[axis]),
+                sign,
+                &mut points,
+                &mut intervals,
+            );
+            for &(s, e) in intervals.iter() {
+                found.min = found.min.inf(&line.at(s));
+                found.max = found.max.sup(&line.at(e));
+            }
+        }
+    }
+    if !found.min.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    for k in [i, j] {
+        found.min[k] = (found.min[k] - step(k)).max(b.min[k]);
+        found.max[k] = (found.max[k] + step(k)).min(b.max[k]);
+    }
+    Some(found)
+}
+
 /// Real roots of `a y² + b y + c = 0`.
 fn quadratic(a: f64, b: f64, c: f64, out: &mut Vec<f64>) {
     if a.abs() < 1e-14 * (b.abs() + c.abs()).max(1e-300) {
@@ -625,13 +679,316 @@ where
     run(relative * rough / (b.max - b.min).product())
 }
 
-/// The volume [m³] of the constant-orientation workspace at `rotation`, to
-/// about `relative` of itself, on every core.
+/// The pieces of the constant-orientation workspace: the feasible
+/// intervals of a grid of lines across its box, joined where intervals of
+/// neighbouring lines overlap, and which piece holds a given position.
+/// Along each line the pieces are told apart exactly; across, to the grid's
+/// spacing.
+#[derive(Debug, Clone)]
+pub struct Pieces {
+    axis: usize,
+    grid: usize,
+    origin: (f64, f64),
+    spacing: (f64, f64),
+    /// Per line (row-major over the two axes across), its intervals and their labels.
+    lines: Vec<Vec<(f64, f64, usize)>>,
+    /// The label of the piece holding the position asked for.
+    pub home: Option<usize>,
+    /// How many pieces there are (each at least a thousandth of the whole).
+    pub count: usize,
+}
+
+fn find(parent: &mut [usize], mut x: usize) -> usize {
+    while parent[x] != x {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    x
+}
+
+/// The pieces on `grid`² lines, with the one holding `position` as home's.
+pub fn pieces(
+    model: &Model,
+    data: &mut Data,
+    rotation: &nalgebra::UnitQuaternion<f64>,
+    position: &Vector3<f64>,
+    grid: usize,
+) -> Pieces {
+    let b = bounds(model, rotation);
+    let sign = home_sign(model, data);
+    let axis = line_axis(model);
+    let (i, j) = Line::across(axis);
+    let grid = grid.max(2);
+    let spacing = (
+        (b.max[i] - b.min[i]) / (grid - 1) as f64,
+        (b.max[j] - b.min[j]) / (grid - 1) as f64,
+    );
+    let origin = (b.min[i], b.min[j]);
+    let (mut points, mut intervals) = (Vec::with_capacity(64), Vec::with_capacity(16));
+    let mut lines = Vec::with_capacity(grid * grid);
+    let mut next = 0;
+    for a in 0..grid {
+        for c in 0..grid {
+            let line = Line::along(
+                axis,
+                origin.0 + a as f64 * spacing.0,
+                origin.1 + c as f64 * spacing.1,
+            );
+            line_intervals(
+                model,
+                data,
+                rotation,
+                &line,
+                (b.min[axis], b.max[axis]),
+                sign,
+                &mut points,
+                &mut intervals,
+            );
+            let labelled: Vec<(f64, f64, usize)> = intervals
+                .iter()
+                .map(|&(s, e)| {
+                    next += 1;
+                    (s, e, next - 1)
+                })
+                .collect();
+            lines.push(labelled);
+        }
+    }
+    let mut parent: Vec<usize> = (0..next).collect();
+    let line_of = |k: usize| {
+        Line::along(
+            axis,
+            origin.0 + (k / grid) as f64 * spacing.0,
+            origin.1 + (k % grid) as f64 * spacing.1,
+        )
+    };
+    for a in 0..grid {
+        for c in 0..grid {
+            let here = a * grid + c;
+            for there in [
+                (a + 1 < grid).then(|| here + grid),
+                (c + 1 < grid).then(|| here + 1),
+            ]
+            .into_iter()
+            .flatten()
+            {
+                for x in &lines[here] {
+                    for y in &lines[there] {
+                        // overlapping intervals of neighbouring lines join
+                        // where the segment between them, across the lines
+                        // at the overlap's middle, stays feasible and clear
+                        // of a singularity the determinant only touches
+                        if !(x.0 < y.1 && y.0 < x.1) {
+                            continue;
+                        }
+                        let t = 0.5 * (x.0.max(y.0) + x.1.min(y.1));
+                        let joined = clear_between(
+                            model,
+                            data,
+                            rotation,
+                            &line_of(here).at(t),
+                            &line_of(there).at(t),
+                            sign,
+                        );
+                        if joined {
+                            let (rx, ry) = (find(&mut parent, x.2), find(&mut parent, y.2));
+                            parent[rx] = ry;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let roots: Vec<usize> = (0..next).map(|k| find(&mut parent, k)).collect();
+    let mut length = vec![0.0; next];
+    for line in lines.iter_mut() {
+        for iv in line.iter_mut() {
+            iv.2 = roots[iv.2];
+            length[iv.2] += iv.1 - iv.0;
+        }
+    }
+    // slivers at the edge that the straight joins miss are not pieces: a
+    // piece holds at least a thousandth of the whole
+    let total: f64 = length.iter().sum();
+    let count = length.iter().filter(|l| **l > 1e-3 * total).count();
+    // home's: the interval nearest the position on the nearest line
+    let a = (((position[i] - origin.0) / spacing.0).round().max(0.0) as usize).min(grid - 1);
+    let c = (((position[j] - origin.1) / spacing.1).round().max(0.0) as usize).min(grid - 1);
+    let t = position[axis];
+    let home = lines[a * grid + c]
+        .iter()
+        .min_by(|x, y| {
+            let d = |iv: &(f64, f64, usize)| (iv.0 - t).max(t - iv.1).max(0.0);
+            d(x).total_cmp(&d(y))
+        })
+        .map(|iv| iv.2);
+    Pieces {
+        axis,
+        grid,
+        origin,
+        spacing,
+        lines,
+        home,
+        count,
+    }
+}
+
+impl Pieces {
+    /// Whether the interval `(s, e)` of the line at `(u, v)` belongs to
+    /// home's piece: an interval of home's on one of the 2×2 grid lines
+    /// about it overlaps it (4×4 where none of those holds anything there).
+    pub fn is_home(&self, u: f64, v: f64, (s, e): (f64, f64)) -> bool {
+        let Some(home) = self.home else {
+            return false;
+        };
+        let fu = (u - self.origin.0) / self.spacing.0;
+        let fv = (v - self.origin.1) / self.spacing.1;
+        for reach in [0_isize, 1] {
+            let mut any = false;
+            for a in fu.floor() as isize - reach..=fu.ceil() as isize + reach {
+                for c in fv.floor() as isize - reach..=fv.ceil() as isize + reach {
+                    if a < 0 || c < 0 || a >= self.grid as isize || c >= self.grid as isize {
+                        continue;
+                    }
+                    for iv in &self.lines[a as usize * self.grid + c as usize] {
+                        if iv.0 < e && s < iv.1 {
+                            if iv.2 == home {
+                                return true;
+                            }
+                            any = true;
+                        }
+                    }
+                }
+            }
+            if any {
+                return false;
+            }
+        }
+        false
+    }
+
+    /// The axis the lines run along.
+    pub fn axis(&self) -> usize {
+        self.axis
+    }
+}
+
+/// Points checked between two neighbouring lines' intervals before they
+/// are joined into one piece.
+const JOIN_SAMPLES: usize = 16;
+
+/// Whether the straight way from `p` to `q` (both feasible) is feasible:
+/// [`JOIN_SAMPLES`] points on it pass `limit_at`, and where the relative
+/// determinant dips between them (a smaller sample inside than at both
+/// ends), its minimum, found by golden section, is not a singularity.
+fn clear_between(
+    model: &Model,
+    data: &mut Data,
+    rotation: &nalgebra::UnitQuaternion<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    sign: f64,
+) -> bool {
+    let pose = |f: f64| Pose {
+        position_m: p + (q - p) * f,
+        rotation: *rotation,
+    };
+    let det = |data: &mut Data, f: f64| -> f64 {
+        match crate::kinematics::inverse_position(model, data, &pose(f)) {
+            Ok(_) => (super::relative_determinant(model, data) * sign).abs(),
+            Err(_) => 0.0,
+        }
+    };
+    let mut samples = [0.0; JOIN_SAMPLES + 1];
+    for (k, s) in samples.iter_mut().enumerate() {
+        let f = k as f64 / JOIN_SAMPLES as f64;
+        if k > 0 && k < JOIN_SAMPLES && limit_at(model, data, &pose(f), sign).is_some() {
+            return false;
+        }
+        *s = det(data, f);
+    }
+    let (k, low) =
+        samples.iter().enumerate().fold(
+            (0, f64::INFINITY),
+            |(bk, b), (k, &v)| if v < b { (k, v) } else { (bk, b) },
+        );
+    if k == 0 || k == JOIN_SAMPLES || low > 0.5 * samples[0].min(samples[JOIN_SAMPLES]) {
+        return true;
+    }
+    // a dip: its bottom
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let h = 1.0 / JOIN_SAMPLES as f64;
+    let (mut a, mut b) = ((k as f64 - 1.0) * h, (k as f64 + 1.0) * h);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (det(data, c), det(data, d));
+    for _ in 0..80 {
+        if fc < fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = det(data, c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = det(data, d);
+        }
+    }
+    fc.min(fd) >= super::SINGULAR_RELATIVE_DETERMINANT
+}
+
+/// The constant-orientation workspace's volume: the piece that holds a
+/// position, and all of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Volume {
+    /// The volume of the piece holding the position [m³].
+    pub connected_m3: f64,
+    /// The volume of every piece [m³].
+    pub all_m3: f64,
+    /// How many pieces there are.
+    pub pieces: usize,
+}
+
+/// Lines per side that tell the workspace's pieces apart.
+pub const PIECES_GRID: usize = 96;
+
+/// The volume of the constant-orientation workspace at `pose`'s orientation:
+/// the piece holding its position, and all pieces, to about `relative`.
+pub fn connected_volume(model: &Model, data: &mut Data, pose: &Pose, relative: f64) -> Volume {
+    let all = volume(model, data, &pose.rotation, relative);
+    let p = pieces(model, data, &pose.rotation, &pose.position_m, PIECES_GRID);
+    if p.count <= 1 {
+        return Volume {
+            connected_m3: all,
+            all_m3: all,
+            pieces: p.count,
+        };
+    }
+    let connected = integrate_lines(model, data, &pose.rotation, relative, Some(&p));
+    Volume {
+        connected_m3: connected,
+        all_m3: all,
+        pieces: p.count,
+    }
+}
+
+/// The volume [m³] of the constant-orientation workspace at `rotation`
+/// (every piece), to about `relative` of itself, on every core.
 pub fn volume(
     model: &Model,
     data: &mut Data,
     rotation: &nalgebra::UnitQuaternion<f64>,
     relative: f64,
+) -> f64 {
+    integrate_lines(model, data, rotation, relative, None)
+}
+
+/// The quadrature of the lines' feasible lengths (only home's piece's
+/// intervals with `pieces`), on every core.
+fn integrate_lines(
+    model: &Model,
+    data: &mut Data,
+    rotation: &nalgebra::UnitQuaternion<f64>,
+    relative: f64,
+    pieces: Option<&Pieces>,
 ) -> f64 {
     let b = bounds(model, rotation);
     if (b.max - b.min).iter().any(|w| *w <= 0.0) {
@@ -644,7 +1001,7 @@ pub fn volume(
         let mut points = Vec::with_capacity(64);
         let mut intervals = Vec::with_capacity(16);
         move |u: f64, v: f64| {
-            line_length(
+            line_intervals(
                 model,
                 &mut data,
                 rotation,
@@ -653,7 +1010,12 @@ pub fn volume(
                 sign,
                 &mut points,
                 &mut intervals,
-            )
+            );
+            intervals
+                .iter()
+                .filter(|iv| pieces.is_none_or(|p| p.is_home(u, v, **iv)))
+                .map(|(s, e)| e - s)
+                .sum()
         }
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
