@@ -22,7 +22,9 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Validate a model file and print its key figures.
+    /// Validate a model file and print its key figures; or a scenario file
+    /// (its reference never crosses a parallel singularity nor a limit) and
+    /// how close its reference comes to them.
     Check(CheckArgs),
     /// Inverse kinematics: {"position":[x,y,z],"quaternion":[w,x,y,z]} (or "rpy":[roll,pitch,yaw] rad) → {"joints":[…],"in_range"}.
     Ik(ModelArg),
@@ -59,7 +61,7 @@ pub enum Command {
 /// `hexapod check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The model file (TOML).
+    /// The model file (TOML), or a scenario file (one with a `model` key).
     pub model: PathBuf,
     /// Print the figures as one JSON object instead of text.
     #[arg(long)]

@@ -437,3 +437,36 @@ fn sizing_of_a_model_and_of_a_scenario() {
     let bad = hexapod(&["sizing", model, "--acceleration", "1,1,1,1,1,x"], "");
     assert!(String::from_utf8_lossy(&bad.stderr).contains("`x` is not a finite number"));
 }
+
+/// `check SCENARIO`: a reference through a parallel singularity is refused
+/// with the time it crosses; a valid one says how close it comes.
+#[test]
+fn check_of_a_scenario_reports_its_reference_clearance() {
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/flight-sim-computed-torque-sine.toml"
+    );
+    let out = hexapod(&["check", scenario, "--json"], "");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["reference"];
+    let ic = r["min_inverse_condition"].as_f64().unwrap();
+    assert!(ic > 0.3 && ic < 0.6, "{r}");
+    let margin = r["min_joint_margin_m"].as_f64().unwrap();
+    assert!(margin > 0.0 && margin < 0.3, "{r}");
+    let bad = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../hexapod-sim/tests/data/bad/reference_through_singularity.toml"
+    );
+    let out = hexapod(&["check", bad], "");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("past a parallel singularity") && err.contains("t = 1.314 s"),
+        "{err}"
+    );
+}

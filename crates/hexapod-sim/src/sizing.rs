@@ -89,3 +89,76 @@ pub fn reference_needs(scenario: &Scenario) -> Result<[ActuatorNeeds; 6], Sizing
     }
     Ok(out)
 }
+
+/// How close a scenario's reference comes to the limits of the workspace.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Clearance {
+    /// The smallest scaled inverse condition of the Jacobian along the
+    /// reference [-] (0 at a parallel singularity).
+    pub min_inverse_condition: f64,
+    /// When [s].
+    pub min_inverse_condition_at_s: f64,
+    /// The smallest relative determinant of the Jacobian [-]
+    /// (`analysis::relative_determinant`, home's sign).
+    pub min_relative_determinant: f64,
+    /// When [s].
+    pub min_relative_determinant_at_s: f64,
+    /// The closest any actuated joint comes to an end of its range [m].
+    pub min_joint_margin_m: f64,
+    /// Which leg (1-based).
+    pub min_joint_margin_leg: usize,
+    /// When [s].
+    pub min_joint_margin_at_s: f64,
+    /// The smallest clearance between two legs [m], where the model gives
+    /// the links a radius.
+    pub min_link_clearance_m: Option<f64>,
+}
+
+/// The reference's [`Clearance`], every control tick, on the plant's model
+/// at the start of the run. That it never crosses a parallel singularity
+/// nor leaves the limits was checked when the scenario was read.
+pub fn reference_clearance(scenario: &Scenario) -> Result<Clearance, SizingError> {
+    use hexapod_core::analysis::{home_sign, passive, relative_determinant, singularity};
+    let model = &scenario.plant_phases[0].1;
+    let mut data = model.make_data();
+    let sign = home_sign(model, &mut data);
+    let mut c = Clearance {
+        min_inverse_condition: f64::INFINITY,
+        min_inverse_condition_at_s: 0.0,
+        min_relative_determinant: f64::INFINITY,
+        min_relative_determinant_at_s: 0.0,
+        min_joint_margin_m: f64::INFINITY,
+        min_joint_margin_leg: 1,
+        min_joint_margin_at_s: 0.0,
+        min_link_clearance_m: None,
+    };
+    for k in 0..=scenario.ticks() {
+        let t = k as f64 * scenario.period_s();
+        let (x, xd, xdd) = scenario.trajectory.evaluate(t);
+        let r = Reference::from_coordinates(model, &mut data, t, &x, &xd, &xdd)
+            .map_err(|error| SizingError::Unreachable { time_s: t, error })?;
+        // the reference's kinematics leave the Jacobian at its pose in `data`
+        let ic = singularity::inverse_condition(&data, model.characteristic_length_m());
+        if ic < c.min_inverse_condition {
+            (c.min_inverse_condition, c.min_inverse_condition_at_s) = (ic, t);
+        }
+        let det = relative_determinant(model, &data) * sign;
+        if det < c.min_relative_determinant {
+            (c.min_relative_determinant, c.min_relative_determinant_at_s) = (det, t);
+        }
+        for (i, leg) in model.legs().iter().enumerate() {
+            let m = leg.range.margin_m(r.q_m[i]);
+            if m < c.min_joint_margin_m {
+                (
+                    c.min_joint_margin_m,
+                    c.min_joint_margin_leg,
+                    c.min_joint_margin_at_s,
+                ) = (m, i + 1, t);
+            }
+        }
+        if let Some((clear, _)) = passive::link_clearance(model, &data) {
+            c.min_link_clearance_m = Some(c.min_link_clearance_m.map_or(clear, |m| m.min(clear)));
+        }
+    }
+    Ok(c)
+}

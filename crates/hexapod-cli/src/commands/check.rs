@@ -1,5 +1,8 @@
-//! `hexapod check MODEL`: validate a model and print its key figures, those
-//! every kind of leg has and those of its own kind.
+//! `hexapod check MODEL|SCENARIO`: validate a model and print its key
+//! figures, those every kind of leg has and those of its own kind; or
+//! validate a scenario (its reference reachable, in range, never across a
+//! parallel singularity nor past a passive limit) and say how close its
+//! reference comes to those limits.
 
 use anyhow::Result;
 use hexapod_core::dynamics;
@@ -48,6 +51,9 @@ struct SerialSingularity {
 
 /// Run the command.
 pub fn run(args: &CheckArgs) -> Result<Outcome> {
+    if super::is_scenario(&args.model)? {
+        return scenario(args);
+    }
     let model = super::load(&args.model)?;
     let mut data = model.make_data();
     let home = *model.home();
@@ -183,4 +189,39 @@ fn text(f: &Figures, description: &str) -> String {
         format!("{:.3} kg per joint", f.reflected_mass_kg),
     ));
     out.join("\n")
+}
+
+/// `check SCENARIO`: reading it checks the reference; then how close it comes.
+fn scenario(args: &CheckArgs) -> Result<Outcome> {
+    let scenario = hexapod_sim::Scenario::load(&args.model)?;
+    let c = hexapod_sim::sizing::reference_clearance(&scenario)?;
+    if args.json {
+        crate::output::line(serde_json::json!({
+            "scenario": scenario.name,
+            "file": scenario.path.display().to_string(),
+            "reference": c,
+        }))?;
+        return Ok(Outcome::Success);
+    }
+    crate::output::line(format_args!(
+        "{}: valid; its reference stays reachable, in range and on home's side of every parallel singularity for {} s",
+        scenario.name, scenario.duration_s
+    ))?;
+    crate::output::line(format_args!(
+        "  Jacobian: smallest inverse condition {:.4} at t = {:.3} s, smallest relative determinant {:.3e} at t = {:.3} s",
+        c.min_inverse_condition,
+        c.min_inverse_condition_at_s,
+        c.min_relative_determinant,
+        c.min_relative_determinant_at_s
+    ))?;
+    crate::output::line(format_args!(
+        "  closest to a joint's range end: leg {} at {:.4} m, t = {:.3} s",
+        c.min_joint_margin_leg, c.min_joint_margin_m, c.min_joint_margin_at_s
+    ))?;
+    if let Some(l) = c.min_link_clearance_m {
+        crate::output::line(format_args!(
+            "  smallest clearance between two legs: {l:.4} m"
+        ))?;
+    }
+    Ok(Outcome::Success)
 }

@@ -148,21 +148,9 @@ pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
     Ok(Outcome::Success)
 }
 
-/// Whether `path` is a scenario file (it names a model).
-fn is_scenario(path: &std::path::Path) -> Result<bool> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read '{}'", path.display()))?;
-    let table: toml::Table = match toml::from_str(&text) {
-        Ok(t) => t,
-        // not TOML at all: let the model reader say what is wrong
-        Err(_) => return Ok(false),
-    };
-    Ok(table.contains_key("model"))
-}
-
 /// Run `sizing`.
 pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
-    if is_scenario(&args.file)? {
+    if super::is_scenario(&args.file)? {
         return scenario_sizing(args);
     }
     let model = super::load(&args.file)?;

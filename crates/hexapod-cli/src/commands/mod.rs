@@ -18,3 +18,15 @@ use std::path::Path;
 pub fn load(path: &Path) -> Result<Model> {
     Model::load(path).context("invalid model")
 }
+
+/// Whether `path` is a scenario file (it names a model).
+pub(crate) fn is_scenario(path: &Path) -> Result<bool> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read '{}'", path.display()))?;
+    let table: toml::Table = match toml::from_str(&text) {
+        Ok(t) => t,
+        // not TOML at all: let the model reader say what is wrong
+        Err(_) => return Ok(false),
+    };
+    Ok(table.contains_key("model"))
+}

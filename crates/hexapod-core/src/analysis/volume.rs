@@ -724,37 +724,6 @@ pub fn pieces(
         (b.max[j] - b.min[j]) / (grid - 1) as f64,
     );
     let origin = (b.min[i], b.min[j]);
-    let (mut points, mut intervals) = (Vec::with_capacity(64), Vec::with_capacity(16));
-    let mut lines = Vec::with_capacity(grid * grid);
-    let mut next = 0;
-    for a in 0..grid {
-        for c in 0..grid {
-            let line = Line::along(
-                axis,
-                origin.0 + a as f64 * spacing.0,
-                origin.1 + c as f64 * spacing.1,
-            );
-            line_intervals(
-                model,
-                data,
-                rotation,
-                &line,
-                (b.min[axis], b.max[axis]),
-                sign,
-                &mut points,
-                &mut intervals,
-            );
-            let labelled: Vec<(f64, f64, usize)> = intervals
-                .iter()
-                .map(|&(s, e)| {
-                    next += 1;
-                    (s, e, next - 1)
-                })
-                .collect();
-            lines.push(labelled);
-        }
-    }
-    let mut parent: Vec<usize> = (0..next).collect();
     let line_of = |k: usize| {
         Line::along(
             axis,
@@ -762,7 +731,69 @@ pub fn pieces(
             origin.1 + (k % grid) as f64 * spacing.1,
         )
     };
-    for a in 0..grid {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    // every row of lines on the next free thread (each with its own scratch)
+    let rows = |work: &(dyn Fn(&mut Data, usize) + Sync)| {
+        let next_row = std::sync::atomic::AtomicUsize::new(0);
+        std::thread::scope(|s| {
+            for _ in 0..threads {
+                s.spawn(|| {
+                    let mut data = model.make_data();
+                    loop {
+                        let a = next_row.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if a >= grid {
+                            break;
+                        }
+                        work(&mut data, a);
+                    }
+                });
+            }
+        });
+    };
+    // per row of lines, each line's feasible intervals
+    type Row = Vec<Vec<(f64, f64)>>;
+    let found: Vec<std::sync::Mutex<Row>> = (0..grid)
+        .map(|_| std::sync::Mutex::new(Vec::new()))
+        .collect();
+    rows(&|data, a| {
+        let (mut points, mut intervals) = (Vec::with_capacity(64), Vec::with_capacity(16));
+        let row: Vec<Vec<(f64, f64)>> = (0..grid)
+            .map(|c| {
+                line_intervals(
+                    model,
+                    data,
+                    rotation,
+                    &line_of(a * grid + c),
+                    (b.min[axis], b.max[axis]),
+                    sign,
+                    &mut points,
+                    &mut intervals,
+                );
+                intervals.clone()
+            })
+            .collect();
+        *found[a].lock().expect("no thread panics holding it") = row;
+    });
+    let mut lines = Vec::with_capacity(grid * grid);
+    let mut next = 0;
+    for row in found {
+        for line in row.into_inner().expect("no thread panicked") {
+            lines.push(
+                line.into_iter()
+                    .map(|(s, e)| {
+                        next += 1;
+                        (s, e, next - 1)
+                    })
+                    .collect::<Vec<_>>(),
+            );
+        }
+    }
+    // the joins between neighbouring lines, row by row on every thread
+    let joins: Vec<std::sync::Mutex<Vec<(usize, usize)>>> = (0..grid)
+        .map(|_| std::sync::Mutex::new(Vec::new()))
+        .collect();
+    rows(&|data, a| {
+        let mut row = Vec::new();
         for c in 0..grid {
             let here = a * grid + c;
             for there in [
@@ -782,21 +813,27 @@ pub fn pieces(
                             continue;
                         }
                         let t = 0.5 * (x.0.max(y.0) + x.1.min(y.1));
-                        let joined = clear_between(
+                        if clear_between(
                             model,
                             data,
                             rotation,
                             &line_of(here).at(t),
                             &line_of(there).at(t),
                             sign,
-                        );
-                        if joined {
-                            let (rx, ry) = (find(&mut parent, x.2), find(&mut parent, y.2));
-                            parent[rx] = ry;
+                        ) {
+                            row.push((x.2, y.2));
                         }
                     }
                 }
             }
+        }
+        *joins[a].lock().expect("no thread panics holding it") = row;
+    });
+    let mut parent: Vec<usize> = (0..next).collect();
+    for row in joins {
+        for (x, y) in row.into_inner().expect("no thread panicked") {
+            let (rx, ry) = (find(&mut parent, x), find(&mut parent, y));
+            parent[rx] = ry;
         }
     }
     let roots: Vec<usize> = (0..next).map(|k| find(&mut parent, k)).collect();
