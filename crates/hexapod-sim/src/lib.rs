@@ -8,6 +8,7 @@
 
 pub mod actuator;
 pub mod columns;
+pub mod cueing;
 pub mod fault;
 pub mod friction;
 pub mod integrator;

@@ -1,0 +1,213 @@
+//! Classical washout (the structure of Reid & Nahon, 1985): the vehicle's
+//! specific force and angular velocity at the pilot's head, scaled, become
+//! the platform's motion by three channels —
+//!
+//! - translation: the scaled specific force taken to {B} through the
+//!   platform's attitude, gravity added back, is the acceleration wanted;
+//!   a third-order high-pass (a second-order one, then a first-order one)
+//!   keeps its onsets and washes the displacement out. The displacement
+//!   filter is `s / ((s² + 2ζωₙs + ωₙ²)(s + ω_b))` on the acceleration;
+//! - tilt coordination: the sustained part of the surge and sway force
+//!   (a second-order low-pass) is given by tilting the platform so that
+//!   gravity supplies it, `pitch = −asin(f_x/g)`, `roll = asin(f_y/g)`,
+//!   rate-limited so that the pilot's canals do not notice the tilt;
+//! - rotation: the scaled angular velocity through a second-order
+//!   high-pass, integrated, `s / (s² + 2ζωₙs + ωₙ²)` on the rate.
+//!
+//! The pilot's head is at the {P} origin here; every filter is discretized
+//! exactly for inputs held over a step (`lti`). Allocates nothing per step.
+
+use nalgebra::{Rotation3, Vector3};
+
+use super::lti::{Lti, TransferFunction};
+use super::perception::G_M_S2;
+
+/// A second-order section's natural frequency and damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SecondOrder {
+    /// Natural frequency ωₙ [rad/s].
+    pub omega_rad_s: f64,
+    /// Damping ratio ζ [-].
+    pub zeta: f64,
+}
+
+/// The washout's tuning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WashoutParams {
+    /// Factor on the vehicle's specific force [-].
+    pub force_scale: f64,
+    /// Factor on the vehicle's angular velocity [-].
+    pub rate_scale: f64,
+    /// The translational high-pass's second-order part, per axis x, y, z.
+    pub translation: [SecondOrder; 3],
+    /// The translational high-pass's first-order break ω_b [rad/s], per axis.
+    pub translation_break_rad_s: [f64; 3],
+    /// The tilt coordination's low-pass.
+    pub tilt: SecondOrder,
+    /// The largest tilt rate [rad/s].
+    pub tilt_rate_limit_rad_s: f64,
+    /// The rotational high-pass, per axis roll, pitch, yaw.
+    pub rotation: [SecondOrder; 3],
+}
+
+impl Default for WashoutParams {
+    fn default() -> Self {
+        let hp = SecondOrder {
+            omega_rad_s: 2.5,
+            zeta: 1.0,
+        };
+        let rot = SecondOrder {
+            omega_rad_s: 1.0,
+            zeta: 1.0,
+        };
+        Self {
+            force_scale: 0.5,
+            rate_scale: 0.5,
+            translation: [hp; 3],
+            translation_break_rad_s: [0.2; 3],
+            tilt: SecondOrder {
+                omega_rad_s: 2.0,
+                zeta: 1.0,
+            },
+            tilt_rate_limit_rad_s: 3f64.to_radians(),
+            rotation: [rot; 3],
+        }
+    }
+}
+
+/// The platform's motion the washout asks for at one instant: the {P}
+/// origin's displacement from home and the attitude, with their rates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Cue {
+    /// Displacement from home in {B} [m].
+    pub position_m: Vector3<f64>,
+    /// Its velocity [m/s].
+    pub velocity_m_s: Vector3<f64>,
+    /// Its acceleration [m/s²].
+    pub acceleration_m_s2: Vector3<f64>,
+    /// Roll, pitch, yaw [rad] (Z-Y-X), relative to home.
+    pub rpy_rad: Vector3<f64>,
+    /// Their rates [rad/s].
+    pub rpy_rate_rad_s: Vector3<f64>,
+    /// Their accelerations [rad/s²] (the rate-limited tilt's taken as 0).
+    pub rpy_accel_rad_s2: Vector3<f64>,
+    /// The tilt coordination's roll and pitch rates [rad/s].
+    pub tilt_rate_rad_s: [f64; 2],
+}
+
+/// The classical washout, stepped at a fixed rate.
+#[derive(Debug, Clone)]
+pub struct ClassicalWashout {
+    params: WashoutParams,
+    h_s: f64,
+    translation: [Lti<3>; 3],
+    tilt_filters: [Lti<2>; 2],
+    rotation: [Lti<2>; 3],
+    /// The tilt's roll and pitch [rad].
+    tilt_rad: [f64; 2],
+    last: Cue,
+}
+
+fn high_pass_position(s: SecondOrder, break_rad_s: f64) -> TransferFunction {
+    // s / ((s² + 2ζω s + ω²)(s + ω_b))
+    let (w, z, b) = (s.omega_rad_s, s.zeta, break_rad_s);
+    TransferFunction {
+        numerator: vec![1.0, 0.0],
+        denominator: vec![1.0, 2.0 * z * w + b, w * w + 2.0 * z * w * b, w * w * b],
+    }
+}
+
+fn low_pass(s: SecondOrder) -> TransferFunction {
+    let (w, z) = (s.omega_rad_s, s.zeta);
+    TransferFunction {
+        numerator: vec![w * w],
+        denominator: vec![1.0, 2.0 * z * w, w * w],
+    }
+}
+
+fn high_pass_angle(s: SecondOrder) -> TransferFunction {
+    // s / (s² + 2ζω s + ω²): the high-passed rate, integrated
+    let (w, z) = (s.omega_rad_s, s.zeta);
+    TransferFunction {
+        numerator: vec![1.0, 0.0],
+        denominator: vec![1.0, 2.0 * z * w, w * w],
+    }
+}
+
+impl ClassicalWashout {
+    /// The washout with `params`, stepped every `h_s` seconds, at rest.
+    pub fn new(params: WashoutParams, h_s: f64) -> Self {
+        Self {
+            translation: std::array::from_fn(|k| {
+                Lti::new(
+                    &high_pass_position(params.translation[k], params.translation_break_rad_s[k]),
+                    h_s,
+                )
+            }),
+            tilt_filters: std::array::from_fn(|_| Lti::new(&low_pass(params.tilt), h_s)),
+            rotation: std::array::from_fn(|k| Lti::new(&high_pass_angle(params.rotation[k]), h_s)),
+            params,
+            h_s,
+            tilt_rad: [0.0; 2],
+            last: Cue::default(),
+        }
+    }
+
+    /// Its tuning.
+    pub fn params(&self) -> &WashoutParams {
+        &self.params
+    }
+
+    /// The cue for the vehicle's specific force `force_m_s2` and angular
+    /// velocity `rate_rad_s` at the head (head frame) over the next step.
+    pub fn step(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
+        let p = &self.params;
+        let f = force_m_s2 * p.force_scale;
+        let w = rate_rad_s * p.rate_scale;
+        // translation: the acceleration in {B} the scaled force asks for
+        let r = Rotation3::from_euler_angles(
+            self.last.rpy_rad.x,
+            self.last.rpy_rad.y,
+            self.last.rpy_rad.z,
+        );
+        let gravity = Vector3::new(0.0, 0.0, -G_M_S2);
+        // the scaled force is felt on top of the 1 g a pilot at rest feels
+        let rest = Vector3::new(0.0, 0.0, G_M_S2);
+        let wanted = r * (f + rest * (1.0 - p.force_scale)) + gravity;
+        let mut cue = Cue::default();
+        for k in 0..3 {
+            let [x, v, a] = self.translation[k].output_rates(wanted[k]);
+            cue.position_m[k] = x;
+            cue.velocity_m_s[k] = v;
+            cue.acceleration_m_s2[k] = a;
+            self.translation[k].step(wanted[k]);
+        }
+        // tilt coordination: gravity supplies the sustained surge and sway
+        let lp = [
+            self.tilt_filters[0].step(f.y),
+            self.tilt_filters[1].step(f.x),
+        ];
+        let target = [
+            (lp[0] / G_M_S2).clamp(-1.0, 1.0).asin(),
+            -(lp[1] / G_M_S2).clamp(-1.0, 1.0).asin(),
+        ];
+        let limit = p.tilt_rate_limit_rad_s * self.h_s;
+        for (k, goal) in target.iter().enumerate() {
+            let step = (goal - self.tilt_rad[k]).clamp(-limit, limit);
+            self.tilt_rad[k] += step;
+            cue.tilt_rate_rad_s[k] = step / self.h_s;
+        }
+        // rotation: onsets of the angular velocity
+        for k in 0..3 {
+            let [angle, rate, accel] = self.rotation[k].output_rates(w[k]);
+            self.rotation[k].step(w[k]);
+            let tilt = if k < 2 { self.tilt_rad[k] } else { 0.0 };
+            let tilt_rate = if k < 2 { cue.tilt_rate_rad_s[k] } else { 0.0 };
+            cue.rpy_rad[k] = angle + tilt;
+            cue.rpy_rate_rad_s[k] = rate + tilt_rate;
+            cue.rpy_accel_rad_s2[k] = accel;
+        }
+        self.last = cue;
+        cue
+    }
+}
