@@ -401,6 +401,10 @@ impl Summary {
             };
             self.extra.insert("after_disturbance".into(), value);
         }
+        if let Some(c) = &scenario.cueing {
+            let value = cueing_figures(scenario, c, sink);
+            self.extra.insert("cueing".into(), value);
+        }
     }
 
     /// `"faults"`: what was injected, whether and why the supervisor tripped,
@@ -516,4 +520,69 @@ impl Summary {
             trip: outcome.trip.clone(),
         }
     }
+}
+
+/// `"cueing"`: the vehicle's and the platform's motion at the head — the
+/// platform's from the plant's true pose, differentiated over the control
+/// ticks — through the same vestibular model, at the law's rate; the law's
+/// tilt rate, the closest any actuator came to its range's end, the law's
+/// step times.
+fn cueing_figures(
+    scenario: &Scenario,
+    c: &crate::cueing::CueingSpec,
+    sink: &MemorySink,
+) -> serde_json::Value {
+    use crate::cueing::judge::{delivered, judge};
+    use crate::cueing::washout::Cue;
+    let col = |name: &str| sink.column(name).unwrap_or_default();
+    let t = col("time_s");
+    let axes: Vec<Vec<f64>> = crate::columns::AXES.iter().map(|a| col(a)).collect();
+    let h = scenario.period_s();
+    let stride = ((scenario.control_hz / c.rate_hz).round() as usize).max(1);
+    let (mut vehicle, mut platform) = (Vec::new(), Vec::new());
+    let mut k = stride;
+    while k + 1 < t.len() {
+        let at = |j: usize| nalgebra::Vector3::new(axes[j][k], axes[j + 1][k], axes[j + 2][k]);
+        let rate = |j: usize, i: usize| (axes[j + i][k + 1] - axes[j + i][k - 1]) / (2.0 * h);
+        let accel = |i: usize| (axes[i][k + 1] - 2.0 * axes[i][k] + axes[i][k - 1]) / (h * h);
+        let cue = Cue {
+            position_m: at(0),
+            acceleration_m_s2: nalgebra::Vector3::new(accel(0), accel(1), accel(2)),
+            rpy_rad: at(3),
+            rpy_rate_rad_s: nalgebra::Vector3::new(rate(3, 0), rate(3, 1), rate(3, 2)),
+            ..Cue::default()
+        };
+        platform.push(delivered(&cue));
+        vehicle.push(c.signal.at(t[k]));
+        k += stride;
+    }
+    let j = judge(h * stride as f64, &vehicle, &platform);
+    let mut margin = f64::INFINITY;
+    for (i, leg) in scenario.model.legs().iter().enumerate() {
+        for q in col(&format!("q_leg{}_m", i + 1)) {
+            margin = margin.min(leg.range.margin_m(q));
+        }
+    }
+    let mut times = c.step_times_s.clone();
+    times.sort_by(f64::total_cmp);
+    let quantile = |q: f64| {
+        times
+            .get(((times.len().max(1) - 1) as f64 * q).round() as usize)
+            .copied()
+    };
+    serde_json::json!({
+        "law": c.law,
+        "rate_hz": c.rate_hz,
+        "perceived_force_rms_error_m_s2": j.perceived_force_rms_error_m_s2,
+        "perceived_force_peak_error_m_s2": j.perceived_force_peak_error_m_s2,
+        "perceived_rate_rms_error_rad_s": j.perceived_rate_rms_error_rad_s,
+        "correlation": j.correlation,
+        "delay_s": j.delay_s,
+        "false_cue_time_s": j.false_cue_time_s,
+        "tilt_rate_max_rad_s": c.tilt_rate_max_rad_s,
+        "leg_margin_min_m": margin,
+        "solve_time_p99_s": quantile(0.99),
+        "solve_time_max_s": times.last(),
+        "fallbacks": 0,
+    })
 }

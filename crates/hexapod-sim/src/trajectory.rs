@@ -121,6 +121,66 @@ pub enum Component {
         /// Offset [m, rad].
         offset: Vector6<f64>,
     },
+    /// Knots every `step_s` from `start_s` of an offset with its rate and
+    /// acceleration (a cueing law's output at its own rate), joined by
+    /// quintic Hermite pieces: position, velocity and acceleration are
+    /// continuous and equal the knots' at the knots. Before the first knot
+    /// the first holds, after the last the last (at rest).
+    Sampled {
+        /// Time of the first knot [s].
+        start_s: f64,
+        /// Time between knots [s].
+        step_s: f64,
+        /// The knots: offset [m, rad], rate, acceleration.
+        knots: Vec<[Vector6<f64>; 3]>,
+    },
+}
+
+/// The quintic Hermite piece through `(x, v, a)` at `s = 0` and at `s = 1`
+/// of a step of `h` [s], at `s`, with its derivatives in time.
+fn hermite5(k0: &[Vector6<f64>; 3], k1: &[Vector6<f64>; 3], h: f64, s: f64) -> Sample {
+    let (s2, s3) = (s * s, s * s * s);
+    let (s4, s5) = (s3 * s, s3 * s2);
+    // basis functions of position, velocity·h, acceleration·h² at each end
+    let b = [
+        1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
+        s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
+        0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5),
+        10.0 * s3 - 15.0 * s4 + 6.0 * s5,
+        -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
+        0.5 * (s3 - 2.0 * s4 + s5),
+    ];
+    let db = [
+        -30.0 * s2 + 60.0 * s3 - 30.0 * s4,
+        1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4,
+        0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4),
+        30.0 * s2 - 60.0 * s3 + 30.0 * s4,
+        -12.0 * s2 + 28.0 * s3 - 15.0 * s4,
+        0.5 * (3.0 * s2 - 8.0 * s3 + 5.0 * s4),
+    ];
+    let ddb = [
+        -60.0 * s + 180.0 * s2 - 120.0 * s3,
+        -36.0 * s + 96.0 * s2 - 60.0 * s3,
+        0.5 * (2.0 - 18.0 * s + 36.0 * s2 - 20.0 * s3),
+        60.0 * s - 180.0 * s2 + 120.0 * s3,
+        -24.0 * s + 84.0 * s2 - 60.0 * s3,
+        0.5 * (6.0 * s - 24.0 * s2 + 20.0 * s3),
+    ];
+    let terms = [
+        k0[0],
+        k0[1] * h,
+        k0[2] * (h * h),
+        k1[0],
+        k1[1] * h,
+        k1[2] * (h * h),
+    ];
+    let (mut x, mut v, mut a) = (Vector6::zeros(), Vector6::zeros(), Vector6::zeros());
+    for i in 0..6 {
+        x += terms[i] * b[i];
+        v += terms[i] * (db[i] / h);
+        a += terms[i] * (ddb[i] / (h * h));
+    }
+    (x, v, a)
 }
 
 impl Component {
@@ -198,6 +258,24 @@ impl Component {
                 }
             }
             Component::Constant { offset } => (*offset, z, z),
+            Component::Sampled {
+                start_s,
+                step_s,
+                knots,
+            } => {
+                let Some(last) = knots.last() else {
+                    return (z, z, z);
+                };
+                let u = (t - start_s) / step_s;
+                if u <= 0.0 {
+                    return (knots[0][0], z, z);
+                }
+                let k = u.floor() as usize;
+                if k + 1 >= knots.len() {
+                    return (last[0], z, z);
+                }
+                hermite5(&knots[k], &knots[k + 1], *step_s, u - k as f64)
+            }
         }
     }
 }
@@ -327,6 +405,40 @@ mod tests {
         for u in [0.1, 0.7, 1.3, 1.9] {
             let d = (ramped_angle(w, u + h, 2.0).0 - ramped_angle(w, u - h, 2.0).0) / (2.0 * h);
             assert!((d - ramped_angle(w, u, 2.0).1).abs() < 1e-9, "u = {u}");
+        }
+    }
+
+    /// Sampled knots: the pieces pass through each knot with its rate and
+    /// acceleration, and their analytic derivatives match central
+    /// differences between knots.
+    #[test]
+    fn sampled_knots_are_joined_smoothly() {
+        let f = |t: f64| {
+            let x = Vector6::from_fn(|i, _| (0.7 * t + i as f64).sin() * 0.1);
+            let v = Vector6::from_fn(|i, _| (0.7 * t + i as f64).cos() * 0.07);
+            let a = Vector6::from_fn(|i, _| -(0.7 * t + i as f64).sin() * 0.049);
+            [x, v, a]
+        };
+        let step = 0.01;
+        let c = Component::Sampled {
+            start_s: 0.0,
+            step_s: step,
+            knots: (0..200).map(|k| f(k as f64 * step)).collect(),
+        };
+        for k in 1..199 {
+            let (x, v, a) = c.evaluate(k as f64 * step);
+            let [x0, v0, a0] = f(k as f64 * step);
+            assert!((x - x0).norm() < 1e-14 && (v - v0).norm() < 1e-13 && (a - a0).norm() < 1e-11);
+        }
+        let h = 1e-6;
+        for t in [0.123, 0.5555, 1.987] {
+            let (x, v, a) = c.evaluate(t);
+            let (xp, vp, _) = c.evaluate(t + h);
+            let (xm, vm, _) = c.evaluate(t - h);
+            assert!(((xp - xm) / (2.0 * h) - v).norm() < 1e-7);
+            assert!(((vp - vm) / (2.0 * h) - a).norm() < 1e-5);
+            // and it is the smooth function it samples, to the pieces' order
+            assert!((x - f(t)[0]).norm() < 1e-12);
         }
     }
 }

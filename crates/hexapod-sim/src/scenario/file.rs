@@ -23,8 +23,10 @@ pub struct ScenarioFile {
     /// Control rate and integration substeps.
     #[serde(default)]
     pub rates: RatesFile,
-    /// The reference motion.
-    pub trajectory: TrajectoryFile,
+    /// The reference motion (or give `[cueing]`).
+    pub trajectory: Option<TrajectoryFile>,
+    /// A cueing law that makes the reference from the vehicle's motion.
+    pub cueing: Option<CueingFile>,
     /// The controller and its gains (or give `[[controllers]]`): `kind`,
     /// `label`, `belief` and the kind's own keys, read by the controller
     /// (`hexapod_control::registry`); the span gives error lines.
@@ -128,6 +130,71 @@ pub struct RatesFile {
     pub control_hz: Option<f64>,
     /// RK4 steps per control period; default 1.
     pub substeps: Option<i64>,
+}
+
+/// `[cueing]`: the vehicle's motion at the pilot's head and the law that
+/// turns it into the platform's reference (`docs/motion-cueing.md`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CueingFile {
+    /// The law: `"classical washout"`.
+    pub law: String,
+    /// The law's rate [Hz]; default 100.
+    pub rate_hz: Option<f64>,
+    /// The vehicle's motion.
+    pub signal: CueSignalFile,
+    /// The classical washout's tuning; each key defaults to the law's.
+    #[serde(default)]
+    pub washout: WashoutFile,
+}
+
+/// `[cueing.signal]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CueSignalFile {
+    /// `"step"`, `"trapezoid"`, `"sines"`, `"takeoff"`, `"coordinated-turn"`,
+    /// `"lane-change"`, `"braking"` or `"csv"`.
+    pub kind: String,
+    /// Step: `"x"` (surge) or `"y"` (sway); default `"x"`.
+    pub axis: Option<String>,
+    /// Step and trapezoid: its size [m/s²].
+    pub amplitude_m_s2: Option<f64>,
+    /// When it starts [s] (every kind but sines and csv).
+    pub start_s: Option<f64>,
+    /// Trapezoid: rise and fall [s].
+    pub ramp_s: Option<f64>,
+    /// Trapezoid: hold [s].
+    pub hold_s: Option<f64>,
+    /// Sines: `[amplitude m/s², frequency Hz, phase rad]` each.
+    pub terms: Option<Vec<[f64; 3]>>,
+    /// CSV: the file, relative to the scenario.
+    pub file: Option<String>,
+}
+
+/// `[cueing.washout]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WashoutFile {
+    /// Factor on the specific force's departure from 1 g [-].
+    pub force_scale: Option<f64>,
+    /// Factor on the angular velocity [-].
+    pub rate_scale: Option<f64>,
+    /// Translational high-pass natural frequency [rad/s], every axis.
+    pub translation_omega_rad_s: Option<f64>,
+    /// Its damping [-].
+    pub translation_zeta: Option<f64>,
+    /// Its first-order break [rad/s].
+    pub translation_break_rad_s: Option<f64>,
+    /// Tilt low-pass natural frequency [rad/s].
+    pub tilt_omega_rad_s: Option<f64>,
+    /// Its damping [-].
+    pub tilt_zeta: Option<f64>,
+    /// Largest tilt rate [deg/s]; default 3.
+    pub tilt_rate_limit_deg_s: Option<f64>,
+    /// Rotational high-pass natural frequency [rad/s], every axis.
+    pub rotation_omega_rad_s: Option<f64>,
+    /// Its damping [-].
+    pub rotation_zeta: Option<f64>,
 }
 
 /// `[trajectory]`: a base pose plus terms.

@@ -2,6 +2,7 @@
 //! with its gains, rates, sensors, duration and seed. Read in two stages like
 //! the model: `file.rs` mirrors the TOML, `validate.rs` makes a [`Scenario`].
 
+pub(crate) mod cueing;
 mod error;
 pub mod file;
 pub(crate) mod path;
@@ -106,6 +107,8 @@ pub struct Scenario {
     pub substeps: usize,
     /// The reference.
     pub trajectory: Trajectory,
+    /// The cueing law that made the reference, for `[cueing]` scenarios.
+    pub cueing: Option<crate::cueing::CueingSpec>,
     /// The controllers to run, each on its own copy of the plant.
     pub controllers: Vec<ControllerEntry>,
     /// Whether the report compares this scenario's runs side by side.

@@ -44,7 +44,7 @@ pub(super) fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioErr
     parse_toml(text, path)
 }
 
-type Ck<'a> = Checker<'a, ScenarioError>;
+pub(crate) type Ck<'a> = Checker<'a, ScenarioError>;
 
 impl InvalidInput for ScenarioError {
     fn invalid(path: &Path, key: &str, value: String, expected: &str) -> Self {
@@ -129,7 +129,27 @@ pub(super) fn validate(
         ));
     }
 
-    let trajectory = trajectory(&ck, &file.trajectory, &model)?;
+    let (trajectory, cueing) = match (&file.trajectory, &file.cueing) {
+        (Some(t), None) => (trajectory(&ck, t, &model)?, None),
+        (None, Some(c)) => {
+            let (t, spec) = super::cueing::cueing(&ck, c, &model, duration_s, path)?;
+            (t, Some(spec))
+        }
+        (Some(_), Some(_)) => {
+            return Err(ck.invalid(
+                "cueing",
+                "a [cueing] table beside [trajectory]",
+                "either a [trajectory] or a [cueing] table: the cueing law makes the reference",
+            ))
+        }
+        (None, None) => {
+            return Err(ck.invalid(
+                "trajectory",
+                "missing",
+                "a [trajectory] table, or a [cueing] table whose law makes the reference",
+            ))
+        }
+    };
     check_reference_in_range(&ck, &model, &trajectory, duration_s)?;
     let tables: Vec<(String, &toml::Spanned<toml::Table>)> =
         match (&file.controller, &file.controllers) {
@@ -316,6 +336,7 @@ pub(super) fn validate(
         control_hz,
         substeps: substeps as usize,
         trajectory,
+        cueing,
         controllers,
         comparison: file.comparison,
         plant_phases,

@@ -1,0 +1,273 @@
+//! Cueing end to end without the platform: a recorded CSV of the vehicle's
+//! motion read and interpolated, the classical washout's cue, what the
+//! platform delivers at the head, and the judgement's figures on cases
+//! whose answers are known (a perfect cue, a delayed one, a reversed one).
+
+use hexapod_sim::cueing::judge::{delivered, judge};
+use hexapod_sim::cueing::perception::G_M_S2;
+use hexapod_sim::cueing::signal::{Signal, SignalError, VehicleMotion};
+use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+use nalgebra::Vector3;
+
+mod common;
+
+fn data(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/cueing")
+        .join(name)
+}
+
+#[test]
+fn a_recorded_csv_is_read_interpolated_and_cued() {
+    let s = Signal::read_csv(&data("surge-and-yaw-100hz.csv")).unwrap();
+    // between samples, linear; the step at 1 s, the yaw rate from 2 s
+    assert_eq!(s.at(0.5).force_m_s2, Vector3::new(0.0, 0.0, G_M_S2));
+    assert!((s.at(0.995).force_m_s2.x - 0.5).abs() < 1e-12);
+    assert!((s.at(3.0).rate_rad_s.z - 5f64.to_radians()).abs() < 1e-9);
+    assert_eq!(s.at(100.0), s.at(8.0));
+    let h = 0.01;
+    let mut w = ClassicalWashout::new(WashoutParams::default(), h);
+    let (mut vehicle, mut platform) = (Vec::new(), Vec::new());
+    let mut tilt_rate: f64 = 0.0;
+    for k in 0..800 {
+        let m = s.at(k as f64 * h);
+        let cue = w.step(&m.force_m_s2, &m.rate_rad_s);
+        tilt_rate = tilt_rate.max(cue.tilt_rate_rad_s[1].abs());
+        vehicle.push(m);
+        platform.push(delivered(&cue));
+    }
+    let j = judge(h, &vehicle, &platform);
+    // the washout follows the onset with the same sign: well correlated, no false cue at the onset
+    assert!(j.correlation > 0.5, "{j:?}");
+    assert!(tilt_rate <= 3f64.to_radians() + 1e-12);
+    assert!(j.perceived_force_rms_error_m_s2 > 0.0);
+}
+
+#[test]
+fn bad_csv_files_name_the_line_and_what_was_expected() {
+    let msg = |name: &str| match Signal::read_csv(&data(name)) {
+        Err(e @ SignalError::Line { .. }) => e.to_string(),
+        other => panic!("{name}: {other:?}"),
+    };
+    let m = msg("bad-gap.csv");
+    assert!(m.contains("line 3") && m.contains("50 Hz or faster"), "{m}");
+    let m = msg("bad-value.csv");
+    assert!(
+        m.contains("line 3") && m.contains("seven finite numbers"),
+        "{m}"
+    );
+    let m = msg("bad-header.csv");
+    assert!(
+        m.contains("line 1") && m.contains("time,f_x,f_y,f_z,omega_x,omega_y,omega_z"),
+        "{m}"
+    );
+    assert!(matches!(
+        Signal::read_csv(&data("none.csv")),
+        Err(SignalError::Io { .. })
+    ));
+}
+
+fn surge(t: f64) -> VehicleMotion {
+    let mut m = VehicleMotion::rest();
+    m.force_m_s2.x = (0.8 * t).sin() + 0.5 * (2.1 * t).sin();
+    m.rate_rad_s.y = 0.05 * (1.3 * t).sin();
+    m
+}
+
+#[test]
+fn a_perfect_cue_is_judged_perfect() {
+    let h = 0.01;
+    let v: Vec<_> = (0..3000).map(|k| surge(k as f64 * h)).collect();
+    let j = judge(h, &v, &v);
+    assert_eq!(j.perceived_force_rms_error_m_s2, 0.0);
+    assert_eq!(j.perceived_rate_rms_error_rad_s, 0.0);
+    assert!((j.correlation - 1.0).abs() < 1e-12);
+    assert_eq!((j.delay_s, j.false_cue_time_s), (0.0, 0.0));
+}
+
+#[test]
+fn a_delayed_cue_is_judged_late_and_a_reversed_one_false() {
+    let h = 0.01;
+    // at rest until 2 s, then the surge; the same 0.25 s later: the
+    // perceptions are the same shifted, and so is their onset
+    let from = |t0: f64| -> Vec<VehicleMotion> {
+        (0..3000)
+            .map(|k| {
+                let t = k as f64 * h;
+                if t < t0 {
+                    VehicleMotion::rest()
+                } else {
+                    surge(t - t0)
+                }
+            })
+            .collect()
+    };
+    let (v, late) = (from(2.0), from(2.25));
+    let j = judge(h, &v, &late);
+    assert!((j.delay_s - 0.25).abs() <= h + 1e-12, "{j:?}");
+    assert!(j.perceived_force_rms_error_m_s2 > 0.01);
+    let v: Vec<_> = (0..3000).map(|k| surge(k as f64 * h)).collect();
+    // the surge reversed for 2 s: the perception points the wrong way for
+    // about as long, beyond the otoliths' lag
+    let reversed: Vec<_> = (0..3000)
+        .map(|k| {
+            let t = k as f64 * h;
+            let mut m = surge(t);
+            if (10.0..12.0).contains(&t) {
+                m.force_m_s2.x = -m.force_m_s2.x;
+            }
+            m
+        })
+        .collect();
+    let j = judge(h, &v, &reversed);
+    assert!(
+        j.false_cue_time_s > 0.5 && j.false_cue_time_s < 3.0,
+        "{j:?}"
+    );
+}
+
+/// What the platform delivers for a static tilt is gravity in its frame:
+/// pitch nose up (negative about y) gives a forward specific force.
+#[test]
+fn a_tilt_delivers_gravity_along_the_platform() {
+    let mut cue = hexapod_sim::cueing::washout::Cue::default();
+    cue.rpy_rad.y = -0.1;
+    let m = delivered(&cue);
+    assert!((m.force_m_s2.x - G_M_S2 * 0.1f64.sin()).abs() < 1e-12);
+    assert!((m.force_m_s2.z - G_M_S2 * 0.1f64.cos()).abs() < 1e-12);
+    cue.rpy_rate_rad_s = Vector3::new(0.0, 0.0, 0.2);
+    assert!(
+        (delivered(&cue).rate_rad_s - Vector3::new(0.2 * 0.1f64.sin(), 0.0, 0.2 * 0.1f64.cos()))
+            .norm()
+            < 1e-12
+    );
+}
+
+const STEP: &str = r#"
+model = "../models/flight-sim-6-3.toml"
+duration_s = 12.0
+
+[cueing]
+law = "classical washout"
+
+[cueing.signal]
+kind = "step"
+amplitude_m_s2 = 1.0
+start_s = 1.0
+
+[controller]
+kind = "computed-torque"
+label = "classical washout"
+natural_frequency_hz = 15.0
+"#;
+
+/// A `[cueing]` scenario through computed torque and the plant: the
+/// summary's `"cueing"` figures, from the plant's true motion, equal those of
+/// the law's own cue judged offline to the tracking's accuracy, and every
+/// figure is there.
+#[test]
+fn a_cueing_scenario_is_judged_from_the_plants_motion() {
+    let s = common::inline(STEP);
+    let c = s.cueing.as_ref().unwrap();
+    let run = common::run_labelled(&s, "classical washout");
+    assert!(run.summary.stopped.is_none());
+    assert!(run.summary.tracking.max_position_error_m < 1e-6);
+    let f = |k: &str| common::figure(&run, "cueing", k);
+    // the law's cue judged without the platform
+    let h = 1.0 / c.rate_hz;
+    let mut law = ClassicalWashout::new(c.washout, h);
+    let (mut vehicle, mut platform) = (Vec::new(), Vec::new());
+    for k in 0..(12.0 / h) as usize {
+        let m = c.signal.at(k as f64 * h);
+        let cue = law.step(&m.force_m_s2, &m.rate_rad_s);
+        if k >= 1 {
+            vehicle.push(m);
+            platform.push(delivered(&cue));
+        }
+    }
+    let offline = judge(h, &vehicle, &platform);
+    let rms = f("perceived_force_rms_error_m_s2");
+    assert!(
+        (rms - offline.perceived_force_rms_error_m_s2).abs() < 2e-3 * rms,
+        "{rms} vs {offline:?}"
+    );
+    assert!((f("correlation") - offline.correlation).abs() < 1e-3);
+    assert!(f("tilt_rate_max_rad_s") <= 3f64.to_radians() + 1e-12);
+    assert!(f("leg_margin_min_m") > 0.01);
+    for key in [
+        "perceived_force_peak_error_m_s2",
+        "perceived_rate_rms_error_rad_s",
+        "delay_s",
+        "false_cue_time_s",
+        "solve_time_p99_s",
+        "solve_time_max_s",
+        "fallbacks",
+    ] {
+        assert!(f(key).is_finite(), "{key}");
+    }
+}
+
+#[test]
+fn cueing_tables_are_checked() {
+    let bad = |from: &str, to: &str| {
+        let text = STEP.replace(from, to);
+        hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+            .unwrap_err()
+            .to_string()
+    };
+    let e = bad("law = \"classical washout\"", "law = \"mpc\"");
+    assert!(
+        e.contains("key `cueing.law`") && e.contains("\"classical washout\""),
+        "{e}"
+    );
+    let e = bad("amplitude_m_s2 = 1.0\n", "");
+    assert!(
+        e.contains("cueing.signal.amplitude_m_s2") && e.contains("missing"),
+        "{e}"
+    );
+    let e = bad(
+        "[cueing]",
+        "[[trajectory.sine]]\namplitude = [0.1, 0, 0, 0, 0, 0]\nperiod_s = 1.0\n\n[cueing]",
+    );
+    assert!(
+        e.contains("either a [trajectory] or a [cueing] table"),
+        "{e}"
+    );
+    let e = bad("kind = \"step\"", "kind = \"ramp\"");
+    assert!(
+        e.contains("cueing.signal.kind") && e.contains("\"trapezoid\""),
+        "{e}"
+    );
+}
+
+/// The named signals' physics: a coordinated turn has no lateral force and
+/// `g/cos φ` vertically; the take-off's climb gives `g·sin 9°` more surge
+/// than its acceleration; braking ends at standstill (20 m/s lost); the lane
+/// change returns to its lane (its lateral velocity and displacement end at
+/// zero).
+#[test]
+fn the_named_signals_obey_their_physics() {
+    let turn = Signal::CoordinatedTurn { at_s: 0.0 };
+    let held = turn.at(8.0);
+    assert!(held.force_m_s2.y.abs() < 1e-12);
+    assert!((held.force_m_s2.z - G_M_S2 / 45f64.to_radians().cos()).abs() < 1e-9);
+    // its rate is about the vertical: no component along the banked wings' horizontal
+    let w = held.rate_rad_s;
+    let bank = 45f64.to_radians();
+    assert!((w.y * bank.cos() - w.z * bank.sin()).abs() < 1e-12 && w.norm() > 0.05);
+    let climb = Signal::Takeoff { at_s: 0.0 }.at(20.0);
+    assert!((climb.force_m_s2.x - (1.0 + G_M_S2 * 9f64.to_radians().sin())).abs() < 1e-9);
+    let h = 1e-3;
+    let brake = Signal::Braking { at_s: 1.0 };
+    let lost: f64 = (0..10_000)
+        .map(|k| -brake.at(k as f64 * h).force_m_s2.x * h)
+        .sum();
+    assert!((lost - 20.0).abs() < 0.01, "{lost}");
+    let lane = Signal::LaneChange { at_s: 0.5 };
+    let (mut v, mut y) = (0.0, 0.0);
+    for k in 0..10_000 {
+        v += lane.at(k as f64 * h).force_m_s2.y * h;
+        y += v * h;
+    }
+    assert!(v.abs() < 1e-6 && y.abs() < 0.01, "{v} {y}");
+}
