@@ -271,3 +271,41 @@ fn the_named_signals_obey_their_physics() {
     }
     assert!(v.abs() < 1e-6 && y.abs() < 0.01, "{v} {y}");
 }
+
+/// The washout's default is the searched tuning: on the shipped signals it
+/// does better than the textbook start by the search's objective and keeps
+/// every leg 10 mm inside its stroke.
+#[test]
+fn the_default_washout_is_the_searched_tuning() {
+    use hexapod_sim::cueing::tune::{evaluate, shipped_cases};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut scenarios = Vec::new();
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        let n = p.file_name().unwrap().to_str().unwrap().to_string();
+        if n.starts_with("cueing-") && n.ends_with(".toml") {
+            scenarios.push(hexapod_sim::Scenario::load(&p).unwrap());
+        }
+    }
+    assert_eq!(scenarios.len(), 11);
+    let cases = shipped_cases(&scenarios);
+    let model = &scenarios[0].model;
+    let tuned = evaluate(model, &WashoutParams::default(), 100.0, &cases);
+    let start = evaluate(
+        model,
+        &hexapod_sim::cueing::washout::TEXTBOOK,
+        100.0,
+        &cases,
+    );
+    assert!(
+        tuned.objective < start.objective,
+        "{} vs {}",
+        tuned.objective,
+        start.objective
+    );
+    assert!(
+        tuned.leg_margin_min_m >= 0.010,
+        "{}",
+        tuned.leg_margin_min_m
+    );
+}

@@ -4,7 +4,7 @@
 //! and a pilot at rest gets a platform at rest.
 
 use hexapod_sim::cueing::perception::G_M_S2;
-use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+use hexapod_sim::cueing::washout::{ClassicalWashout, TEXTBOOK};
 use nalgebra::{Rotation3, Vector3};
 
 /// The specific force the platform gives at the {P} origin for its cue:
@@ -16,7 +16,7 @@ fn platform_force(c: &hexapod_sim::cueing::washout::Cue) -> Vector3<f64> {
 
 #[test]
 fn a_pilot_at_rest_gets_a_platform_at_rest() {
-    let mut w = ClassicalWashout::new(WashoutParams::default(), 0.01);
+    let mut w = ClassicalWashout::new(TEXTBOOK, 0.01);
     for _ in 0..3000 {
         let c = w.step(&Vector3::new(0.0, 0.0, G_M_S2), &Vector3::zeros());
         assert!(
@@ -28,7 +28,7 @@ fn a_pilot_at_rest_gets_a_platform_at_rest() {
 
 #[test]
 fn a_sustained_surge_force_is_tilt_at_the_rate_limit_and_washes_out() {
-    let p = WashoutParams::default();
+    let p = TEXTBOOK;
     let h = 0.01;
     let mut w = ClassicalWashout::new(p, h);
     let surge = 1.0;
@@ -70,7 +70,7 @@ fn a_sustained_surge_force_is_tilt_at_the_rate_limit_and_washes_out() {
 #[test]
 fn the_cue_rates_are_the_derivatives_of_the_cue() {
     let h = 0.001;
-    let mut w = ClassicalWashout::new(WashoutParams::default(), h);
+    let mut w = ClassicalWashout::new(TEXTBOOK, h);
     let cues: Vec<_> = (0..8000)
         .map(|k| {
             let t = k as f64 * h;

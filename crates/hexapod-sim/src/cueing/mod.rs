@@ -9,6 +9,7 @@ pub mod judge;
 pub mod lti;
 pub mod perception;
 pub mod signal;
+pub mod tune;
 pub mod washout;
 
 /// A scenario's cueing: the vehicle's motion, the law and what it did.

@@ -50,27 +50,51 @@ pub struct WashoutParams {
     pub rotation: [SecondOrder; 3],
 }
 
+/// A classical washout's textbook starting point (scales 0.5, translational
+/// high-pass 2.5 rad/s with a 0.2 rad/s break, tilt low-pass 2 rad/s,
+/// rotational high-pass 1 rad/s, all critically damped, tilt at 3 °/s): where
+/// the search for the one tuning starts (`cueing::tune`).
+pub const TEXTBOOK: WashoutParams = WashoutParams {
+    force_scale: 0.5,
+    rate_scale: 0.5,
+    translation: [SecondOrder {
+        omega_rad_s: 2.5,
+        zeta: 1.0,
+    }; 3],
+    translation_break_rad_s: [0.2; 3],
+    tilt: SecondOrder {
+        omega_rad_s: 2.0,
+        zeta: 1.0,
+    },
+    tilt_rate_limit_rad_s: 3.0 * std::f64::consts::PI / 180.0,
+    rotation: [SecondOrder {
+        omega_rad_s: 1.0,
+        zeta: 1.0,
+    }; 3],
+};
+
 impl Default for WashoutParams {
+    /// The one tuning the shipped cueing scenarios run, found by
+    /// `cargo run --release -p hexapod-sim --example tune_washout` from
+    /// [`TEXTBOOK`] (`docs/motion-cueing.md`).
     fn default() -> Self {
-        let hp = SecondOrder {
-            omega_rad_s: 2.5,
-            zeta: 1.0,
-        };
-        let rot = SecondOrder {
-            omega_rad_s: 1.0,
-            zeta: 1.0,
-        };
         Self {
-            force_scale: 0.5,
-            rate_scale: 0.5,
-            translation: [hp; 3],
-            translation_break_rad_s: [0.2; 3],
+            force_scale: 0.913,
+            rate_scale: 0.05,
+            translation: [SecondOrder {
+                omega_rad_s: 20.0,
+                zeta: 1.0,
+            }; 3],
+            translation_break_rad_s: [0.01; 3],
             tilt: SecondOrder {
-                omega_rad_s: 2.0,
+                omega_rad_s: 20.0,
                 zeta: 1.0,
             },
             tilt_rate_limit_rad_s: 3f64.to_radians(),
-            rotation: [rot; 3],
+            rotation: [SecondOrder {
+                omega_rad_s: 20.0,
+                zeta: 1.0,
+            }; 3],
         }
     }
 }

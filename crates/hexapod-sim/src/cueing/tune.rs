@@ -1,0 +1,201 @@
+//! The search for a cueing law's one tuning: every signal of a set through
+//! the law and the vestibular model offline (the platform's controller
+//! follows the cue to far below the perception's thresholds), the
+//! objective the mean perceived-force and perceived-rate RMS errors in
+//! units of their thresholds, every cue pose checked by
+//! inverse kinematics against the legs' strokes with a margin. A
+//! coordinate search: each parameter in turn multiplied by a factor while
+//! that lowers the objective and keeps every limit, the factors narrowing
+//! when none does.
+
+use super::judge::{delivered, judge, Judgement};
+use super::signal::Signal;
+use super::washout::{ClassicalWashout, WashoutParams};
+use hexapod_core::kinematics::inverse_position;
+use hexapod_core::{Model, Pose};
+
+/// One signal of the set and how long to run it [s].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Its name.
+    pub name: String,
+    /// The vehicle's motion.
+    pub signal: Signal,
+    /// How long [s].
+    pub duration_s: f64,
+}
+
+/// A tuning judged on the whole set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The objective: the mean over the cases of the perceived-force and
+    /// perceived-rate RMS errors, each in units of its threshold of
+    /// perception (0.063 m/s², 2.07 °/s), summed [-].
+    pub objective: f64,
+    /// The mean over the cases of the perceived-force RMS error [m/s²].
+    pub mean_force_rms_error_m_s2: f64,
+    /// The mean of the perceived-rate RMS error [rad/s].
+    pub mean_rate_rms_error_rad_s: f64,
+    /// Each case's judgement.
+    pub cases: Vec<Judgement>,
+    /// The closest any leg comes to an end of its stroke over every cue
+    /// (negative: out of range or unreachable) [m].
+    pub leg_margin_min_m: f64,
+}
+
+/// The washout `params` at `rate_hz` on every case, with `model`'s legs.
+pub fn evaluate(model: &Model, params: &WashoutParams, rate_hz: f64, cases: &[Case]) -> Evaluation {
+    let h = 1.0 / rate_hz;
+    let mut data = model.make_data();
+    let home = *model.home();
+    let mut margin = f64::INFINITY;
+    let mut judged = Vec::with_capacity(cases.len());
+    for case in cases {
+        let mut law = ClassicalWashout::new(*params, h);
+        let steps = (case.duration_s * rate_hz).ceil() as usize;
+        let (mut vehicle, mut platform) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
+        for k in 0..steps {
+            let m = case.signal.at(k as f64 * h);
+            let cue = law.step(&m.force_m_s2, &m.rate_rad_s);
+            let pose = Pose::from_rpy(
+                home.position_m + cue.position_m,
+                home.rpy_rad() + cue.rpy_rad,
+            );
+            match inverse_position(model, &mut data, &pose) {
+                Ok(_) => {
+                    for (i, leg) in model.legs().iter().enumerate() {
+                        margin = margin.min(leg.range.margin_m(data.q_m[i]));
+                    }
+                }
+                Err(_) => margin = margin.min(-1.0),
+            }
+            vehicle.push(m);
+            platform.push(delivered(&cue));
+        }
+        judged.push(judge(h, &vehicle, &platform));
+    }
+    let n = judged.len().max(1) as f64;
+    let mean = judged
+        .iter()
+        .map(|j| j.perceived_force_rms_error_m_s2)
+        .sum::<f64>()
+        / n;
+    let rate = judged
+        .iter()
+        .map(|j| j.perceived_rate_rms_error_rad_s)
+        .sum::<f64>()
+        / n;
+    let (f_th, w_th) = (
+        super::perception::FORCE_THRESHOLD_M_S2[0],
+        super::perception::RATE_THRESHOLD_DEG_S[1].to_radians(),
+    );
+    Evaluation {
+        objective: mean / f_th + rate / w_th,
+        mean_force_rms_error_m_s2: mean,
+        mean_rate_rms_error_rad_s: rate,
+        cases: judged,
+        leg_margin_min_m: margin,
+    }
+}
+
+/// The parameters the search moves, by name, with their bounds.
+const KNOBS: [(&str, f64, f64); 6] = [
+    ("force_scale", 0.05, 1.0),
+    ("rate_scale", 0.05, 1.0),
+    ("translation_omega_rad_s", 0.2, 20.0),
+    ("translation_break_rad_s", 0.01, 5.0),
+    ("tilt_omega_rad_s", 0.2, 20.0),
+    ("rotation_omega_rad_s", 0.05, 20.0),
+];
+
+fn get(p: &WashoutParams, k: usize) -> f64 {
+    match k {
+        0 => p.force_scale,
+        1 => p.rate_scale,
+        2 => p.translation[0].omega_rad_s,
+        3 => p.translation_break_rad_s[0],
+        4 => p.tilt.omega_rad_s,
+        _ => p.rotation[0].omega_rad_s,
+    }
+}
+
+fn set(p: &mut WashoutParams, k: usize, v: f64) {
+    match k {
+        0 => p.force_scale = v,
+        1 => p.rate_scale = v,
+        2 => p.translation.iter_mut().for_each(|t| t.omega_rad_s = v),
+        3 => p.translation_break_rad_s = [v; 3],
+        4 => p.tilt.omega_rad_s = v,
+        _ => p.rotation.iter_mut().for_each(|r| r.omega_rad_s = v),
+    }
+}
+
+/// The search from `start`, keeping every leg `margin_m` inside its stroke:
+/// the tuning found, its evaluation, and a line per accepted move.
+pub fn search(
+    model: &Model,
+    start: WashoutParams,
+    rate_hz: f64,
+    cases: &[Case],
+    margin_m: f64,
+) -> (WashoutParams, Evaluation, Vec<String>) {
+    let mut best = start;
+    let mut eval = evaluate(model, &best, rate_hz, cases);
+    let mut log = vec![format!(
+        "start: objective {:.3}, mean perceived-force RMS error {:.4} m/s², rate {:.4} rad/s, closest leg {:.1} mm",
+        eval.objective,
+        eval.mean_force_rms_error_m_s2,
+        eval.mean_rate_rms_error_rad_s,
+        eval.leg_margin_min_m * 1e3
+    )];
+    let feasible = |e: &Evaluation| e.leg_margin_min_m >= margin_m;
+    for factor in [2.0, 1.4, 1.15, 1.05] {
+        loop {
+            let mut moved = false;
+            for (k, (name, lo, hi)) in KNOBS.iter().enumerate() {
+                for f in [factor, 1.0 / factor] {
+                    let v = (get(&best, k) * f).clamp(*lo, *hi);
+                    if v == get(&best, k) {
+                        continue;
+                    }
+                    let mut trial = best;
+                    set(&mut trial, k, v);
+                    let e = evaluate(model, &trial, rate_hz, cases);
+                    let better =
+                        e.mean_force_rms_error_m_s2 < eval.mean_force_rms_error_m_s2 - 1e-9;
+                    if feasible(&e) && (better || !feasible(&eval)) {
+                        log.push(format!(
+                            "{name} → {v:.4}: objective {:.3}, {:.4} m/s², {:.4} rad/s, closest leg {:.1} mm",
+                            e.objective,
+                            e.mean_force_rms_error_m_s2,
+                            e.mean_rate_rms_error_rad_s,
+                            e.leg_margin_min_m * 1e3
+                        ));
+                        (best, eval) = (trial, e);
+                        moved = true;
+                        break;
+                    }
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+    }
+    (best, eval, log)
+}
+
+/// The eleven signals of the shipped cueing scenarios, as the scenarios
+/// give them (for the search; the scenarios are the reference).
+pub fn shipped_cases(scenarios: &[crate::Scenario]) -> Vec<Case> {
+    scenarios
+        .iter()
+        .filter_map(|s| {
+            s.cueing.as_ref().map(|c| Case {
+                name: s.name.clone(),
+                signal: c.signal.clone(),
+                duration_s: s.duration_s,
+            })
+        })
+        .collect()
+}
