@@ -68,6 +68,10 @@ pub fn index(
     if !swept.is_empty() {
         h.push_str("<a href=\"#sweeps\">Sweeps</a>");
     }
+    let cueing = table::cueing(runs);
+    if !cueing.is_empty() {
+        h.push_str("<a href=\"#cueing\">Motion cueing</a>");
+    }
     if !design.is_empty() {
         h.push_str("<a href=\"#design\">Design analysis</a>");
     }
@@ -93,6 +97,10 @@ pub fn index(
     if !faults.is_empty() {
         h.push_str("<h2 id=\"faults\">Faults and the supervisor</h2>\n");
         h.push_str(&table::html_table(&faults, escape));
+    }
+    if !cueing.is_empty() {
+        h.push_str("<h2 id=\"cueing\">Motion cueing</h2>\n<p>What a pilot would perceive on the platform against the vehicle, through the vestibular model (docs/motion-cueing.md); each run's plot cueing.svg shows both per axis.</p>\n");
+        h.push_str(&table::html_table(&cueing, escape));
     }
     if !swept.is_empty() {
         h.push_str("<h2 id=\"sweeps\">Sweeps</h2>\n");

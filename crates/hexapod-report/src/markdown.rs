@@ -100,6 +100,12 @@ pub fn index(
         md.push_str(&faults.join("\n"));
         md.push_str("\n\n");
     }
+    let cueing = table::cueing(runs);
+    if !cueing.is_empty() {
+        md.push_str("## Motion cueing\n\n");
+        md.push_str(&cueing.join("\n"));
+        md.push_str("\n\n");
+    }
     let swept = crate::sweep::index_table(sweeps);
     if !swept.is_empty() {
         md.push_str("## Sweeps\n\n");

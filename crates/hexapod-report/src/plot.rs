@@ -33,7 +33,7 @@ pub fn draw(
 pub type Draw = fn(&MemorySink, &Path, &Summary) -> Result<bool, ReportError>;
 
 /// Every plot of a run: file name, title, drawer.
-pub const PLOTS: [(&str, &str, Draw); 11] = [
+pub const PLOTS: [(&str, &str, Draw); 12] = [
     ("tracking.svg", "Reference and actual pose", tracking),
     ("path.svg", "Path in the x–y plane", path),
     ("errors.svg", "Tracking errors", errors),
@@ -57,6 +57,11 @@ pub const PLOTS: [(&str, &str, Draw); 11] = [
     ("control.svg", "Control action per axis", control),
     ("signals.svg", "Controller signals", signals),
     ("parameters.svg", "Parameter estimates", parameters),
+    (
+        "cueing.svg",
+        "Perceived specific force and rate, vehicle and platform",
+        cueing,
+    ),
 ];
 
 /// Buckets of a series across a panel: two points (its minimum and maximum)
@@ -807,6 +812,52 @@ pub fn control(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
         ),
         &panels,
         &t,
+    )?;
+    Ok(true)
+}
+
+/// A cueing run: what the pilot perceives of the specific force per axis
+/// and of the angular velocity per axis, in the vehicle and on the platform
+/// (the vestibular model's outputs, head frame).
+pub fn cueing(_sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
+    let Some(c) = &summary.cueing_series else {
+        return Ok(false);
+    };
+    let force = |i: usize, p: &[hexapod_sim::cueing::perception::Perceived]| {
+        p.iter().map(|x| x.force_m_s2[i]).collect::<Vec<f64>>()
+    };
+    let rate = |i: usize, p: &[hexapod_sim::cueing::perception::Perceived]| {
+        p.iter().map(|x| x.rate_rad_s[i]).collect::<Vec<f64>>()
+    };
+    let mut panels: Vec<Panel> = Vec::new();
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        panels.push((
+            format!("perceived specific force, {axis}"),
+            "f [m/s²]".to_string(),
+            vec![
+                ("vehicle".to_string(), force(i, &c.vehicle)),
+                ("platform".to_string(), force(i, &c.platform)),
+            ],
+        ));
+    }
+    for (i, axis) in ["roll", "pitch", "yaw"].iter().enumerate() {
+        panels.push((
+            format!("perceived rate, {axis}"),
+            "ω [rad/s]".to_string(),
+            vec![
+                ("vehicle".to_string(), rate(i, &c.vehicle)),
+                ("platform".to_string(), rate(i, &c.platform)),
+            ],
+        ));
+    }
+    grid(
+        path,
+        &format!(
+            "{}: what the pilot perceives in the vehicle and on the platform",
+            summary.scenario
+        ),
+        &panels,
+        &c.time_s,
     )?;
     Ok(true)
 }

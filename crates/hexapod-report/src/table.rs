@@ -368,6 +368,42 @@ pub fn faults(runs: &[RunReport]) -> Vec<String> {
     out
 }
 
+/// The motion-cueing runs, one row each: how the pilot's perception on the
+/// platform compares with the vehicle's (`docs/motion-cueing.md`).
+pub fn cueing(runs: &[RunReport]) -> Vec<String> {
+    let mut out = Vec::new();
+    for r in runs {
+        let Some(c) = r.summary.extra.get("cueing") else {
+            continue;
+        };
+        if out.is_empty() {
+            out.push("| scenario | law | perceived force RMS error [m/s²] | peak [m/s²] | rate RMS error [mrad/s] | correlation | delay [s] | false cue [s] | tilt rate max [°/s] | closest leg [mm] | law step p99 [µs] |".to_string());
+            out.push(
+                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |".to_string(),
+            );
+        }
+        let num = |k: &str, scale: f64, digits: usize| {
+            c[k].as_f64()
+                .map_or_else(|| "–".to_string(), |x| format!("{:.digits$}", x * scale))
+        };
+        out.push(format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.summary.scenario,
+            r.summary.controller,
+            num("perceived_force_rms_error_m_s2", 1.0, 3),
+            num("perceived_force_peak_error_m_s2", 1.0, 3),
+            num("perceived_rate_rms_error_rad_s", 1e3, 1),
+            num("correlation", 1.0, 3),
+            num("delay_s", 1.0, 2),
+            num("false_cue_time_s", 1.0, 2),
+            num("tilt_rate_max_rad_s", 180.0 / std::f64::consts::PI, 2),
+            num("leg_margin_min_m", 1e3, 0),
+            num("solve_time_p99_s", 1e6, 2),
+        ));
+    }
+    out
+}
+
 /// A Markdown table (lines of `| a | b |`) as an HTML table.
 pub fn html_table(lines: &[String], escape: impl Fn(&str) -> String) -> String {
     let mut h = String::from("<table>");

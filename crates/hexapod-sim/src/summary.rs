@@ -105,6 +105,21 @@ pub struct Summary {
     /// Why and when the supervisor took the drives (for the faults' figures).
     #[serde(skip)]
     pub trip: Option<crate::supervisor::Trip>,
+    /// A cueing run's perceptions, for the report's plot.
+    #[serde(skip)]
+    pub cueing_series: Option<CueingSeries>,
+}
+
+/// What the pilot perceives on the platform and in the vehicle, every
+/// step of the cueing law (head frame).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CueingSeries {
+    /// Times [s].
+    pub time_s: Vec<f64>,
+    /// In the vehicle.
+    pub vehicle: Vec<crate::cueing::perception::Perceived>,
+    /// On the platform.
+    pub platform: Vec<crate::cueing::perception::Perceived>,
 }
 
 fn rms_max(v: &[f64]) -> (f64, f64) {
@@ -402,8 +417,9 @@ impl Summary {
             self.extra.insert("after_disturbance".into(), value);
         }
         if let Some(c) = &scenario.cueing {
-            let value = cueing_figures(scenario, c, sink);
+            let (value, series) = cueing_figures(scenario, c, sink);
             self.extra.insert("cueing".into(), value);
+            self.cueing_series = Some(series);
         }
     }
 
@@ -518,6 +534,7 @@ impl Summary {
             },
             extra: BTreeMap::new(),
             trip: outcome.trip.clone(),
+            cueing_series: None,
         }
     }
 }
@@ -531,15 +548,15 @@ fn cueing_figures(
     scenario: &Scenario,
     c: &crate::cueing::CueingSpec,
     sink: &MemorySink,
-) -> serde_json::Value {
-    use crate::cueing::judge::{delivered, judge};
+) -> (serde_json::Value, CueingSeries) {
+    use crate::cueing::judge::{delivered, judge_perceived, perceive};
     use crate::cueing::washout::Cue;
     let col = |name: &str| sink.column(name).unwrap_or_default();
     let t = col("time_s");
     let axes: Vec<Vec<f64>> = crate::columns::AXES.iter().map(|a| col(a)).collect();
     let h = scenario.period_s();
     let stride = ((scenario.control_hz / c.rate_hz).round() as usize).max(1);
-    let (mut vehicle, mut platform) = (Vec::new(), Vec::new());
+    let (mut vehicle, mut platform, mut times) = (Vec::new(), Vec::new(), Vec::new());
     let mut k = stride;
     while k + 1 < t.len() {
         let at = |j: usize| nalgebra::Vector3::new(axes[j][k], axes[j + 1][k], axes[j + 2][k]);
@@ -554,23 +571,30 @@ fn cueing_figures(
         };
         platform.push(delivered(&cue));
         vehicle.push(c.signal.at(t[k]));
+        times.push(t[k]);
         k += stride;
     }
-    let j = judge(h * stride as f64, &vehicle, &platform);
+    let step = h * stride as f64;
+    let series = CueingSeries {
+        time_s: times,
+        vehicle: perceive(step, &vehicle),
+        platform: perceive(step, &platform),
+    };
+    let j = judge_perceived(step, &series.vehicle, &series.platform);
     let mut margin = f64::INFINITY;
     for (i, leg) in scenario.model.legs().iter().enumerate() {
         for q in col(&format!("q_leg{}_m", i + 1)) {
             margin = margin.min(leg.range.margin_m(q));
         }
     }
-    let mut times = c.step_times_s.clone();
-    times.sort_by(f64::total_cmp);
+    let mut steps = c.step_times_s.clone();
+    steps.sort_by(f64::total_cmp);
     let quantile = |q: f64| {
-        times
-            .get(((times.len().max(1) - 1) as f64 * q).round() as usize)
+        steps
+            .get(((steps.len().max(1) - 1) as f64 * q).round() as usize)
             .copied()
     };
-    serde_json::json!({
+    let value = serde_json::json!({
         "law": c.law,
         "rate_hz": c.rate_hz,
         "perceived_force_rms_error_m_s2": j.perceived_force_rms_error_m_s2,
@@ -582,7 +606,8 @@ fn cueing_figures(
         "tilt_rate_max_rad_s": c.tilt_rate_max_rad_s,
         "leg_margin_min_m": margin,
         "solve_time_p99_s": quantile(0.99),
-        "solve_time_max_s": times.last(),
+        "solve_time_max_s": steps.last(),
         "fallbacks": 0,
-    })
+    });
+    (value, series)
 }

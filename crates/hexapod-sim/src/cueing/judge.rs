@@ -3,7 +3,7 @@
 
 use nalgebra::{Rotation3, Vector3};
 
-use super::perception::{Vestibular, FORCE_THRESHOLD_M_S2, G_M_S2};
+use super::perception::{Perceived, Vestibular, FORCE_THRESHOLD_M_S2, G_M_S2};
 use super::signal::VehicleMotion;
 use super::washout::Cue;
 
@@ -46,16 +46,29 @@ pub struct Judgement {
     pub false_cue_time_s: f64,
 }
 
+/// What a pilot perceives of each of `motions`, sampled every `h_s`
+/// seconds from rest, adapted.
+pub fn perceive(h_s: f64, motions: &[VehicleMotion]) -> Vec<Perceived> {
+    let mut v = Vestibular::new(h_s);
+    motions
+        .iter()
+        .map(|m| v.step(&m.force_m_s2, &m.rate_rad_s))
+        .collect()
+}
+
 /// Judge a run: `vehicle[k]` and `platform[k]` the motions at the head at
 /// `t = k·h_s`.
 pub fn judge(h_s: f64, vehicle: &[VehicleMotion], platform: &[VehicleMotion]) -> Judgement {
+    judge_perceived(h_s, &perceive(h_s, vehicle), &perceive(h_s, platform))
+}
+
+/// Judge two perceptions sampled every `h_s` seconds (see [`judge`]).
+pub fn judge_perceived(h_s: f64, vehicle: &[Perceived], platform: &[Perceived]) -> Judgement {
     let n = vehicle.len().min(platform.len());
-    let (mut pv, mut pp) = (Vestibular::new(h_s), Vestibular::new(h_s));
     let (mut fv, mut fp) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let (mut sum_f, mut peak_f, mut sum_w, mut false_cue) = (0.0, 0.0_f64, 0.0, 0usize);
     for k in 0..n {
-        let a = pv.step(&vehicle[k].force_m_s2, &vehicle[k].rate_rad_s);
-        let b = pp.step(&platform[k].force_m_s2, &platform[k].rate_rad_s);
+        let (a, b) = (&vehicle[k], &platform[k]);
         let e = (b.force_m_s2 - a.force_m_s2).norm();
         sum_f += e * e;
         peak_f = peak_f.max(e);
