@@ -180,3 +180,33 @@ pub fn limit_at(model: &Model, data: &mut Data, pose: &Pose, sign: f64) -> Optio
     }
     passive::passive_limit(model, data)
 }
+
+/// The smallest value of `f` on `[a, b]` by golden-section search
+/// (`iterations` steps, each shrinking the bracket by 0.618), with where;
+/// `key` orders the values. For a function with one minimum in the bracket.
+pub(crate) fn golden_min<T: Copy>(
+    mut f: impl FnMut(f64) -> T,
+    key: impl Fn(&T) -> f64,
+    (mut a, mut b): (f64, f64),
+    iterations: usize,
+) -> (f64, T) {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..iterations {
+        if key(&fc) < key(&fd) {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    if key(&fc) < key(&fd) {
+        (c, fc)
+    } else {
+        (d, fd)
+    }
+}

@@ -124,26 +124,14 @@ pub fn largest_tilt_cone(model: &Model, data: &mut Data, pose: &Pose) -> (f64, f
         }
     }
     // golden section on the bracket about the smallest sample
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (best_phi - step, best_phi + step);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (tilt(data, c), tilt(data, d));
-    for _ in 0..60 {
-        if fc.tilt_rad < fd.tilt_rad {
-            (b, d, fd) = (d, c, fc);
-            c = b - g * (b - a);
-            fc = tilt(data, c);
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + g * (b - a);
-            fd = tilt(data, d);
-        }
-    }
-    for (phi, t) in [(c, fc), (d, fd)] {
-        if t.tilt_rad < best.tilt_rad {
-            (best_phi, best) = (phi, t);
-        }
+    let (phi, t) = super::golden_min(
+        |phi| tilt(data, phi),
+        |t| t.tilt_rad,
+        (best_phi - step, best_phi + step),
+        60,
+    );
+    if t.tilt_rad < best.tilt_rad {
+        (best_phi, best) = (phi, t);
     }
     (
         best.tilt_rad,

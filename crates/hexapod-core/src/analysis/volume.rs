@@ -953,23 +953,14 @@ fn clear_between(
         return true;
     }
     // a dip: its bottom
-    let g = 0.5 * (5f64.sqrt() - 1.0);
     let h = 1.0 / JOIN_SAMPLES as f64;
-    let (mut a, mut b) = ((k as f64 - 1.0) * h, (k as f64 + 1.0) * h);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (det(data, c), det(data, d));
-    for _ in 0..80 {
-        if fc < fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - g * (b - a);
-            fc = det(data, c);
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + g * (b - a);
-            fd = det(data, d);
-        }
-    }
-    fc.min(fd) >= super::SINGULAR_RELATIVE_DETERMINANT
+    let (_, bottom) = super::golden_min(
+        |f| det(data, f),
+        |v| *v,
+        ((k as f64 - 1.0) * h, (k as f64 + 1.0) * h),
+        80,
+    );
+    bottom >= super::SINGULAR_RELATIVE_DETERMINANT
 }
 
 /// The constant-orientation workspace's volume: the piece that holds a

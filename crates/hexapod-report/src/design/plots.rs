@@ -73,6 +73,32 @@ fn fill(c: &Cell) -> RGBColor {
 
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 
+/// A colour bar of the map's 20 steps in `side`, titled, with the labels of
+/// its top, middle and bottom.
+fn colour_bar<DB: DrawingBackend>(
+    side: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    labels: [String; 3],
+    path: &Path,
+) -> Result<(), ReportError> {
+    let style = ("sans-serif", 11).into_font();
+    side.draw(&Text::new(title, (6, 14), style.clone()))
+        .map_err(|e| err(path, e))?;
+    for k in 0..20 {
+        let y = 26 + 8 * (19 - k);
+        side.draw(&Rectangle::new(
+            [(8, y), (26, y + 8)],
+            viridis(k as f64 / 20.0 + 0.025).filled(),
+        ))
+        .map_err(|e| err(path, e))?;
+    }
+    for (v, y) in labels.iter().zip([26, 26 + 80, 26 + 160]) {
+        side.draw(&Text::new(v.as_str(), (32, y - 4), style.clone()))
+            .map_err(|e| err(path, e))?;
+    }
+    Ok(())
+}
+
 /// Draw `s` into `path` (SVG), titled `title`.
 pub fn slice_svg(s: &Slice, title: &str, path: &Path) -> Result<(), ReportError> {
     let (du, dv) = (s.u_range.1 - s.u_range.0, s.v_range.1 - s.v_range.0);
@@ -164,24 +190,12 @@ pub fn slice_svg(s: &Slice, title: &str, path: &Path) -> Result<(), ReportError>
     chart.draw_series(marks).map_err(|e| err(path, e))?;
     // the legend: the condition's scale, then the boundaries
     let style = ("sans-serif", 11).into_font();
-    side.draw(&Text::new(
+    colour_bar(
+        &side,
         "inverse condition (scaled)",
-        (6, 14),
-        style.clone(),
-    ))
-    .map_err(|e| err(path, e))?;
-    for k in 0..20 {
-        let y = 26 + 8 * (19 - k);
-        side.draw(&Rectangle::new(
-            [(8, y), (26, y + 8)],
-            viridis(k as f64 / 20.0 + 0.025).filled(),
-        ))
-        .map_err(|e| err(path, e))?;
-    }
-    for (v, y) in [("1", 26), ("0.5", 26 + 80), ("0", 26 + 160)] {
-        side.draw(&Text::new(v, (32, y - 4), style.clone()))
-            .map_err(|e| err(path, e))?;
-    }
+        ["1".into(), "0.5".into(), "0".into()],
+        path,
+    )?;
     let mut y = 206;
     side.draw(&Rectangle::new(
         [(8, y), (26, y + 10)],
@@ -442,28 +456,11 @@ pub fn envelope_svg(
         }
     }
     chart.draw_series(rects).map_err(|e| err(path, e))?;
-    let style = ("sans-serif", 11).into_font();
-    side.draw(&Text::new(
+    colour_bar(
+        &side,
         "largest force [kN], log scale",
-        (6, 14),
-        style.clone(),
-    ))
-    .map_err(|e| err(path, e))?;
-    for k in 0..20 {
-        let y = 26 + 8 * (19 - k);
-        side.draw(&Rectangle::new(
-            [(8, y), (26, y + 8)],
-            viridis(k as f64 / 20.0 + 0.025).filled(),
-        ))
-        .map_err(|e| err(path, e))?;
-    }
-    for (v, y) in [(hi, 26), ((lo * hi).sqrt(), 26 + 80), (lo, 26 + 160)] {
-        side.draw(&Text::new(
-            format!("{:.3}", v / 1e3),
-            (32, y - 4),
-            style.clone(),
-        ))
-        .map_err(|e| err(path, e))?;
-    }
+        [hi, (lo * hi).sqrt(), lo].map(|v| format!("{:.3}", v / 1e3)),
+        path,
+    )?;
     root.present().map_err(|e| err(path, e))
 }
