@@ -14,20 +14,22 @@ use super::simulate::{bar, run_into};
 use crate::args::ReproduceArgs;
 use crate::Outcome;
 
-/// Run the command.
-pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
-    // the scenarios, in name order; a file that does not load is an error
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&args.scenarios)
-        .with_context(|| {
-            format!(
-                "cannot read the scenario folder '{}'",
-                args.scenarios.display()
-            )
-        })?
+/// The `.toml` files of `dir`, in name order; `what` names the folder in
+/// the error.
+fn toml_files(dir: &std::path::Path, what: &str) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read the {what} folder '{}'", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
+    Ok(files)
+}
+
+/// Run the command.
+pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
+    // the scenarios, in name order; a file that does not load is an error
+    let files = toml_files(&args.scenarios, "scenario")?;
     if files.is_empty() {
         bail!(
             "no scenario files (*.toml) in '{}'",
@@ -134,12 +136,7 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
     // the sweeps, each on all cores, after the scenarios
     let mut sweeps = Vec::new();
     if args.sweeps.is_dir() && !crate::INTERRUPT.load(Ordering::SeqCst) {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(&args.sweeps)
-            .with_context(|| format!("cannot read the sweep folder '{}'", args.sweeps.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .collect();
-        files.sort();
+        let files = toml_files(&args.sweeps, "sweep")?;
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         for f in files {
             let sweep = hexapod_sim::sweep::Sweep::load(&f)?;
@@ -176,12 +173,7 @@ pub fn run(args: &ReproduceArgs) -> Result<Outcome> {
     // the shipped machines' workspaces, at home
     let mut design = Vec::new();
     if args.models.is_dir() && !crate::INTERRUPT.load(Ordering::SeqCst) {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(&args.models)
-            .with_context(|| format!("cannot read the model folder '{}'", args.models.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .collect();
-        files.sort();
+        let files = toml_files(&args.models, "model")?;
         for f in files {
             let model = super::load(&f)?;
             let folder = format!("design/{}", model.name());
