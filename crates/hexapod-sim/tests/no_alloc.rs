@@ -152,3 +152,29 @@ fn every_controller_steps_without_allocating() {
         assert_eq!(count(|| step(8)), 0, "{}", entry.label);
     }
 }
+
+/// The cueing law's step, the vestibular model's and a sampled reference's
+/// evaluation allocate nothing either.
+#[test]
+fn cueing_steps_allocate_nothing() {
+    use hexapod_sim::cueing::perception::Vestibular;
+    use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+    let _serial = SERIAL.lock().unwrap();
+    let s = common::shipped("cueing-takeoff");
+    let mut law = ClassicalWashout::new(WashoutParams::default(), 0.01);
+    let mut pilot = Vestibular::new(0.01);
+    let force = nalgebra::Vector3::new(1.0, 0.2, 9.9);
+    let rate = nalgebra::Vector3::new(0.01, -0.02, 0.03);
+    let mut all = || {
+        let cue = law.step(&force, &rate);
+        pilot.step(&force, &cue.rpy_rate_rad_s);
+        s.trajectory.evaluate(7.345);
+    };
+    all();
+    let allocations = count(|| {
+        for _ in 0..100 {
+            all();
+        }
+    });
+    assert_eq!(allocations, 0);
+}
