@@ -174,11 +174,19 @@ pub fn limit_at(model: &Model, data: &mut Data, pose: &Pose, sign: f64) -> Optio
             Limit::JointMax { leg, slider }
         });
     }
-    let det = relative_determinant(model, data);
-    if det * sign <= 0.0 || det.abs() < SINGULAR_RELATIVE_DETERMINANT {
+    if parallel_singular(model, data, sign) {
         return Some(Limit::ParallelSingularity);
     }
     passive::passive_limit(model, data)
+}
+
+/// Whether the pose in `data` (after position kinematics) is at or past a
+/// parallel singularity: the Jacobian's determinant not of home's `sign`,
+/// or vanishingly small ([`SINGULAR_RELATIVE_DETERMINANT`]). The one test
+/// every check of a pose uses.
+pub fn parallel_singular(model: &Model, data: &Data, sign: f64) -> bool {
+    let det = relative_determinant(model, data);
+    det * sign <= 0.0 || det.abs() < SINGULAR_RELATIVE_DETERMINANT
 }
 
 /// The smallest value of `f` on `[a, b]` by golden-section search

@@ -499,23 +499,6 @@ fn trace_clearance(
 /// The shortest step [m] of [`trace_clearance`].
 const TRACE_RESOLUTION_M: f64 = 1e-4;
 
-/// The feasible length [m] of `line` between `span.0` and `span.1` (see
-/// [`line_intervals`]); `intervals` is scratch.
-#[allow(clippy::too_many_arguments)]
-pub fn line_length(
-    model: &Model,
-    data: &mut Data,
-    rotation: &nalgebra::UnitQuaternion<f64>,
-    line: &Line,
-    span: (f64, f64),
-    sign: f64,
-    points: &mut Vec<f64>,
-    intervals: &mut Vec<(f64, f64)>,
-) -> f64 {
-    line_intervals(model, data, rotation, line, span, sign, points, intervals);
-    intervals.iter().map(|(a, b)| b - a).sum()
-}
-
 /// The axis the volume's lines run along: for PUS legs the coordinate axis
 /// nearest the rails' mean direction (along parallel rails the slider
 /// positions are linear in the line's parameter, and the Jacobian constant),

@@ -82,19 +82,16 @@ pub fn judge_perceived(h_s: f64, vehicle: &[Perceived], platform: &[Perceived]) 
         fv.push([a.force_m_s2.x, a.force_m_s2.y]);
         fp.push([b.force_m_s2.x, b.force_m_s2.y]);
     }
-    let correlation_at = |lag: usize| -> f64 {
-        let m = n.saturating_sub(lag);
-        if m < 2 {
-            return 0.0;
-        }
-        let mean = |v: &[[f64; 2]], off: usize, c: usize| {
-            (0..m).map(|k| v[k + off][c]).sum::<f64>() / m as f64
-        };
+    // the correlation of the surge and sway perceptions, means removed
+    let correlation = if n < 2 {
+        0.0
+    } else {
+        let mean = |v: &[[f64; 2]], c: usize| v.iter().map(|x| x[c]).sum::<f64>() / n as f64;
         let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
         for c in 0..2 {
-            let (mx, my) = (mean(&fv, 0, c), mean(&fp, lag, c));
-            for k in 0..m {
-                let (x, y) = (fv[k][c] - mx, fp[k + lag][c] - my);
+            let (mx, my) = (mean(&fv, c), mean(&fp, c));
+            for (a, b) in fv.iter().zip(&fp) {
+                let (x, y) = (a[c] - mx, b[c] - my);
                 sxy += x * y;
                 sxx += x * x;
                 syy += y * y;
@@ -125,7 +122,7 @@ pub fn judge_perceived(h_s: f64, vehicle: &[Perceived], platform: &[Perceived]) 
         perceived_force_rms_error_m_s2: (sum_f / count).sqrt(),
         perceived_force_peak_error_m_s2: peak_f,
         perceived_rate_rms_error_rad_s: (sum_w / count).sqrt(),
-        correlation: correlation_at(0),
+        correlation,
         delay_s: delay as f64 * h_s,
         false_cue_time_s: false_cue as f64 * h_s,
     }

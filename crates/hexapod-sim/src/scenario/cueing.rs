@@ -187,42 +187,36 @@ fn washout(ck: &Ck, c: &CueingFile) -> Result<WashoutParams, ScenarioError> {
     };
     p.force_scale = pos("force_scale", w.force_scale, p.force_scale)?;
     p.rate_scale = pos("rate_scale", w.rate_scale, p.rate_scale)?;
-    let t = SecondOrder {
-        omega_rad_s: pos(
-            "translation_omega_rad_s",
-            w.translation_omega_rad_s,
-            p.translation[0].omega_rad_s,
-        )?,
-        zeta: pos(
-            "translation_zeta",
-            w.translation_zeta,
-            p.translation[0].zeta,
-        )?,
+    // a second-order section: `<name>_omega_rad_s` and `<name>_zeta`
+    let section = |name: &str, omega: Option<f64>, zeta: Option<f64>, d: SecondOrder| {
+        Ok::<_, ScenarioError>(SecondOrder {
+            omega_rad_s: pos(&format!("{name}_omega_rad_s"), omega, d.omega_rad_s)?,
+            zeta: pos(&format!("{name}_zeta"), zeta, d.zeta)?,
+        })
     };
-    p.translation = [t; 3];
+    p.translation = [section(
+        "translation",
+        w.translation_omega_rad_s,
+        w.translation_zeta,
+        p.translation[0],
+    )?; 3];
     p.translation_break_rad_s = [pos(
         "translation_break_rad_s",
         w.translation_break_rad_s,
         p.translation_break_rad_s[0],
     )?; 3];
-    p.tilt = SecondOrder {
-        omega_rad_s: pos("tilt_omega_rad_s", w.tilt_omega_rad_s, p.tilt.omega_rad_s)?,
-        zeta: pos("tilt_zeta", w.tilt_zeta, p.tilt.zeta)?,
-    };
+    p.tilt = section("tilt", w.tilt_omega_rad_s, w.tilt_zeta, p.tilt)?;
     p.tilt_rate_limit_rad_s = pos(
         "tilt_rate_limit_deg_s",
         w.tilt_rate_limit_deg_s,
         p.tilt_rate_limit_rad_s.to_degrees(),
     )?
     .to_radians();
-    let r = SecondOrder {
-        omega_rad_s: pos(
-            "rotation_omega_rad_s",
-            w.rotation_omega_rad_s,
-            p.rotation[0].omega_rad_s,
-        )?,
-        zeta: pos("rotation_zeta", w.rotation_zeta, p.rotation[0].zeta)?,
-    };
-    p.rotation = [r; 3];
+    p.rotation = [section(
+        "rotation",
+        w.rotation_omega_rad_s,
+        w.rotation_zeta,
+        p.rotation[0],
+    )?; 3];
     Ok(p)
 }

@@ -485,12 +485,12 @@ fn check_reference_in_range(
             ));
         }
         // a reference through a parallel singularity asks for forces no leg
-        // can give (the Jacobian's determinant changes sign from home's)
-        if data.jacobian.determinant() * sign <= 0.0 {
+        // can give (the Jacobian's determinant leaves home's sign, or vanishes)
+        if hexapod_core::analysis::parallel_singular(model, &data, sign) {
             return Err(ck.invalid(
                 "trajectory",
                 format!("a pose at t = {t:.3} s past a parallel singularity"),
-                "a reference that keeps the Jacobian's determinant the sign it has at home",
+                "a reference that keeps the Jacobian's determinant the sign it has at home, away from zero",
             ));
         }
         if let Some(limit) = hexapod_core::analysis::passive::passive_limit(model, &data) {
