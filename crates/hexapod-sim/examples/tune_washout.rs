@@ -7,20 +7,8 @@
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .expect("the scenarios folder")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("cueing-") && n.ends_with(".toml"))
-        })
-        .collect();
-    files.sort();
-    let scenarios: Vec<_> = files
-        .iter()
-        .map(|f| hexapod_sim::Scenario::load(f).expect("a shipped scenario loads"))
-        .collect();
+    let scenarios = hexapod_sim::cueing::tune::cueing_scenarios(std::path::Path::new(dir))
+        .expect("the shipped cueing scenarios load");
     let cases = hexapod_sim::cueing::tune::shipped_cases(&scenarios);
     let model = &scenarios[0].model;
     let start = hexapod_sim::cueing::washout::TEXTBOOK;

@@ -127,6 +127,24 @@ impl<const N: usize> Lti<N> {
         y
     }
 
+    /// The state now.
+    pub fn state(&self) -> &SVector<f64, N> {
+        &self.x
+    }
+
+    /// The state after one step of input `u` from state `x`, this filter
+    /// left as it is (a prediction).
+    #[inline]
+    pub fn propagate(&self, x: &SVector<f64, N>, u: f64) -> SVector<f64, N> {
+        self.ad * x + self.bd * u
+    }
+
+    /// The discrete state matrix, input vector and output row
+    /// (`x⁺ = Ad·x + Bd·u`, `y = c·x + d·u`).
+    pub fn matrices(&self) -> (&SMatrix<f64, N, N>, &SVector<f64, N>, &SVector<f64, N>, f64) {
+        (&self.ad, &self.bd, &self.c, self.d)
+    }
+
     /// Back to rest.
     pub fn reset(&mut self) {
         self.x = SVector::zeros();

@@ -7,7 +7,9 @@
 
 pub mod judge;
 pub mod lti;
+pub mod mpc;
 pub mod perception;
+pub mod qp;
 pub mod signal;
 pub mod tune;
 pub mod washout;

@@ -10,9 +10,36 @@
 
 use super::judge::{delivered, judge, Judgement};
 use super::signal::Signal;
-use super::washout::{ClassicalWashout, WashoutParams};
+use super::washout::{ClassicalWashout, Cue, WashoutParams};
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Model, Pose};
+use nalgebra::Vector3;
+
+/// A cueing law as the judging sees it: the vehicle's specific force and
+/// angular velocity at the head in, the platform's cue out, a step at a time.
+pub trait CueLaw {
+    /// The cue for the next step.
+    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue;
+    /// Steps given to a fall-back law so far.
+    fn fallbacks(&self) -> usize {
+        0
+    }
+}
+
+impl CueLaw for ClassicalWashout {
+    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
+        self.step(force_m_s2, rate_rad_s)
+    }
+}
+
+impl CueLaw for super::mpc::MpcCueing {
+    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
+        self.step(force_m_s2, rate_rad_s).cue
+    }
+    fn fallbacks(&self) -> usize {
+        super::mpc::MpcCueing::fallbacks(self)
+    }
+}
 
 /// One signal of the set and how long to run it [s].
 #[derive(Debug, Clone, PartialEq)]
@@ -41,22 +68,51 @@ pub struct Evaluation {
     /// The closest any leg comes to an end of its stroke over every cue
     /// (negative: out of range or unreachable) [m].
     pub leg_margin_min_m: f64,
+    /// The largest roll or pitch rate of the tilt the law asked for [rad/s].
+    pub tilt_rate_max_rad_s: f64,
+    /// How long each step of the law took, every case one after the other [s].
+    pub step_times_s: Vec<f64>,
+    /// Steps the law gave to its fall-back.
+    pub fallbacks: usize,
 }
 
 /// The washout `params` at `rate_hz` on every case, with `model`'s legs.
 pub fn evaluate(model: &Model, params: &WashoutParams, rate_hz: f64, cases: &[Case]) -> Evaluation {
     let h = 1.0 / rate_hz;
+    evaluate_law(model, rate_hz, cases, || {
+        Box::new(ClassicalWashout::new(*params, h)) as Box<dyn CueLaw>
+    })
+}
+
+/// A law made fresh by `make` for each case at `rate_hz`, on every case,
+/// with `model`'s legs (the times of its steps in the judgement's
+/// `step_times_s`).
+pub fn evaluate_law(
+    model: &Model,
+    rate_hz: f64,
+    cases: &[Case],
+    mut make: impl FnMut() -> Box<dyn CueLaw>,
+) -> Evaluation {
+    let h = 1.0 / rate_hz;
     let mut data = model.make_data();
     let home = *model.home();
     let mut margin = f64::INFINITY;
     let mut judged = Vec::with_capacity(cases.len());
+    let mut tilt_rate_max: f64 = 0.0;
+    let mut step_times_s = Vec::new();
+    let mut fallbacks = 0;
     for case in cases {
-        let mut law = ClassicalWashout::new(*params, h);
+        let mut law = make();
         let steps = (case.duration_s * rate_hz).ceil() as usize;
         let (mut vehicle, mut platform) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
         for k in 0..steps {
             let m = case.signal.at(k as f64 * h);
-            let cue = law.step(&m.force_m_s2, &m.rate_rad_s);
+            let clock = std::time::Instant::now();
+            let cue = law.cue(&m.force_m_s2, &m.rate_rad_s);
+            step_times_s.push(clock.elapsed().as_secs_f64());
+            tilt_rate_max = tilt_rate_max
+                .max(cue.tilt_rate_rad_s[0].abs())
+                .max(cue.tilt_rate_rad_s[1].abs());
             let pose = Pose::from_rpy(
                 home.position_m + cue.position_m,
                 home.rpy_rad() + cue.rpy_rad,
@@ -72,6 +128,7 @@ pub fn evaluate(model: &Model, params: &WashoutParams, rate_hz: f64, cases: &[Ca
             vehicle.push(m);
             platform.push(delivered(&cue));
         }
+        fallbacks += law.fallbacks();
         judged.push(judge(h, &vehicle, &platform));
     }
     let n = judged.len().max(1) as f64;
@@ -95,6 +152,9 @@ pub fn evaluate(model: &Model, params: &WashoutParams, rate_hz: f64, cases: &[Ca
         mean_rate_rms_error_rad_s: rate,
         cases: judged,
         leg_margin_min_m: margin,
+        tilt_rate_max_rad_s: tilt_rate_max,
+        step_times_s,
+        fallbacks,
     }
 }
 
@@ -183,6 +243,26 @@ pub fn search(
         }
     }
     (best, eval, log)
+}
+
+/// Every `cueing-*.toml` of folder `dir`, read, in the order of their names.
+pub fn cueing_scenarios(
+    dir: &std::path::Path,
+) -> Result<Vec<crate::Scenario>, crate::ScenarioError> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|source| crate::ScenarioError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("cueing-") && n.ends_with(".toml"))
+        })
+        .collect();
+    files.sort();
+    files.iter().map(crate::Scenario::load).collect()
 }
 
 /// The eleven signals of the shipped cueing scenarios, as the scenarios

@@ -1,0 +1,87 @@
+//! The two cueing laws side by side on the signals of every
+//! `scenarios/cueing-*.toml`, offline (the law and the vestibular model,
+//! no plant): `cargo run --release -p hexapod-sim --example compare_cueing`
+//! prints each signal's figures, the MPC's ratios to the washout's and
+//! the MPC's step times (`docs/motion-cueing.md`). Add `--features osqp`
+//! and the argument `osqp` to solve with OSQP instead of Clarabel.
+
+use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
+use hexapod_sim::cueing::qp::QpSolverKind;
+use hexapod_sim::cueing::tune::{evaluate, evaluate_law, shipped_cases, CueLaw};
+use hexapod_sim::cueing::washout::WashoutParams;
+
+fn main() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
+    let scenarios = hexapod_sim::cueing::tune::cueing_scenarios(std::path::Path::new(dir))
+        .expect("the shipped cueing scenarios load");
+    let cases = shipped_cases(&scenarios);
+    let model = &scenarios[0].model;
+    let mut params = MpcParams::default();
+    for arg in std::env::args().skip(1) {
+        if arg == "osqp" {
+            params.solver = QpSolverKind::Osqp;
+        } else if let Some((k, v)) = arg.split_once('=') {
+            let v: f64 = v.parse().expect("a number");
+            match k {
+                "force_weight" => params.force_weight = v,
+                "rate_weight" => params.rate_weight = v,
+                "position_weight" => params.position_weight = v,
+                "angle_weight" => params.angle_weight = v,
+                "velocity_weight" => params.velocity_weight = v,
+                "acceleration_weight" => params.acceleration_weight = v,
+                "horizon_decay_s" => params.horizon_decay_s = v,
+                "prediction_decay_s" => params.prediction_decay_s = v,
+                "horizon_s" => params.horizon_s = v,
+                "blocks" => params.blocks = v as usize,
+                "force_scale" => params.force_scale = v,
+                "max_iterations" => params.max_iterations = v as u32,
+                "time_budget_s" => params.time_budget_s = v,
+                other => panic!("unknown knob {other}"),
+            }
+        }
+    }
+    let washout = evaluate(model, &WashoutParams::default(), 100.0, &cases);
+    let mpc = evaluate_law(model, 100.0, &cases, || {
+        Box::new(MpcCueing::new(model, params, WashoutParams::default(), 0.01).expect("an MPC"))
+            as Box<dyn CueLaw>
+    });
+    let mut ratios = Vec::new();
+    let mut peaks = Vec::new();
+    for ((case, w), m) in cases.iter().zip(&washout.cases).zip(&mpc.cases) {
+        let r = m.perceived_force_rms_error_m_s2 / w.perceived_force_rms_error_m_s2;
+        let pr = m.perceived_force_peak_error_m_s2 / w.perceived_force_peak_error_m_s2;
+        ratios.push(r);
+        peaks.push(pr);
+        println!(
+            "{:<26} RMS {:.3}/{:.3} ({r:.2}) peak {:.3}/{:.3} ({pr:.2}) corr {:.2}/{:.2} false {:.2}/{:.2} s delay {:.2}/{:.2}",
+            case.name,
+            m.perceived_force_rms_error_m_s2,
+            w.perceived_force_rms_error_m_s2,
+            m.perceived_force_peak_error_m_s2,
+            w.perceived_force_peak_error_m_s2,
+            m.correlation,
+            w.correlation,
+            m.false_cue_time_s,
+            w.false_cue_time_s,
+            m.delay_s,
+            w.delay_s,
+        );
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let mut t = mpc.step_times_s.clone();
+    t.sort_by(f64::total_cmp);
+    let p99 = t[(0.99 * (t.len() - 1) as f64).round() as usize];
+    println!(
+        "mean RMS ratio {:.3}, mean peak ratio {:.3}; closest leg {:.1} / {:.1} mm; tilt rate max {:.2} / {:.2} °/s; fallbacks {}; step p99 {:.3} ms max {:.3} ms ({:?})",
+        mean(&ratios),
+        mean(&peaks),
+        mpc.leg_margin_min_m * 1e3,
+        washout.leg_margin_min_m * 1e3,
+        mpc.tilt_rate_max_rad_s.to_degrees(),
+        washout.tilt_rate_max_rad_s.to_degrees(),
+        mpc.fallbacks,
+        p99 * 1e3,
+        t[t.len() - 1] * 1e3,
+        params.solver,
+    );
+}

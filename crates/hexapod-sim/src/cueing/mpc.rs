@@ -1,0 +1,733 @@
+//! Model-predictive cueing: at every step of the law, the platform's six
+//! accelerations over a horizon of ≥ 2 s (held over blocks that lengthen
+//! along it) that make the pilot's perception — the vestibular model's
+//! states, not the raw motion — follow the vehicle's, inside the legs'
+//! strokes and speeds, with tilt at most its rate limit.
+//!
+//! The programme is linear time-varying: the specific force `Rᵀ(a − g)` and
+//! the legs' lengths are linearised along the trajectory the last solution
+//! planned (shifted by one step), the legs' lengths by finite differences of
+//! the inverse kinematics, so that the same code holds for any leg (leg
+//! lengths of a Stewart platform, slider positions of a PUS machine).
+//! Each actuator must be able to stop before its limit at `a_max`,
+//! `v² ≤ 2·a_max·(q_max − q)` (linearised about the planned speed), and the
+//! stroke and stopping constraints are soft (one slack per block, costed).
+//! The vehicle's future force is predicted from its present value,
+//! decaying toward 1 g with a time constant (held when that is infinite).
+//!
+//! The programme keeps its size for the whole run: a solver crate is set up
+//! once (`qp`) and only its numbers change, nothing is allocated per step.
+//! When a solve fails or overruns its time budget the step is the
+//! classical washout's, which runs beside the MPC on the same input: the
+//! platform is pulled onto the washout's motion until a solve succeeds.
+
+use std::time::Instant;
+
+use hexapod_core::kinematics::inverse_position;
+use hexapod_core::math::so3::euler_rate_matrix;
+use hexapod_core::{Data, Model, Pose};
+use nalgebra::{Matrix3, Rotation3, SVector, Vector3, Vector6};
+
+use super::judge::delivered;
+use super::lti::Lti;
+use super::perception::{canal, otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
+use super::qp::{solver, Qp, QpSolver, QpSolverKind};
+use super::washout::{ClassicalWashout, Cue, WashoutParams};
+
+/// The most blocks a horizon may have.
+pub const MAX_BLOCKS: usize = 12;
+/// Unknowns per block: six accelerations; the pose and velocity at its
+/// end; the otoliths' (3 × 2) and canals' (3 × 3) states there; a slack.
+const PER_BLOCK: usize = 34;
+/// Where each unknown sits in its block.
+const A: usize = 0;
+const P: usize = 6;
+const V: usize = 12;
+const XO: usize = 18;
+const XC: usize = 24;
+const SLACK: usize = 33;
+/// Equalities per block: the motion (12), the otoliths (6), the canals (9).
+const EQ_PER_BLOCK: usize = 27;
+/// Inequalities per block: six stroke, six stopping, twelve leg-speed, four
+/// tilt-rate, one slack sign.
+const INEQ_PER_BLOCK: usize = 29;
+/// The most terms of one linear expression.
+const TERMS: usize = 24;
+
+/// The MPC's tuning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MpcParams {
+    /// The horizon [s] (at least 2 s).
+    pub horizon_s: f64,
+    /// Blocks over which the accelerations are held, the first one step
+    /// long, the others growing geometrically to fill the horizon.
+    pub blocks: usize,
+    /// Factor on the vehicle's specific force's departure from 1 g [-].
+    pub force_scale: f64,
+    /// Weight of the perceived-force error, in units of its thresholds.
+    pub force_weight: f64,
+    /// Weight of the perceived-rate error, in units of its thresholds.
+    pub rate_weight: f64,
+    /// Weight of the displacement from home [1/m²].
+    pub position_weight: f64,
+    /// Weight of the attitude from home [1/rad²].
+    pub angle_weight: f64,
+    /// Weight of the velocity [s²/m², s²/rad²].
+    pub velocity_weight: f64,
+    /// Weight of the acceleration, per second of block [s⁴/m²].
+    pub acceleration_weight: f64,
+    /// How fast the weights fade along the horizon (`exp(−t/τ)`) [s].
+    pub horizon_decay_s: f64,
+    /// Time constant of the vehicle's predicted force and rate decaying to
+    /// rest [s] (infinite: held).
+    pub prediction_decay_s: f64,
+    /// Largest roll and pitch rate of the platform [rad/s].
+    pub tilt_rate_limit_rad_s: f64,
+    /// How far inside its stroke each actuator is kept [m].
+    pub leg_margin_m: f64,
+    /// Largest actuator speed [m/s].
+    pub leg_speed_max_m_s: f64,
+    /// The deceleration each actuator can always brake at [m/s²].
+    pub leg_brake_m_s2: f64,
+    /// Cost per metre of slack (and per m² of its square).
+    pub slack_weight: f64,
+    /// Most iterations of a solve.
+    pub max_iterations: u32,
+    /// The longest a step may take before the washout's step is used [s].
+    pub time_budget_s: f64,
+    /// The QP solver.
+    pub solver: QpSolverKind,
+}
+
+impl Default for MpcParams {
+    /// The one tuning the shipped cueing scenarios run (`docs/motion-cueing.md`).
+    fn default() -> Self {
+        Self {
+            horizon_s: 2.0,
+            blocks: 10,
+            force_scale: 1.0,
+            force_weight: 1.0,
+            rate_weight: 0.05,
+            position_weight: 2000.0,
+            angle_weight: 1.0,
+            velocity_weight: 5.0,
+            acceleration_weight: 1e-3,
+            horizon_decay_s: 0.5,
+            prediction_decay_s: f64::INFINITY,
+            tilt_rate_limit_rad_s: 3f64.to_radians(),
+            leg_margin_m: 0.03,
+            leg_speed_max_m_s: 0.5,
+            leg_brake_m_s2: 2.0,
+            slack_weight: 1e4,
+            max_iterations: 200,
+            time_budget_s: 5e-3,
+            solver: QpSolverKind::Clarabel,
+        }
+    }
+}
+
+/// A linear expression of the unknowns, `c + Σ coefficient·z[index]`,
+/// its terms always written (zeros too), so that the programme's pattern
+/// never depends on its numbers.
+#[derive(Clone, Copy)]
+struct Lin {
+    c: f64,
+    terms: [(usize, f64); TERMS],
+    len: usize,
+}
+
+impl Lin {
+    fn constant(c: f64) -> Self {
+        Lin {
+            c,
+            terms: [(0, 0.0); TERMS],
+            len: 0,
+        }
+    }
+
+    fn var(index: usize, coefficient: f64) -> Self {
+        let mut l = Self::constant(0.0);
+        l.push(index, coefficient);
+        l
+    }
+
+    #[inline]
+    fn push(&mut self, index: usize, coefficient: f64) {
+        self.terms[self.len] = (index, coefficient);
+        self.len += 1;
+    }
+
+    fn add(&mut self, s: f64, other: &Lin) {
+        self.c += s * other.c;
+        for &(i, v) in &other.terms[..other.len] {
+            self.push(i, s * v);
+        }
+    }
+}
+
+/// What one step of the MPC did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MpcStep {
+    /// The cue.
+    pub cue: Cue,
+    /// Whether the washout's step was taken (the solve failed or overran).
+    pub fallback: bool,
+    /// The solver's iterations.
+    pub iterations: u32,
+    /// How long the step took [s].
+    pub time_s: f64,
+}
+
+/// The model-predictive cueing law, stepped at a fixed rate.
+pub struct MpcCueing {
+    params: MpcParams,
+    model: Model,
+    data: Data,
+    h_s: f64,
+    /// Block lengths and starts [s].
+    tau: [f64; MAX_BLOCKS],
+    start: [f64; MAX_BLOCKS],
+    blocks: usize,
+    /// Per block: the otolith's and canals' discretizations over it.
+    otolith_blocks: Vec<Lti<2>>,
+    canal_blocks: Vec<[Lti<3>; 3]>,
+    /// The vehicle's and the platform's perception, one step at a time.
+    vehicle_otoliths: [Lti<2>; 3],
+    vehicle_canals: [Lti<3>; 3],
+    platform_otoliths: [Lti<2>; 3],
+    platform_canals: [Lti<3>; 3],
+    /// The platform's pose from home (x, y, z, roll, pitch, yaw) and rates.
+    pose: Vector6<f64>,
+    velocity: Vector6<f64>,
+    /// The last plan's accelerations per block.
+    plan: [Vector6<f64>; MAX_BLOCKS],
+    warm: Vec<f64>,
+    qp: Qp,
+    solver: Box<dyn QpSolver>,
+    washout: ClassicalWashout,
+    fallbacks: usize,
+}
+
+impl std::fmt::Debug for MpcCueing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MpcCueing")
+            .field("params", &self.params)
+            .field("fallbacks", &self.fallbacks)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Why an MPC cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MpcError {
+    /// The solver is not in this build.
+    #[error("the QP solver \"{0}\" is not in this build (build with the `osqp` feature)")]
+    SolverMissing(&'static str),
+    /// Too many or too few blocks.
+    #[error("{0} blocks: expected 2 to {MAX_BLOCKS}")]
+    Blocks(usize),
+    /// A horizon shorter than the blocks can fill.
+    #[error("a horizon of {0} s: expected at least 2 s and more than the blocks' first steps")]
+    Horizon(f64),
+}
+
+impl MpcCueing {
+    /// The MPC on `model`'s legs with `params`, stepped every `h_s`
+    /// seconds, the washout `fallback` beside it; at rest, at home.
+    pub fn new(
+        model: &Model,
+        params: MpcParams,
+        fallback: WashoutParams,
+        h_s: f64,
+    ) -> Result<Self, MpcError> {
+        let m = params.blocks;
+        if !(2..=MAX_BLOCKS).contains(&m) {
+            return Err(MpcError::Blocks(m));
+        }
+        if params.horizon_s.is_nan() || params.horizon_s < 2.0 || params.horizon_s <= m as f64 * h_s
+        {
+            return Err(MpcError::Horizon(params.horizon_s));
+        }
+        let solver = solver(
+            params.solver,
+            PER_BLOCK * m,
+            (EQ_PER_BLOCK + INEQ_PER_BLOCK) * m,
+        )
+        .ok_or(MpcError::SolverMissing(params.solver.name()))?;
+        // the first block one step; the others growing by a ratio r with
+        // h·(1 + r + … + r^(m−1)) = horizon
+        let total = |r: f64| h_s * (0..m).map(|k| r.powi(k as i32)).sum::<f64>();
+        let (mut lo, mut hi) = (1.0, 10.0);
+        while total(hi) < params.horizon_s {
+            hi *= 2.0;
+        }
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if total(mid) < params.horizon_s {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let ratio = 0.5 * (lo + hi);
+        let mut tau = [0.0; MAX_BLOCKS];
+        let mut start = [0.0; MAX_BLOCKS];
+        let mut t = 0.0;
+        for k in 0..m {
+            tau[k] = h_s * ratio.powi(k as i32);
+            start[k] = t;
+            t += tau[k];
+        }
+        let otolith_blocks = (0..m).map(|k| Lti::new(&otolith(), tau[k])).collect();
+        let canal_blocks = (0..m)
+            .map(|k| std::array::from_fn(|a| Lti::new(&canal(a), tau[k])))
+            .collect();
+        let adapted = |h: f64| -> ([Lti<2>; 3], [Lti<3>; 3]) {
+            let mut o: [Lti<2>; 3] = std::array::from_fn(|_| Lti::new(&otolith(), h));
+            o[2].settle(G_M_S2);
+            (o, std::array::from_fn(|a| Lti::new(&canal(a), h)))
+        };
+        let (vehicle_otoliths, vehicle_canals) = adapted(h_s);
+        let (platform_otoliths, platform_canals) = adapted(h_s);
+        Ok(Self {
+            params,
+            model: model.clone(),
+            data: model.make_data(),
+            h_s,
+            tau,
+            start,
+            blocks: m,
+            otolith_blocks,
+            canal_blocks,
+            vehicle_otoliths,
+            vehicle_canals,
+            platform_otoliths,
+            platform_canals,
+            pose: Vector6::zeros(),
+            velocity: Vector6::zeros(),
+            plan: [Vector6::zeros(); MAX_BLOCKS],
+            warm: vec![0.0; PER_BLOCK * m],
+            qp: Qp::new(
+                PER_BLOCK * m,
+                (EQ_PER_BLOCK + INEQ_PER_BLOCK) * m,
+                EQ_PER_BLOCK * m,
+            ),
+            solver,
+            washout: ClassicalWashout::new(fallback, h_s),
+            fallbacks: 0,
+        })
+    }
+
+    /// Its tuning.
+    pub fn params(&self) -> &MpcParams {
+        &self.params
+    }
+
+    /// How many steps were the washout's.
+    pub fn fallbacks(&self) -> usize {
+        self.fallbacks
+    }
+
+    /// The block lengths of the horizon [s].
+    pub fn block_lengths_s(&self) -> &[f64] {
+        &self.tau[..self.blocks]
+    }
+
+    /// Leg coordinates at `pose` (from home); `None` where out of reach.
+    fn legs_at(&mut self, pose: &Vector6<f64>) -> Option<[f64; 6]> {
+        let home = self.model.home();
+        let p = Pose::from_rpy(
+            home.position_m + pose.fixed_rows::<3>(0),
+            home.rpy_rad() + pose.fixed_rows::<3>(3),
+        );
+        inverse_position(&self.model, &mut self.data, &p).ok()?;
+        Some(std::array::from_fn(|i| self.data.q_m[i]))
+    }
+
+    /// The cue for the vehicle's specific force `force_m_s2` and angular
+    /// velocity `rate_rad_s` at the head over the next step.
+    pub fn step(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> MpcStep {
+        let clock = Instant::now();
+        let shadow = self.washout.step(force_m_s2, rate_rad_s);
+        let solved = self.solve(force_m_s2, rate_rad_s);
+        let elapsed = clock.elapsed().as_secs_f64();
+        let (accel, fallback, iterations) = match solved {
+            Some((a, it)) if elapsed <= self.params.time_budget_s => (a, false, it),
+            other => {
+                // onto the washout's motion: its acceleration plus a pull
+                let w: f64 = 10.0;
+                let join =
+                    |a: &Vector3<f64>, b: &Vector3<f64>| Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z);
+                let pose = join(&shadow.position_m, &shadow.rpy_rad);
+                let vel = join(&shadow.velocity_m_s, &shadow.rpy_rate_rad_s);
+                let acc = join(&shadow.acceleration_m_s2, &shadow.rpy_accel_rad_s2);
+                let mut a = acc + (pose - self.pose) * (w * w) + (vel - self.velocity) * (2.0 * w);
+                // the pull keeps the tilt's rate limit too
+                let lim = self.params.tilt_rate_limit_rad_s;
+                for d in [3, 4] {
+                    let v = self.velocity[d];
+                    a[d] = a[d].clamp((-lim - v) / self.h_s, (lim - v) / self.h_s);
+                }
+                (a, true, other.map_or(0, |(_, it)| it))
+            }
+        };
+        if fallback {
+            self.fallbacks += 1;
+            self.plan = [accel; MAX_BLOCKS];
+        }
+        let cue = Cue {
+            position_m: self.pose.fixed_rows::<3>(0).into(),
+            velocity_m_s: self.velocity.fixed_rows::<3>(0).into(),
+            acceleration_m_s2: accel.fixed_rows::<3>(0).into(),
+            rpy_rad: self.pose.fixed_rows::<3>(3).into(),
+            rpy_rate_rad_s: self.velocity.fixed_rows::<3>(3).into(),
+            rpy_accel_rad_s2: accel.fixed_rows::<3>(3).into(),
+            tilt_rate_rad_s: [self.velocity[3], self.velocity[4]],
+        };
+        // the perceptions move on with what was felt over this step
+        let felt = delivered(&cue);
+        for k in 0..3 {
+            self.vehicle_otoliths[k].step(force_m_s2[k]);
+            self.vehicle_canals[k].step(rate_rad_s[k]);
+            self.platform_otoliths[k].step(felt.force_m_s2[k]);
+            self.platform_canals[k].step(felt.rate_rad_s[k]);
+        }
+        let h = self.h_s;
+        self.pose += self.velocity * h + accel * (h * h / 2.0);
+        self.velocity += accel * h;
+        MpcStep {
+            cue,
+            fallback,
+            iterations,
+            time_s: clock.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// The programme of this step, solved: the first block's accelerations
+    /// and the iterations; `None` when the solver gives no solution or the
+    /// planned trajectory leaves the legs' reach.
+    fn solve(
+        &mut self,
+        force_m_s2: &Vector3<f64>,
+        rate_rad_s: &Vector3<f64>,
+    ) -> Option<(Vector6<f64>, u32)> {
+        let p = self.params;
+        let m = self.blocks;
+        let h = self.h_s;
+        let eq_rows = EQ_PER_BLOCK * m;
+        // the last plan shifted by a step: the trajectory linearised about
+        let mut a_nom = [Vector6::zeros(); MAX_BLOCKS];
+        for (j, a) in a_nom.iter_mut().enumerate().take(m) {
+            let t = self.start[j] + self.tau[j] / 2.0 + h;
+            let i = (0..m).rev().find(|&i| self.start[i] <= t).unwrap_or(0);
+            *a = self.plan[i];
+        }
+        let rest = Vector3::new(0.0, 0.0, G_M_S2);
+        let head = Vector3::zeros();
+        let (qmin, qmax): ([f64; 6], [f64; 6]) = (
+            std::array::from_fn(|i| self.model.legs()[i].range.min_m + p.leg_margin_m),
+            std::array::from_fn(|i| self.model.legs()[i].range.max_m - p.leg_margin_m),
+        );
+        let force_th = FORCE_THRESHOLD_M_S2;
+        let rate_th = RATE_THRESHOLD_DEG_S.map(f64::to_radians);
+        let eps = 1e-6;
+        let rot = |t: &Vector3<f64>| Rotation3::from_euler_angles(t.x, t.y, t.z);
+
+        self.qp.p.begin();
+        self.qp.g.begin();
+        self.qp.q.fill(0.0);
+        // the nominal state at the block's start, and the vehicle's perception
+        let (mut pose_n, mut vel_n) = (self.pose, self.velocity);
+        let mut xo_n: [SVector<f64, 2>; 3] =
+            std::array::from_fn(|k| *self.platform_otoliths[k].state());
+        let mut xc_n: [SVector<f64, 3>; 3] =
+            std::array::from_fn(|k| *self.platform_canals[k].state());
+        let mut xo_v: [SVector<f64, 2>; 3] =
+            std::array::from_fn(|k| *self.vehicle_otoliths[k].state());
+        let mut xc_v: [SVector<f64, 3>; 3] =
+            std::array::from_fn(|k| *self.vehicle_canals[k].state());
+        for (j, &a_n) in a_nom.iter().enumerate().take(m) {
+            let tau = self.tau[j];
+            let (tm, te) = (self.start[j] + tau / 2.0, self.start[j] + tau);
+            let wj = tau * (-te / p.horizon_decay_s).exp();
+            let base = PER_BLOCK * j;
+            // a value at the block's start: the state now, or the last block's unknown
+            let (pose0, vel0) = (self.pose, self.velocity);
+            let xo0: [SVector<f64, 2>; 3] =
+                std::array::from_fn(|k| *self.platform_otoliths[k].state());
+            let xc0: [SVector<f64, 3>; 3] =
+                std::array::from_fn(|k| *self.platform_canals[k].state());
+            let start = |l: &mut Lin, offset: usize, now: f64, coefficient: f64| {
+                if j == 0 {
+                    l.c += coefficient * now;
+                } else {
+                    l.push(base - PER_BLOCK + offset, coefficient);
+                }
+            };
+            let theta_n = Vector3::from_fn(|k, _| {
+                pose_n[3 + k] + vel_n[3 + k] * tau / 2.0 + a_n[3 + k] * tau * tau / 8.0
+            });
+            let rate_n = Vector3::from_fn(|k, _| vel_n[3 + k] + a_n[3 + k] * tau / 2.0);
+            let acc = a_n.fixed_rows::<3>(0).into_owned();
+            let acc_ang = a_n.fixed_rows::<3>(3).into_owned();
+            let r = rot(&theta_n);
+            // ∂(R·r)/∂θ for the head, and ∂(Rᵀ·v)/∂θ for the force
+            let mut jr = Matrix3::zeros();
+            let mut jt = Matrix3::zeros();
+            let push = acc + rest;
+            for c in 0..3 {
+                let (mut tp, mut tn) = (theta_n, theta_n);
+                tp[c] += eps;
+                tn[c] -= eps;
+                jr.set_column(c, &((rot(&tp) * head - rot(&tn) * head) / (2.0 * eps)));
+                let df = (rot(&tp).transpose() * push - rot(&tn).transpose() * push) / (2.0 * eps);
+                jt.set_column(c, &df);
+            }
+            let rt = r.transpose();
+            let rt_jr = rt * jr;
+            let f_bar = rt * (push + jr * acc_ang);
+            let omega_map = rt * euler_rate_matrix(&theta_n);
+            let omega_bar = omega_map * rate_n;
+
+            // the motion: pose and velocity at the block's end
+            let mut eq = EQ_PER_BLOCK * j;
+            for d in 0..6 {
+                let mut l = Lin::var(base + P + d, 1.0);
+                start(&mut l, P + d, pose0[d], -1.0);
+                start(&mut l, V + d, vel0[d], -tau);
+                l.push(base + A + d, -tau * tau / 2.0);
+                put_row(&mut self.qp, eq, &l);
+                eq += 1;
+                let mut l = Lin::var(base + V + d, 1.0);
+                start(&mut l, V + d, vel0[d], -1.0);
+                l.push(base + A + d, -tau);
+                put_row(&mut self.qp, eq, &l);
+                eq += 1;
+            }
+            // the platform's specific force and rate over the block
+            let mut force = [Lin::constant(0.0); 3];
+            let mut omega = [Lin::constant(0.0); 3];
+            for k in 0..3 {
+                let mut c = f_bar[k];
+                for l in 0..3 {
+                    c -= rt[(k, l)] * acc[l] + rt_jr[(k, l)] * acc_ang[l] + jt[(k, l)] * theta_n[l];
+                }
+                force[k].c = c;
+                for l in 0..3 {
+                    force[k].push(base + A + l, rt[(k, l)]);
+                    force[k].push(
+                        base + A + 3 + l,
+                        rt_jr[(k, l)] + jt[(k, l)] * tau * tau / 8.0,
+                    );
+                    start(&mut force[k], P + 3 + l, pose0[3 + l], jt[(k, l)]);
+                    start(
+                        &mut force[k],
+                        V + 3 + l,
+                        vel0[3 + l],
+                        jt[(k, l)] * tau / 2.0,
+                    );
+                    omega[k].push(base + A + 3 + l, omega_map[(k, l)] * tau / 2.0);
+                    start(&mut omega[k], V + 3 + l, vel0[3 + l], omega_map[(k, l)]);
+                }
+            }
+            // the vehicle's predicted input at mid-block
+            let fade = if p.prediction_decay_s.is_finite() {
+                (-tm / p.prediction_decay_s).exp()
+            } else {
+                1.0
+            };
+            let f_v = rest + (force_m_s2 - rest) * (fade * p.force_scale);
+            let w_v = rate_rad_s * fade;
+            for k in 0..3 {
+                let o = &self.otolith_blocks[j];
+                let (ad, bd, c, _) = o.matrices();
+                for r_ in 0..2 {
+                    let mut l = Lin::var(base + XO + 2 * k + r_, 1.0);
+                    for s_ in 0..2 {
+                        start(&mut l, XO + 2 * k + s_, xo0[k][s_], -ad[(r_, s_)]);
+                    }
+                    l.add(-bd[r_], &force[k]);
+                    put_row(&mut self.qp, eq, &l);
+                    eq += 1;
+                }
+                xo_v[k] = o.propagate(&xo_v[k], f_v[k]);
+                xo_n[k] = o.propagate(&xo_n[k], f_bar[k]);
+                let mut y = Lin::constant(0.0);
+                for s_ in 0..2 {
+                    y.push(base + XO + 2 * k + s_, c[s_]);
+                }
+                let w = p.force_weight * wj / (force_th[k] * force_th[k]);
+                add_square(&mut self.qp, &y, c.dot(&xo_v[k]), w);
+                let cb = &self.canal_blocks[j][k];
+                let (ad, bd, c, _) = cb.matrices();
+                for r_ in 0..3 {
+                    let mut l = Lin::var(base + XC + 3 * k + r_, 1.0);
+                    for s_ in 0..3 {
+                        start(&mut l, XC + 3 * k + s_, xc0[k][s_], -ad[(r_, s_)]);
+                    }
+                    l.add(-bd[r_], &omega[k]);
+                    put_row(&mut self.qp, eq, &l);
+                    eq += 1;
+                }
+                xc_v[k] = cb.propagate(&xc_v[k], w_v[k]);
+                xc_n[k] = cb.propagate(&xc_n[k], omega_bar[k]);
+                let mut y = Lin::constant(0.0);
+                for s_ in 0..3 {
+                    y.push(base + XC + 3 * k + s_, c[s_]);
+                }
+                let w = p.rate_weight * wj / (rate_th[k] * rate_th[k]);
+                add_square(&mut self.qp, &y, c.dot(&xc_v[k]), w);
+            }
+            debug_assert_eq!(eq, EQ_PER_BLOCK * (j + 1));
+            // washout to home, smoothness, the slack's price
+            for d in 0..6 {
+                let wp = if d < 3 {
+                    p.position_weight
+                } else {
+                    p.angle_weight
+                };
+                add_square(&mut self.qp, &Lin::var(base + P + d, 1.0), 0.0, wp * wj);
+                add_square(
+                    &mut self.qp,
+                    &Lin::var(base + V + d, 1.0),
+                    0.0,
+                    p.velocity_weight * wj,
+                );
+                add_square(
+                    &mut self.qp,
+                    &Lin::var(base + A + d, 1.0),
+                    0.0,
+                    p.acceleration_weight * tau,
+                );
+            }
+            add_square(
+                &mut self.qp,
+                &Lin::var(base + SLACK, 1.0),
+                0.0,
+                p.slack_weight,
+            );
+            self.qp.q[base + SLACK] += p.slack_weight;
+
+            // the nominal state at the block's end; the warm start
+            pose_n += vel_n * tau + a_n * (tau * tau / 2.0);
+            vel_n += a_n * tau;
+            for d in 0..6 {
+                self.warm[base + A + d] = a_n[d];
+                self.warm[base + P + d] = pose_n[d];
+                self.warm[base + V + d] = vel_n[d];
+            }
+            for k in 0..3 {
+                for (s_, x) in xo_n[k].iter().enumerate() {
+                    self.warm[base + XO + 2 * k + s_] = *x;
+                }
+                for (s_, x) in xc_n[k].iter().enumerate() {
+                    self.warm[base + XC + 3 * k + s_] = *x;
+                }
+            }
+            self.warm[base + SLACK] = 0.0;
+
+            // the legs at the block's end, linearised about the plan
+            let q_bar = self.legs_at(&pose_n)?;
+            let mut jac = [[0.0; 6]; 6];
+            for d in 0..6 {
+                let (mut pp, mut pn) = (pose_n, pose_n);
+                pp[d] += eps;
+                pn[d] -= eps;
+                let (qa, qb) = (self.legs_at(&pp)?, self.legs_at(&pn)?);
+                for i in 0..6 {
+                    jac[i][d] = (qa[i] - qb[i]) / (2.0 * eps);
+                }
+            }
+            let row0 = eq_rows + INEQ_PER_BLOCK * j;
+            let slack = Lin::var(base + SLACK, -1.0);
+            for i in 0..6 {
+                let mut q = Lin::constant(q_bar[i]);
+                let mut v = Lin::constant(0.0);
+                let mut v_bar = 0.0;
+                for d in 0..6 {
+                    q.push(base + P + d, jac[i][d]);
+                    q.c -= jac[i][d] * pose_n[d];
+                    v.push(base + V + d, jac[i][d]);
+                    v_bar += jac[i][d] * vel_n[d];
+                }
+                let mid = 0.5 * (qmin[i] + qmax[i]);
+                // the nearer end of the stroke
+                let mut row = Lin::constant(0.0);
+                if q_bar[i] >= mid {
+                    row.add(1.0, &q);
+                    row.c -= qmax[i];
+                } else {
+                    row.add(-1.0, &q);
+                    row.c += qmin[i];
+                }
+                row.add(1.0, &slack);
+                put_row(&mut self.qp, row0 + i, &row);
+                // v² ≤ 2a(q_max − q) toward the upper end, 2a(q − q_min) toward
+                // the lower, v² linearised about the planned speed
+                let a = p.leg_brake_m_s2;
+                let mut stop = Lin::constant(-v_bar * v_bar);
+                stop.add(2.0 * v_bar, &v);
+                if v_bar >= 0.0 {
+                    stop.add(2.0 * a, &q);
+                    stop.c -= 2.0 * a * qmax[i];
+                } else {
+                    stop.add(-2.0 * a, &q);
+                    stop.c += 2.0 * a * qmin[i];
+                }
+                stop.add(1.0, &slack);
+                put_row(&mut self.qp, row0 + 6 + i, &stop);
+                for (r_, sign) in [1.0, -1.0].iter().enumerate() {
+                    let mut speed = Lin::constant(-p.leg_speed_max_m_s);
+                    speed.add(*sign, &v);
+                    put_row(&mut self.qp, row0 + 12 + 6 * r_ + i, &speed);
+                }
+            }
+            for (r_, d) in [3usize, 4].iter().enumerate() {
+                for (s_, sign) in [1.0, -1.0].iter().enumerate() {
+                    let mut tilt = Lin::var(base + V + d, *sign);
+                    tilt.c = -p.tilt_rate_limit_rad_s;
+                    put_row(&mut self.qp, row0 + 24 + 2 * r_ + s_, &tilt);
+                }
+            }
+            put_row(&mut self.qp, row0 + 28, &slack);
+        }
+        self.qp.p.finish();
+        self.qp.g.finish();
+        let outcome = self.solver.solve(&self.qp, &self.warm, p.max_iterations);
+        if !outcome.solved {
+            return None;
+        }
+        let z = self.solver.solution();
+        if z.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        for j in 0..m {
+            self.plan[j] = Vector6::from_fn(|d, _| z[PER_BLOCK * j + A + d]);
+        }
+        Some((self.plan[0], outcome.iterations))
+    }
+}
+
+/// Add `w·(lin − target)²` to the cost `½·zᵀPz + qᵀz` (P's upper triangle).
+fn add_square(qp: &mut Qp, lin: &Lin, target: f64, w: f64) {
+    let r = lin.c - target;
+    let terms = &lin.terms[..lin.len];
+    for (a, &(ia, ga)) in terms.iter().enumerate() {
+        qp.q[ia] += 2.0 * w * r * ga;
+        for (b, &(ib, gb)) in terms.iter().enumerate().skip(a) {
+            let v = 2.0 * w * ga * gb;
+            // a pair of two terms stands for (a, b) and (b, a): once above
+            // the diagonal, twice on it when both terms are one unknown's
+            let v = if b > a && ia == ib { 2.0 * v } else { v };
+            qp.p.add(ia.min(ib), ia.max(ib), v);
+        }
+    }
+}
+
+/// Row `row` of the constraints: `lin = 0` (an equality row) or `lin ≤ 0`.
+fn put_row(qp: &mut Qp, row: usize, lin: &Lin) {
+    for &(i, v) in &lin.terms[..lin.len] {
+        qp.g.add(row, i, v);
+    }
+    qp.h[row] = -lin.c;
+}

@@ -1,0 +1,163 @@
+//! Model-predictive cueing: at rest it stays at home; a surge step is felt
+//! sooner than through the classical washout while every actuator keeps
+//! its margin and the tilt its rate limit; when the solve overruns its
+//! budget or fails, the step is the washout's and the platform ends on the
+//! washout's motion — and with the cause removed there is no fall-back.
+
+use hexapod_core::kinematics::inverse_position;
+use hexapod_core::{Model, Pose};
+use hexapod_sim::cueing::judge::{delivered, judge};
+use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
+use hexapod_sim::cueing::perception::G_M_S2;
+use hexapod_sim::cueing::qp::{solver, Qp, QpSolverKind};
+use hexapod_sim::cueing::signal::VehicleMotion;
+use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+use nalgebra::Vector3;
+
+const H: f64 = 0.01;
+
+fn model() -> Model {
+    Model::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/flight-sim-6-3.toml"
+    ))
+    .expect("the flight simulator's model")
+}
+
+/// A generous budget, so that timing on a loaded machine cannot decide.
+fn params() -> MpcParams {
+    MpcParams {
+        time_budget_s: 10.0,
+        ..MpcParams::default()
+    }
+}
+
+fn surge(t: f64, amplitude: f64) -> VehicleMotion {
+    VehicleMotion {
+        force_m_s2: Vector3::new(if t >= 0.2 { amplitude } else { 0.0 }, 0.0, G_M_S2),
+        rate_rad_s: Vector3::zeros(),
+    }
+}
+
+#[test]
+fn at_rest_the_platform_stays_at_home() {
+    let m = model();
+    let mut mpc = MpcCueing::new(&m, params(), WashoutParams::default(), H).unwrap();
+    for _ in 0..100 {
+        let s = mpc.step(&Vector3::new(0.0, 0.0, G_M_S2), &Vector3::zeros());
+        assert!(!s.fallback);
+        assert!(
+            s.cue.position_m.norm() < 1e-6 && s.cue.rpy_rad.norm() < 1e-6,
+            "{:?}",
+            s.cue
+        );
+    }
+}
+
+#[test]
+fn a_surge_step_is_felt_sooner_than_through_the_washout_inside_every_limit() {
+    let m = model();
+    let p = params();
+    let mut mpc = MpcCueing::new(&m, p, WashoutParams::default(), H).unwrap();
+    let mut washout = ClassicalWashout::new(WashoutParams::default(), H);
+    let mut data = m.make_data();
+    let home = *m.home();
+    let (mut vehicle, mut by_mpc, mut by_washout) = (Vec::new(), Vec::new(), Vec::new());
+    let mut closest = f64::INFINITY;
+    for k in 0..500 {
+        let v = surge(k as f64 * H, 1.0);
+        let s = mpc.step(&v.force_m_s2, &v.rate_rad_s);
+        assert!(!s.fallback, "step {k} fell back");
+        for r in s.cue.tilt_rate_rad_s {
+            assert!(r.abs() <= p.tilt_rate_limit_rad_s + 1e-6, "tilt rate {r}");
+        }
+        let pose = Pose::from_rpy(
+            home.position_m + s.cue.position_m,
+            home.rpy_rad() + s.cue.rpy_rad,
+        );
+        inverse_position(&m, &mut data, &pose).expect("a reachable cue");
+        for (i, leg) in m.legs().iter().enumerate() {
+            closest = closest.min(leg.range.margin_m(data.q_m[i]));
+        }
+        by_mpc.push(delivered(&s.cue));
+        by_washout.push(delivered(&washout.step(&v.force_m_s2, &v.rate_rad_s)));
+        vehicle.push(v);
+    }
+    // the stroke constraint is linearised along the plan: a millimetre of slack
+    assert!(closest >= p.leg_margin_m - 1e-3, "closest leg {closest} m");
+    let (jm, jw) = (judge(H, &vehicle, &by_mpc), judge(H, &vehicle, &by_washout));
+    assert!(jm.delay_s < jw.delay_s, "{jm:?} against {jw:?}");
+    assert!(jm.correlation > 0.7, "{jm:?}");
+}
+
+#[test]
+fn an_overrun_or_a_failed_solve_takes_the_washouts_step_and_the_cause_removed_none() {
+    let m = model();
+    let run = |p: MpcParams| {
+        let mut mpc = MpcCueing::new(&m, p, WashoutParams::default(), H).unwrap();
+        let mut washout = ClassicalWashout::new(WashoutParams::default(), H);
+        let mut gap: f64 = 0.0;
+        for k in 0..400 {
+            let v = surge(k as f64 * H, 1.0);
+            let s = mpc.step(&v.force_m_s2, &v.rate_rad_s);
+            let w = washout.step(&v.force_m_s2, &v.rate_rad_s);
+            if k >= 300 {
+                gap = gap
+                    .max((s.cue.position_m - w.position_m).norm())
+                    .max((s.cue.rpy_rad - w.rpy_rad).norm());
+            }
+        }
+        (mpc.fallbacks(), gap)
+    };
+    // no time at all: every step overruns
+    let (fallbacks, gap) = run(MpcParams {
+        time_budget_s: 0.0,
+        ..params()
+    });
+    assert_eq!(fallbacks, 400);
+    assert!(gap < 1e-3, "{gap} from the washout's motion");
+    // one iteration: no solve converges
+    let (fallbacks, _) = run(MpcParams {
+        max_iterations: 1,
+        ..params()
+    });
+    assert_eq!(fallbacks, 400);
+    // time and iterations enough: the MPC's own motion, not the washout's
+    let (fallbacks, gap) = run(params());
+    assert_eq!(fallbacks, 0);
+    assert!(gap > 1e-2, "{gap}: the MPC moved as the washout does");
+}
+
+#[test]
+fn the_solver_meets_a_programme_whose_answer_is_known() {
+    // min ½(x − 1)² + ½(y − 3)² with y = 2x and x ≤ 0.5: x = 0.5, y = 1
+    let mut qp = Qp::new(2, 2, 1);
+    for _ in 0..3 {
+        qp.p.begin();
+        qp.g.begin();
+        qp.p.add(0, 0, 0.5);
+        qp.p.add(0, 0, 0.5); // duplicates add up
+        qp.p.add(1, 1, 1.0);
+        qp.q.copy_from_slice(&[-1.0, -3.0]);
+        qp.g.add(0, 1, 1.0);
+        qp.g.add(0, 0, -2.0);
+        qp.h[0] = 0.0;
+        qp.g.add(1, 0, 1.0);
+        qp.h[1] = 0.5;
+        qp.p.finish();
+        qp.g.finish();
+        for kind in [QpSolverKind::Clarabel, QpSolverKind::Osqp] {
+            let Some(mut s) = solver(kind, 2, 2) else {
+                assert!(!kind.available());
+                continue;
+            };
+            let out = s.solve(&qp, &[0.0, 0.0], 4000);
+            assert!(out.solved, "{kind:?}");
+            let x = s.solution();
+            assert!(
+                (x[0] - 0.5).abs() < 1e-3 && (x[1] - 1.0).abs() < 1e-3,
+                "{kind:?}: {x:?}"
+            );
+        }
+    }
+}
