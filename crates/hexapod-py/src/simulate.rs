@@ -77,23 +77,26 @@ pub fn simulate_runs<'py>(
     }
     let scenario =
         Scenario::load_with(&path, &set).map_err(|e| ScenarioFileError::new_err(e.to_string()))?;
-    let runs: Vec<Recorded> = py.detach(|| {
+    let runs: Result<Vec<Recorded>, String> = py.detach(|| {
         scenario
             .controllers
             .iter()
             .map(|entry| {
+                let for_run = scenario.for_run(entry).map_err(|e| e.to_string())?;
+                let scenario = &*for_run;
                 let mut controller = entry.build(&scenario.model);
                 let mut sink = MemorySink::with_capacity(scenario.ticks());
-                let outcome = run(&scenario, controller.as_mut(), &mut sink, &mut |_, _| {});
-                let mut summary = Summary::new(&scenario, entry, &outcome);
-                summary.add_extras(&scenario, controller.as_ref(), &sink);
+                let outcome = run(scenario, controller.as_mut(), &mut sink, &mut |_, _| {});
+                let mut summary = Summary::new(scenario, entry, &outcome);
+                summary.add_extras(scenario, controller.as_ref(), &sink);
                 let text = serde_json::to_string(&summary).expect("a summary serialises");
                 let rows = sink.rows();
                 let (names, values) = sink.into_parts();
-                (entry.label.clone(), text, names, rows, values)
+                Ok((entry.label.clone(), text, names, rows, values))
             })
             .collect()
     });
+    let runs = runs.map_err(ScenarioFileError::new_err)?;
     runs.into_iter()
         .map(|(label, text, names, rows, values)| {
             let cols = names.len();

@@ -101,6 +101,11 @@ pub fn index(
     if !cueing.is_empty() {
         h.push_str("<h2 id=\"cueing\">Motion cueing</h2>\n<p>What a pilot would perceive on the platform against the vehicle, through the vestibular model (docs/motion-cueing.md); each run's plot cueing.svg shows both per axis.</p>\n");
         h.push_str(&table::html_table(&cueing, escape));
+        let ratios = table::cueing_ratios(runs);
+        if !ratios.is_empty() {
+            h.push_str("<p>The model-predictive cueing against the classical washout, signal by signal (below 1: the MPC's is smaller).</p>\n");
+            h.push_str(&table::html_table(&ratios, escape));
+        }
     }
     if !swept.is_empty() {
         h.push_str("<h2 id=\"sweeps\">Sweeps</h2>\n");

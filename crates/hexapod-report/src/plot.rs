@@ -818,7 +818,8 @@ pub fn control(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
 
 /// A cueing run: what the pilot perceives of the specific force per axis
 /// and of the angular velocity per axis, in the vehicle and on the platform
-/// (the vestibular model's outputs, head frame).
+/// (the vestibular model's outputs, head frame), and how long each of the
+/// law's steps took (the MPC's solve against its 10 ms period).
 pub fn cueing(_sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
     let Some(c) = &summary.cueing_series else {
         return Ok(false);
@@ -850,6 +851,14 @@ pub fn cueing(_sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
             ],
         ));
     }
+    panels.push((
+        "the law's step time".to_string(),
+        "t [ms]".to_string(),
+        vec![(
+            "step".to_string(),
+            c.law_step_time_s.iter().map(|t| t * 1e3).collect(),
+        )],
+    ));
     grid(
         path,
         &format!(

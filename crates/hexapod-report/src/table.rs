@@ -377,9 +377,10 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
             continue;
         };
         if out.is_empty() {
-            out.push("| scenario | law | perceived force RMS error [m/s²] | peak [m/s²] | rate RMS error [mrad/s] | correlation | delay [s] | false cue [s] | tilt rate max [°/s] | closest leg [mm] | law step p99 [µs] |".to_string());
+            out.push("| scenario | law | perceived force RMS error [m/s²] | peak [m/s²] | rate RMS error [mrad/s] | correlation | delay [s] | false cue [s] | tilt rate max [°/s] | closest leg [mm] | law step p99 [ms] | max [ms] | fall-backs | limited steps |".to_string());
             out.push(
-                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |".to_string(),
+                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+                    .to_string(),
             );
         }
         let num = |k: &str, scale: f64, digits: usize| {
@@ -387,7 +388,7 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
                 .map_or_else(|| "–".to_string(), |x| format!("{:.digits$}", x * scale))
         };
         out.push(format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.summary.scenario,
             r.summary.controller,
             num("perceived_force_rms_error_m_s2", 1.0, 3),
@@ -398,8 +399,79 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
             num("false_cue_time_s", 1.0, 2),
             num("tilt_rate_max_rad_s", 180.0 / std::f64::consts::PI, 2),
             num("leg_margin_min_m", 1e3, 0),
-            num("solve_time_p99_s", 1e6, 2),
+            num("solve_time_p99_s", 1e3, 3),
+            num("solve_time_max_s", 1e3, 3),
+            num("fallbacks", 1.0, 0),
+            num("safety_limited_steps", 1.0, 0),
         ));
+    }
+    out
+}
+
+/// The MPC against the classical washout on each scenario that runs both
+/// (runs labelled `"mpc"` and `"classical washout"`): the ratios of their
+/// perceived-force RMS and peak errors and of their false-cue times, and
+/// the means over the scenarios.
+pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
+    let figure = |scenario: &str, law: &str, key: &str| {
+        runs.iter()
+            .find(|r| r.summary.scenario == scenario && r.summary.controller == law)
+            .and_then(|r| r.summary.extra.get("cueing"))
+            .and_then(|c| c[key].as_f64())
+    };
+    let mut scenarios: Vec<&str> = Vec::new();
+    for r in runs {
+        if r.summary.controller == "mpc"
+            && r.summary.extra.contains_key("cueing")
+            && !scenarios.contains(&r.summary.scenario.as_str())
+        {
+            scenarios.push(&r.summary.scenario);
+        }
+    }
+    let keys = [
+        "perceived_force_rms_error_m_s2",
+        "perceived_force_peak_error_m_s2",
+        "false_cue_time_s",
+    ];
+    let mut out = Vec::new();
+    let mut sums = [0.0; 3];
+    let mut counts = [0usize; 3];
+    for s in &scenarios {
+        let cells: Vec<String> = keys
+            .iter()
+            .enumerate()
+            .map(
+                |(i, k)| match (figure(s, "mpc", k), figure(s, "classical washout", k)) {
+                    (Some(m), Some(w)) if w > 0.0 => {
+                        sums[i] += m / w;
+                        counts[i] += 1;
+                        format!("{:.2}", m / w)
+                    }
+                    (Some(m), Some(_)) => format!("{m:.2} s against 0"),
+                    _ => "–".to_string(),
+                },
+            )
+            .collect();
+        if out.is_empty() {
+            out.push(
+                "| scenario | perceived force RMS error, MPC / washout | peak | false-cue time |"
+                    .to_string(),
+            );
+            out.push("| --- | --- | --- | --- |".to_string());
+        }
+        out.push(format!("| {s} | {} |", cells.join(" | ")));
+    }
+    if !out.is_empty() {
+        let mean: Vec<String> = (0..3)
+            .map(|i| {
+                if counts[i] > 0 {
+                    format!("{:.2}", sums[i] / counts[i] as f64)
+                } else {
+                    "–".to_string()
+                }
+            })
+            .collect();
+        out.push(format!("| mean | {} |", mean.join(" | ")));
     }
     out
 }

@@ -120,6 +120,8 @@ pub struct CueingSeries {
     pub vehicle: Vec<crate::cueing::perception::Perceived>,
     /// On the platform.
     pub platform: Vec<crate::cueing::perception::Perceived>,
+    /// How long the law's step at each of those times took [s].
+    pub law_step_time_s: Vec<f64>,
 }
 
 fn rms_max(v: &[f64]) -> (f64, f64) {
@@ -559,13 +561,19 @@ fn cueing_figures(
     let (mut vehicle, mut platform, mut times) = (Vec::new(), Vec::new(), Vec::new());
     let mut k = stride;
     while k + 1 < t.len() {
-        let at = |j: usize| nalgebra::Vector3::new(axes[j][k], axes[j + 1][k], axes[j + 2][k]);
+        let at =
+            |j: usize, k: usize| nalgebra::Vector3::new(axes[j][k], axes[j + 1][k], axes[j + 2][k]);
         let rate = |j: usize, i: usize| (axes[j + i][k + 1] - axes[j + i][k - 1]) / (2.0 * h);
-        let accel = |i: usize| (axes[i][k + 1] - 2.0 * axes[i][k] + axes[i][k - 1]) / (h * h);
+        // the head's position in {B}, differentiated twice
+        let head = |k: usize| {
+            let r = at(3, k);
+            at(0, k) + nalgebra::Rotation3::from_euler_angles(r.x, r.y, r.z) * c.head_m
+        };
+        let accel = (head(k + 1) - head(k) * 2.0 + head(k - 1)) / (h * h);
         let cue = Cue {
-            position_m: at(0),
-            acceleration_m_s2: nalgebra::Vector3::new(accel(0), accel(1), accel(2)),
-            rpy_rad: at(3),
+            position_m: at(0, k),
+            acceleration_m_s2: accel,
+            rpy_rad: at(3, k),
             rpy_rate_rad_s: nalgebra::Vector3::new(rate(3, 0), rate(3, 1), rate(3, 2)),
             ..Cue::default()
         };
@@ -575,10 +583,18 @@ fn cueing_figures(
         k += stride;
     }
     let step = h * stride as f64;
+    let law_step_time_s = times
+        .iter()
+        .map(|t| {
+            let k = (t * c.rate_hz).round() as usize;
+            c.step_times_s.get(k).copied().unwrap_or(0.0)
+        })
+        .collect();
     let series = CueingSeries {
         time_s: times,
         vehicle: perceive(step, &vehicle),
         platform: perceive(step, &platform),
+        law_step_time_s,
     };
     let j = judge_perceived(step, &series.vehicle, &series.platform);
     let mut margin = f64::INFINITY;
@@ -607,7 +623,8 @@ fn cueing_figures(
         "leg_margin_min_m": margin,
         "solve_time_p99_s": quantile(0.99),
         "solve_time_max_s": steps.last(),
-        "fallbacks": 0,
+        "fallbacks": c.fallbacks,
+        "safety_limited_steps": c.safety_limited_steps,
     });
     (value, series)
 }

@@ -215,7 +215,7 @@ fn cueing_tables_are_checked() {
             .unwrap_err()
             .to_string()
     };
-    let e = bad("law = \"classical washout\"", "law = \"mpc\"");
+    let e = bad("law = \"classical washout\"", "law = \"magic\"");
     assert!(
         e.contains("key `cueing.law`") && e.contains("\"classical washout\""),
         "{e}"
@@ -308,4 +308,82 @@ fn the_default_washout_is_the_searched_tuning() {
         "{}",
         tuned.leg_margin_min_m
     );
+}
+
+const TWO_LAWS: &str = r#"
+model = "../models/flight-sim-6-3.toml"
+duration_s = 3.0
+
+[[cueing]]
+law = "classical washout"
+
+[cueing.signal]
+kind = "step"
+amplitude_m_s2 = 1.0
+start_s = 0.5
+
+[[cueing]]
+law = "mpc"
+
+[cueing.signal]
+kind = "step"
+amplitude_m_s2 = 1.0
+start_s = 0.5
+
+[cueing.mpc]
+time_budget_s = 10.0
+
+[controller]
+kind = "computed-torque"
+natural_frequency_hz = 15.0
+"#;
+
+/// A scenario listing two laws runs each, labelled by its law, the MPC's
+/// reference made when its run starts; its summary counts its fall-backs
+/// and times its solves, and the two runs' cues differ.
+#[test]
+fn each_cueing_table_is_a_run_labelled_by_its_law() {
+    let s = common::inline(TWO_LAWS);
+    let labels: Vec<&str> = s.controllers.iter().map(|e| e.label.as_str()).collect();
+    assert_eq!(labels, ["classical washout", "mpc"]);
+    assert_eq!(s.cueing.as_ref().unwrap().law, "classical washout");
+    let mpc = s.for_run(&s.controllers[1]).unwrap();
+    let spec = mpc.cueing.as_ref().unwrap();
+    assert_eq!((spec.law.as_str(), spec.fallbacks), ("mpc", 0));
+    assert_eq!(spec.step_times_s.len(), 301);
+    let runs = common::run_all(&s);
+    let (w, m) = (
+        common::find(&runs, "classical washout"),
+        common::find(&runs, "mpc"),
+    );
+    assert!(w.summary.stopped.is_none() && m.summary.stopped.is_none());
+    assert_eq!(common::figure(m, "cueing", "fallbacks"), 0.0);
+    assert!(common::figure(m, "cueing", "solve_time_max_s") > 0.0);
+    let delay = |r: &common::Run| common::figure(r, "cueing", "delay_s");
+    assert!(delay(m) < delay(w), "{} vs {}", delay(m), delay(w));
+}
+
+/// A second table's mistakes name it: `cueing[1]`.
+#[test]
+fn a_bad_second_cueing_table_is_named() {
+    let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"magic\"");
+    let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cueing[1].law") && e.contains("\"mpc\""), "{e}");
+    let text = TWO_LAWS.replace("time_budget_s = 10.0", "blocks = 40");
+    let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cueing[1].mpc.blocks"), "{e}");
+    let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"mpc\"\nhead_m = [9.0, 0.0, 0.0]");
+    let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cueing[1].head_m") && e.contains("3 m"), "{e}");
+    let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"classical washout\"");
+    let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cueing[1].label"), "{e}");
 }

@@ -178,3 +178,54 @@ fn cueing_steps_allocate_nothing() {
     });
     assert_eq!(allocations, 0);
 }
+
+/// The MPC's step — linearising, writing the programme's numbers into its
+/// fixed pattern, solving — allocates nothing of its own: only what
+/// Clarabel's solve allocates, which a bare solve of a two-unknown
+/// programme shows (one block per solve, inside the crate).
+#[test]
+fn the_mpc_step_allocates_only_what_the_solver_does() {
+    use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
+    use hexapod_sim::cueing::qp::{solver, Qp, QpSolverKind};
+    use hexapod_sim::cueing::washout::WashoutParams;
+    let _serial = SERIAL.lock().unwrap();
+    // the bare solver
+    let mut qp = Qp::new(2, 2, 1);
+    let fill = |qp: &mut Qp| {
+        qp.p.begin();
+        qp.g.begin();
+        qp.p.add(0, 0, 1.0);
+        qp.p.add(1, 1, 1.0);
+        qp.q.copy_from_slice(&[-1.0, -3.0]);
+        qp.g.add(0, 1, 1.0);
+        qp.g.add(0, 0, -2.0);
+        qp.g.add(1, 0, 1.0);
+        qp.h[1] = 0.5;
+        qp.p.finish();
+        qp.g.finish();
+    };
+    fill(&mut qp);
+    let mut bare = solver(QpSolverKind::Clarabel, 2, 2).unwrap();
+    bare.solve(&qp, &[0.0, 0.0], 100);
+    assert_eq!(count(|| fill(&mut qp)), 0);
+    let per_solve = count(|| {
+        bare.solve(&qp, &[0.0, 0.0], 100);
+    });
+    assert!(per_solve <= 1, "{per_solve} per bare solve");
+    // the MPC
+    let s = common::shipped("cueing-takeoff");
+    let p = MpcParams {
+        time_budget_s: 10.0,
+        ..MpcParams::default()
+    };
+    let mut law = MpcCueing::new(&s.model, p, WashoutParams::default(), 0.01).unwrap();
+    let force = nalgebra::Vector3::new(1.0, 0.2, 9.9);
+    let rate = nalgebra::Vector3::new(0.01, -0.02, 0.03);
+    law.step(&force, &rate);
+    let allocations = count(|| {
+        for _ in 0..20 {
+            assert!(!law.step(&force, &rate).fallback);
+        }
+    });
+    assert_eq!(allocations, 20 * per_solve);
+}

@@ -101,3 +101,55 @@ fn the_cue_rates_are_the_derivatives_of_the_cue() {
     }
     assert!(worst < 1e-3, "{worst}");
 }
+
+/// The pilot-eye-point transform: with the head 1 m above and 0.5 m ahead
+/// of {P}, the head — the {P} origin's position plus `R·r`, differentiated
+/// twice numerically — moves as the washout without an offset moves {P};
+/// and an angular acceleration about pitch is felt at that head as the
+/// tangential `α×r`.
+#[test]
+fn the_head_moves_as_the_filters_say() {
+    use hexapod_sim::cueing::judge::delivered_at;
+    use hexapod_sim::cueing::washout::Cue;
+    let head = Vector3::new(0.5, 0.0, 1.0);
+    let h = 0.01;
+    let mut plain = ClassicalWashout::new(TEXTBOOK, h);
+    let mut eye = ClassicalWashout::new(TEXTBOOK, h).with_head(head);
+    let (mut heads, mut wanted) = (Vec::new(), Vec::new());
+    for k in 0..400 {
+        let t = k as f64 * h;
+        // a pitch and yaw manoeuvre, the force at rest: the tilt stays still
+        let rate = Vector3::new(0.0, 0.3 * (2.0 * t).sin(), 0.2 * (1.5 * t).sin());
+        let f = Vector3::new(0.0, 0.0, G_M_S2);
+        let c = eye.step(&f, &rate);
+        let r = Rotation3::from_euler_angles(c.rpy_rad.x, c.rpy_rad.y, c.rpy_rad.z);
+        heads.push(c.position_m + r * head);
+        wanted.push(plain.step(&f, &rate));
+    }
+    // without the transform, the head of the plain law's platform
+    let untransformed: Vec<Vector3<f64>> = wanted
+        .iter()
+        .map(|c| {
+            c.position_m
+                + Rotation3::from_euler_angles(c.rpy_rad.x, c.rpy_rad.y, c.rpy_rad.z) * head
+        })
+        .collect();
+    let (mut worst, mut without): (f64, f64) = (0.0, 0.0);
+    for k in 1..heads.len() - 1 {
+        let second = |p: &[Vector3<f64>]| (p[k + 1] - p[k] * 2.0 + p[k - 1]) / (h * h);
+        worst = worst.max((second(&heads) - wanted[k].acceleration_m_s2).norm());
+        without = without.max((second(&untransformed) - wanted[k].acceleration_m_s2).norm());
+        assert!((heads[k] - head - wanted[k].position_m).norm() < 1e-12);
+    }
+    // the second difference of cues from inputs held over 10 ms steps is
+    // good to about 1 %; without the transform the head is 30 times off
+    assert!(worst < 1e-2, "{worst} m/s²");
+    assert!(without > 30.0 * worst, "{without} against {worst} m/s²");
+    // α about pitch with the head 1 m up: the head accelerates along +x
+    let cue = Cue {
+        rpy_accel_rad_s2: Vector3::new(0.0, 0.5, 0.0),
+        ..Cue::default()
+    };
+    let felt = delivered_at(&cue, &Vector3::new(0.0, 0.0, 1.0));
+    assert!((felt.force_m_s2 - Vector3::new(0.5, 0.0, G_M_S2)).norm() < 1e-12);
+}

@@ -42,6 +42,8 @@ pub fn run_into(
         }
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create '{}'", dir.display()))?;
+        let run_scenario = scenario.for_run(entry)?;
+        let scenario = &*run_scenario;
         let mut memory = MemorySink::with_capacity(scenario.ticks());
         let mut controller = entry.build(&scenario.model);
         let mut last = 0;

@@ -22,6 +22,35 @@ pub fn delivered(cue: &Cue) -> VehicleMotion {
     }
 }
 
+/// The head's position relative to the {P} origin rotated into {B}, and
+/// its velocity and acceleration relative to the origin's, for `cue`'s
+/// attitude and rates (`ω = E·θ̇`, `α = E·θ̈ + Ė·θ̇`).
+pub fn head_offset(cue: &Cue, head_m: &Vector3<f64>) -> [Vector3<f64>; 3] {
+    use hexapod_core::math::so3::{euler_rate_matrix, euler_rate_matrix_derivative};
+    let (roll, pitch, yaw) = (cue.rpy_rad.x, cue.rpy_rad.y, cue.rpy_rad.z);
+    let r = Rotation3::from_euler_angles(roll, pitch, yaw) * head_m;
+    let e = euler_rate_matrix(&cue.rpy_rad);
+    let omega = e * cue.rpy_rate_rad_s;
+    let alpha = e * cue.rpy_accel_rad_s2
+        + euler_rate_matrix_derivative(&cue.rpy_rad, &cue.rpy_rate_rad_s) * cue.rpy_rate_rad_s;
+    [
+        r,
+        omega.cross(&r),
+        alpha.cross(&r) + omega.cross(&omega.cross(&r)),
+    ]
+}
+
+/// What the platform gives at a head `head_m` from the {P} origin (in {P}):
+/// the {P} origin's acceleration plus `α×r + ω×(ω×r)`, then as
+/// [`delivered`].
+pub fn delivered_at(cue: &Cue, head_m: &Vector3<f64>) -> VehicleMotion {
+    let [_, _, extra] = head_offset(cue, head_m);
+    delivered(&Cue {
+        acceleration_m_s2: cue.acceleration_m_s2 + extra,
+        ..*cue
+    })
+}
+
 /// The figures of one run of a cueing law.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Judgement {

@@ -10,6 +10,7 @@ pub mod lti;
 pub mod mpc;
 pub mod perception;
 pub mod qp;
+pub mod safety;
 pub mod signal;
 pub mod tune;
 pub mod washout;
@@ -17,16 +18,27 @@ pub mod washout;
 /// A scenario's cueing: the vehicle's motion, the law and what it did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CueingSpec {
-    /// The law's name, as the scenario gives it (`"classical washout"`).
+    /// The run's name (the `label` key, else the law's).
+    pub label: String,
+    /// The law's name, as the scenario gives it (`"classical washout"`, `"mpc"`).
     pub law: String,
     /// Its rate [Hz].
     pub rate_hz: f64,
     /// The vehicle's motion at the head.
     pub signal: signal::Signal,
-    /// The washout's tuning.
+    /// The pilot's head in {P} [m] (where the motion is felt).
+    pub head_m: nalgebra::Vector3<f64>,
+    /// The washout's tuning (the MPC's fall-back too).
     pub washout: washout::WashoutParams,
+    /// The MPC's tuning, for the law `"mpc"`.
+    pub mpc: Option<mpc::MpcParams>,
     /// The largest tilt-coordination rate the law asked for [rad/s].
     pub tilt_rate_max_rad_s: f64,
     /// How long each of the law's steps took [s].
     pub step_times_s: Vec<f64>,
+    /// Steps the law gave to its fall-back.
+    pub fallbacks: usize,
+    /// Steps whose cue the safety layer drew toward home to keep every
+    /// actuator inside its stroke by the margin.
+    pub safety_limited_steps: usize,
 }

@@ -1,8 +1,10 @@
 //! Model-predictive cueing: at every step of the law, the platform's six
 //! accelerations over a horizon of ≥ 2 s (held over blocks that lengthen
-//! along it) that make the pilot's perception — the vestibular model's
-//! states, not the raw motion — follow the vehicle's, inside the legs'
-//! strokes and speeds, with tilt at most its rate limit.
+//! along it) that make the pilot's perception — the otoliths' states are
+//! unknowns of the programme; the canals, whose time constants are long
+//! against the horizon, pass rates at their high-frequency gain — follow
+//! the vehicle's, inside the legs' strokes and speeds, with tilt at most
+//! its rate limit.
 //!
 //! The programme is linear time-varying: the specific force `Rᵀ(a − g)` and
 //! the legs' lengths are linearised along the trajectory the last solution
@@ -16,7 +18,8 @@
 //! decaying toward 1 g with a time constant (held when that is infinite).
 //!
 //! The programme keeps its size for the whole run: a solver crate is set up
-//! once (`qp`) and only its numbers change, nothing is allocated per step.
+//! once (`qp`) and only its numbers change; the step writes into buffers
+//! made at construction (the solver crate's own solve allocates once).
 //! When a solve fails or overruns its time budget the step is the
 //! classical washout's, which runs beside the MPC on the same input: the
 //! platform is pulled onto the washout's motion until a solve succeeds.
@@ -28,29 +31,29 @@ use hexapod_core::math::so3::euler_rate_matrix;
 use hexapod_core::{Data, Model, Pose};
 use nalgebra::{Matrix3, Rotation3, SVector, Vector3, Vector6};
 
-use super::judge::delivered;
+use super::judge::delivered_at;
 use super::lti::Lti;
-use super::perception::{canal, otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
+use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::qp::{solver, Qp, QpSolver, QpSolverKind};
 use super::washout::{ClassicalWashout, Cue, WashoutParams};
 
 /// The most blocks a horizon may have.
 pub const MAX_BLOCKS: usize = 12;
-/// Unknowns per block: six accelerations; the pose and velocity at its
-/// end; the otoliths' (3 × 2) and canals' (3 × 3) states there; a slack.
-const PER_BLOCK: usize = 34;
+/// Unknowns per block: the pose and velocity at its end (the block's
+/// accelerations are their difference over its length), the otoliths'
+/// states there (3 × 2), a slack.
+const PER_BLOCK: usize = 19;
 /// Where each unknown sits in its block.
-const A: usize = 0;
-const P: usize = 6;
-const V: usize = 12;
-const XO: usize = 18;
-const XC: usize = 24;
-const SLACK: usize = 33;
-/// Equalities per block: the motion (12), the otoliths (6), the canals (9).
-const EQ_PER_BLOCK: usize = 27;
-/// Inequalities per block: six stroke, six stopping, twelve leg-speed, four
-/// tilt-rate, one slack sign.
-const INEQ_PER_BLOCK: usize = 29;
+const P: usize = 0;
+const V: usize = 6;
+const XO: usize = 12;
+const SLACK: usize = 18;
+/// Equalities per block: the pose (6), the otoliths (6).
+const EQ_PER_BLOCK: usize = 12;
+/// Inequalities per block: six stroke and six stopping (toward the nearer
+/// end), six leg-speed (the way the plan moves), four tilt-rate, one slack
+/// sign.
+const INEQ_PER_BLOCK: usize = 23;
 /// The most terms of one linear expression.
 const TERMS: usize = 24;
 
@@ -76,6 +79,10 @@ pub struct MpcParams {
     pub velocity_weight: f64,
     /// Weight of the acceleration, per second of block [s⁴/m²].
     pub acceleration_weight: f64,
+    /// Weight of each block's change of acceleration from the block before
+    /// (the first from the one applied last) [s⁴/m²]: what keeps the plan
+    /// from chattering from step to step.
+    pub jerk_weight: f64,
     /// How fast the weights fade along the horizon (`exp(−t/τ)`) [s].
     pub horizon_decay_s: f64,
     /// Time constant of the vehicle's predicted force and rate decaying to
@@ -100,20 +107,22 @@ pub struct MpcParams {
 }
 
 impl Default for MpcParams {
-    /// The one tuning the shipped cueing scenarios run (`docs/motion-cueing.md`).
+    /// The one tuning the shipped cueing scenarios run, found by `cargo run
+    /// --release -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`).
     fn default() -> Self {
         Self {
             horizon_s: 2.0,
             blocks: 10,
             force_scale: 1.0,
             force_weight: 1.0,
-            rate_weight: 0.05,
-            position_weight: 2000.0,
-            angle_weight: 1.0,
-            velocity_weight: 5.0,
+            rate_weight: 0.003125,
+            position_weight: 125.0,
+            angle_weight: 8.0,
+            velocity_weight: 80.0,
             acceleration_weight: 1e-3,
-            horizon_decay_s: 0.5,
-            prediction_decay_s: f64::INFINITY,
+            jerk_weight: 0.003125,
+            horizon_decay_s: 1.0,
+            prediction_decay_s: 2.5,
             tilt_rate_limit_rad_s: 3f64.to_radians(),
             leg_margin_m: 0.03,
             leg_speed_max_m_s: 0.5,
@@ -188,24 +197,25 @@ pub struct MpcCueing {
     tau: [f64; MAX_BLOCKS],
     start: [f64; MAX_BLOCKS],
     blocks: usize,
-    /// Per block: the otolith's and canals' discretizations over it.
+    /// Per block: the otolith's discretization over it.
     otolith_blocks: Vec<Lti<2>>,
-    canal_blocks: Vec<[Lti<3>; 3]>,
     /// The vehicle's and the platform's perception, one step at a time.
     vehicle_otoliths: [Lti<2>; 3],
-    vehicle_canals: [Lti<3>; 3],
     platform_otoliths: [Lti<2>; 3],
-    platform_canals: [Lti<3>; 3],
     /// The platform's pose from home (x, y, z, roll, pitch, yaw) and rates.
     pose: Vector6<f64>,
     velocity: Vector6<f64>,
     /// The last plan's accelerations per block.
     plan: [Vector6<f64>; MAX_BLOCKS],
+    /// The accelerations applied over the last step.
+    applied: Vector6<f64>,
     warm: Vec<f64>,
     qp: Qp,
     solver: Box<dyn QpSolver>,
     washout: ClassicalWashout,
     fallbacks: usize,
+    /// The pilot's head in {P} [m].
+    head_m: Vector3<f64>,
 }
 
 impl std::fmt::Debug for MpcCueing {
@@ -279,16 +289,12 @@ impl MpcCueing {
             t += tau[k];
         }
         let otolith_blocks = (0..m).map(|k| Lti::new(&otolith(), tau[k])).collect();
-        let canal_blocks = (0..m)
-            .map(|k| std::array::from_fn(|a| Lti::new(&canal(a), tau[k])))
-            .collect();
-        let adapted = |h: f64| -> ([Lti<2>; 3], [Lti<3>; 3]) {
+        let adapted = |h: f64| -> [Lti<2>; 3] {
             let mut o: [Lti<2>; 3] = std::array::from_fn(|_| Lti::new(&otolith(), h));
             o[2].settle(G_M_S2);
-            (o, std::array::from_fn(|a| Lti::new(&canal(a), h)))
+            o
         };
-        let (vehicle_otoliths, vehicle_canals) = adapted(h_s);
-        let (platform_otoliths, platform_canals) = adapted(h_s);
+        let (vehicle_otoliths, platform_otoliths) = (adapted(h_s), adapted(h_s));
         Ok(Self {
             params,
             model: model.clone(),
@@ -298,14 +304,12 @@ impl MpcCueing {
             start,
             blocks: m,
             otolith_blocks,
-            canal_blocks,
             vehicle_otoliths,
-            vehicle_canals,
             platform_otoliths,
-            platform_canals,
             pose: Vector6::zeros(),
             velocity: Vector6::zeros(),
             plan: [Vector6::zeros(); MAX_BLOCKS],
+            applied: Vector6::zeros(),
             warm: vec![0.0; PER_BLOCK * m],
             qp: Qp::new(
                 PER_BLOCK * m,
@@ -315,7 +319,16 @@ impl MpcCueing {
             solver,
             washout: ClassicalWashout::new(fallback, h_s),
             fallbacks: 0,
+            head_m: Vector3::zeros(),
         })
+    }
+
+    /// The same law for a pilot whose head is `head_m` from the {P}
+    /// origin (in {P}): the force costed is the head's (its fall-back's too).
+    pub fn with_head(mut self, head_m: Vector3<f64>) -> Self {
+        self.head_m = head_m;
+        self.washout = self.washout.with_head(head_m);
+        self
     }
 
     /// Its tuning.
@@ -354,14 +367,21 @@ impl MpcCueing {
         let (accel, fallback, iterations) = match solved {
             Some((a, it)) if elapsed <= self.params.time_budget_s => (a, false, it),
             other => {
-                // onto the washout's motion: its acceleration plus a pull
-                let w: f64 = 10.0;
+                // onto the washout's motion: its acceleration plus a gentle
+                // pull (critically damped at 3 rad/s, at most 1 m/s² and
+                // 0.1 rad/s²), so that one overrun is not a jolt
+                let w: f64 = 3.0;
                 let join =
                     |a: &Vector3<f64>, b: &Vector3<f64>| Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z);
                 let pose = join(&shadow.position_m, &shadow.rpy_rad);
                 let vel = join(&shadow.velocity_m_s, &shadow.rpy_rate_rad_s);
                 let acc = join(&shadow.acceleration_m_s2, &shadow.rpy_accel_rad_s2);
-                let mut a = acc + (pose - self.pose) * (w * w) + (vel - self.velocity) * (2.0 * w);
+                let mut pull = (pose - self.pose) * (w * w) + (vel - self.velocity) * (2.0 * w);
+                for d in 0..6 {
+                    let most = if d < 3 { 1.0 } else { 0.1 };
+                    pull[d] = pull[d].clamp(-most, most);
+                }
+                let mut a = acc + pull;
                 // the pull keeps the tilt's rate limit too
                 let lim = self.params.tilt_rate_limit_rad_s;
                 for d in [3, 4] {
@@ -385,14 +405,13 @@ impl MpcCueing {
             tilt_rate_rad_s: [self.velocity[3], self.velocity[4]],
         };
         // the perceptions move on with what was felt over this step
-        let felt = delivered(&cue);
+        let felt = delivered_at(&cue, &self.head_m);
         for k in 0..3 {
             self.vehicle_otoliths[k].step(force_m_s2[k]);
-            self.vehicle_canals[k].step(rate_rad_s[k]);
             self.platform_otoliths[k].step(felt.force_m_s2[k]);
-            self.platform_canals[k].step(felt.rate_rad_s[k]);
         }
         let h = self.h_s;
+        self.applied = accel;
         self.pose += self.velocity * h + accel * (h * h / 2.0);
         self.velocity += accel * h;
         MpcStep {
@@ -423,7 +442,7 @@ impl MpcCueing {
             *a = self.plan[i];
         }
         let rest = Vector3::new(0.0, 0.0, G_M_S2);
-        let head = Vector3::zeros();
+        let head = self.head_m;
         let (qmin, qmax): ([f64; 6], [f64; 6]) = (
             std::array::from_fn(|i| self.model.legs()[i].range.min_m + p.leg_margin_m),
             std::array::from_fn(|i| self.model.legs()[i].range.max_m - p.leg_margin_m),
@@ -440,12 +459,9 @@ impl MpcCueing {
         let (mut pose_n, mut vel_n) = (self.pose, self.velocity);
         let mut xo_n: [SVector<f64, 2>; 3] =
             std::array::from_fn(|k| *self.platform_otoliths[k].state());
-        let mut xc_n: [SVector<f64, 3>; 3] =
-            std::array::from_fn(|k| *self.platform_canals[k].state());
         let mut xo_v: [SVector<f64, 2>; 3] =
             std::array::from_fn(|k| *self.vehicle_otoliths[k].state());
-        let mut xc_v: [SVector<f64, 3>; 3] =
-            std::array::from_fn(|k| *self.vehicle_canals[k].state());
+        let mut accel_before: [Lin; 6] = std::array::from_fn(|d| Lin::constant(self.applied[d]));
         for (j, &a_n) in a_nom.iter().enumerate().take(m) {
             let tau = self.tau[j];
             let (tm, te) = (self.start[j] + tau / 2.0, self.start[j] + tau);
@@ -455,8 +471,6 @@ impl MpcCueing {
             let (pose0, vel0) = (self.pose, self.velocity);
             let xo0: [SVector<f64, 2>; 3] =
                 std::array::from_fn(|k| *self.platform_otoliths[k].state());
-            let xc0: [SVector<f64, 3>; 3] =
-                std::array::from_fn(|k| *self.platform_canals[k].state());
             let start = |l: &mut Lin, offset: usize, now: f64, coefficient: f64| {
                 if j == 0 {
                     l.c += coefficient * now;
@@ -467,7 +481,6 @@ impl MpcCueing {
             let theta_n = Vector3::from_fn(|k, _| {
                 pose_n[3 + k] + vel_n[3 + k] * tau / 2.0 + a_n[3 + k] * tau * tau / 8.0
             });
-            let rate_n = Vector3::from_fn(|k, _| vel_n[3 + k] + a_n[3 + k] * tau / 2.0);
             let acc = a_n.fixed_rows::<3>(0).into_owned();
             let acc_ang = a_n.fixed_rows::<3>(3).into_owned();
             let r = rot(&theta_n);
@@ -487,20 +500,32 @@ impl MpcCueing {
             let rt_jr = rt * jr;
             let f_bar = rt * (push + jr * acc_ang);
             let omega_map = rt * euler_rate_matrix(&theta_n);
-            let omega_bar = omega_map * rate_n;
 
-            // the motion: pose and velocity at the block's end
+            // the block's acceleration, (V_end − V_start)/τ; its mid-block
+            // rate and attitude
+            let accel: [Lin; 6] = std::array::from_fn(|d| {
+                let mut l = Lin::var(base + V + d, 1.0 / tau);
+                start(&mut l, V + d, vel0[d], -1.0 / tau);
+                l
+            });
+            let rate_mid: [Lin; 3] = std::array::from_fn(|k| {
+                let mut l = Lin::var(base + V + 3 + k, 0.5);
+                start(&mut l, V + 3 + k, vel0[3 + k], 0.5);
+                l
+            });
+            let theta_mid: [Lin; 3] = std::array::from_fn(|k| {
+                let mut l = Lin::var(base + V + 3 + k, tau / 8.0);
+                start(&mut l, P + 3 + k, pose0[3 + k], 1.0);
+                start(&mut l, V + 3 + k, vel0[3 + k], 3.0 * tau / 8.0);
+                l
+            });
+            // the motion: the pose at the block's end
             let mut eq = EQ_PER_BLOCK * j;
             for d in 0..6 {
                 let mut l = Lin::var(base + P + d, 1.0);
+                l.push(base + V + d, -tau / 2.0);
                 start(&mut l, P + d, pose0[d], -1.0);
-                start(&mut l, V + d, vel0[d], -tau);
-                l.push(base + A + d, -tau * tau / 2.0);
-                put_row(&mut self.qp, eq, &l);
-                eq += 1;
-                let mut l = Lin::var(base + V + d, 1.0);
-                start(&mut l, V + d, vel0[d], -1.0);
-                l.push(base + A + d, -tau);
+                start(&mut l, V + d, vel0[d], -tau / 2.0);
                 put_row(&mut self.qp, eq, &l);
                 eq += 1;
             }
@@ -514,20 +539,10 @@ impl MpcCueing {
                 }
                 force[k].c = c;
                 for l in 0..3 {
-                    force[k].push(base + A + l, rt[(k, l)]);
-                    force[k].push(
-                        base + A + 3 + l,
-                        rt_jr[(k, l)] + jt[(k, l)] * tau * tau / 8.0,
-                    );
-                    start(&mut force[k], P + 3 + l, pose0[3 + l], jt[(k, l)]);
-                    start(
-                        &mut force[k],
-                        V + 3 + l,
-                        vel0[3 + l],
-                        jt[(k, l)] * tau / 2.0,
-                    );
-                    omega[k].push(base + A + 3 + l, omega_map[(k, l)] * tau / 2.0);
-                    start(&mut omega[k], V + 3 + l, vel0[3 + l], omega_map[(k, l)]);
+                    force[k].add(rt[(k, l)], &accel[l]);
+                    force[k].add(rt_jr[(k, l)], &accel[3 + l]);
+                    force[k].add(jt[(k, l)], &theta_mid[l]);
+                    omega[k].add(omega_map[(k, l)], &rate_mid[l]);
                 }
             }
             // the vehicle's predicted input at mid-block
@@ -558,25 +573,10 @@ impl MpcCueing {
                 }
                 let w = p.force_weight * wj / (force_th[k] * force_th[k]);
                 add_square(&mut self.qp, &y, c.dot(&xo_v[k]), w);
-                let cb = &self.canal_blocks[j][k];
-                let (ad, bd, c, _) = cb.matrices();
-                for r_ in 0..3 {
-                    let mut l = Lin::var(base + XC + 3 * k + r_, 1.0);
-                    for s_ in 0..3 {
-                        start(&mut l, XC + 3 * k + s_, xc0[k][s_], -ad[(r_, s_)]);
-                    }
-                    l.add(-bd[r_], &omega[k]);
-                    put_row(&mut self.qp, eq, &l);
-                    eq += 1;
-                }
-                xc_v[k] = cb.propagate(&xc_v[k], w_v[k]);
-                xc_n[k] = cb.propagate(&xc_n[k], omega_bar[k]);
-                let mut y = Lin::constant(0.0);
-                for s_ in 0..3 {
-                    y.push(base + XC + 3 * k + s_, c[s_]);
-                }
+                // the canals pass a rate over the horizon's seconds at their
+                // high-frequency gain: the rate itself is costed
                 let w = p.rate_weight * wj / (rate_th[k] * rate_th[k]);
-                add_square(&mut self.qp, &y, c.dot(&xc_v[k]), w);
+                add_square(&mut self.qp, &omega[k], w_v[k], w);
             }
             debug_assert_eq!(eq, EQ_PER_BLOCK * (j + 1));
             // washout to home, smoothness, the slack's price
@@ -593,13 +593,12 @@ impl MpcCueing {
                     0.0,
                     p.velocity_weight * wj,
                 );
-                add_square(
-                    &mut self.qp,
-                    &Lin::var(base + A + d, 1.0),
-                    0.0,
-                    p.acceleration_weight * tau,
-                );
+                add_square(&mut self.qp, &accel[d], 0.0, p.acceleration_weight * tau);
+                let mut change = accel[d];
+                change.add(-1.0, &accel_before[d]);
+                add_square(&mut self.qp, &change, 0.0, p.jerk_weight);
             }
+            accel_before = accel;
             add_square(
                 &mut self.qp,
                 &Lin::var(base + SLACK, 1.0),
@@ -612,16 +611,12 @@ impl MpcCueing {
             pose_n += vel_n * tau + a_n * (tau * tau / 2.0);
             vel_n += a_n * tau;
             for d in 0..6 {
-                self.warm[base + A + d] = a_n[d];
                 self.warm[base + P + d] = pose_n[d];
                 self.warm[base + V + d] = vel_n[d];
             }
-            for k in 0..3 {
-                for (s_, x) in xo_n[k].iter().enumerate() {
+            for (k, x) in xo_n.iter().enumerate() {
+                for (s_, x) in x.iter().enumerate() {
                     self.warm[base + XO + 2 * k + s_] = *x;
-                }
-                for (s_, x) in xc_n[k].iter().enumerate() {
-                    self.warm[base + XC + 3 * k + s_] = *x;
                 }
             }
             self.warm[base + SLACK] = 0.0;
@@ -676,20 +671,19 @@ impl MpcCueing {
                 }
                 stop.add(1.0, &slack);
                 put_row(&mut self.qp, row0 + 6 + i, &stop);
-                for (r_, sign) in [1.0, -1.0].iter().enumerate() {
-                    let mut speed = Lin::constant(-p.leg_speed_max_m_s);
-                    speed.add(*sign, &v);
-                    put_row(&mut self.qp, row0 + 12 + 6 * r_ + i, &speed);
-                }
+                // the speed toward the way the plan moves
+                let mut speed = Lin::constant(-p.leg_speed_max_m_s);
+                speed.add(if v_bar >= 0.0 { 1.0 } else { -1.0 }, &v);
+                put_row(&mut self.qp, row0 + 12 + i, &speed);
             }
             for (r_, d) in [3usize, 4].iter().enumerate() {
                 for (s_, sign) in [1.0, -1.0].iter().enumerate() {
                     let mut tilt = Lin::var(base + V + d, *sign);
                     tilt.c = -p.tilt_rate_limit_rad_s;
-                    put_row(&mut self.qp, row0 + 24 + 2 * r_ + s_, &tilt);
+                    put_row(&mut self.qp, row0 + 18 + 2 * r_ + s_, &tilt);
                 }
             }
-            put_row(&mut self.qp, row0 + 28, &slack);
+            put_row(&mut self.qp, row0 + 22, &slack);
         }
         self.qp.p.finish();
         self.qp.g.finish();
@@ -701,8 +695,11 @@ impl MpcCueing {
         if z.iter().any(|x| !x.is_finite()) {
             return None;
         }
+        let mut before = self.velocity;
         for j in 0..m {
-            self.plan[j] = Vector6::from_fn(|d, _| z[PER_BLOCK * j + A + d]);
+            let v = Vector6::from_fn(|d, _| z[PER_BLOCK * j + V + d]);
+            self.plan[j] = (v - before) / self.tau[j];
+            before = v;
         }
         Some((self.plan[0], outcome.iterations))
     }

@@ -279,3 +279,156 @@ pub fn shipped_cases(scenarios: &[crate::Scenario]) -> Vec<Case> {
         })
         .collect()
 }
+
+/// The MPC's knobs the search moves, by name, with their bounds.
+const MPC_KNOBS: [(&str, f64, f64); 8] = [
+    ("force_scale", 0.3, 1.0),
+    ("position_weight", 10.0, 1e5),
+    ("angle_weight", 1e-2, 1e2),
+    ("velocity_weight", 1e-1, 1e3),
+    ("horizon_decay_s", 0.05, 5.0),
+    ("prediction_decay_s", 0.1, 100.0),
+    ("jerk_weight", 1e-3, 10.0),
+    ("rate_weight", 1e-3, 1.0),
+];
+
+fn mpc_knob(p: &mut super::mpc::MpcParams, k: usize) -> &mut f64 {
+    match k {
+        0 => &mut p.force_scale,
+        1 => &mut p.position_weight,
+        2 => &mut p.angle_weight,
+        3 => &mut p.velocity_weight,
+        4 => &mut p.horizon_decay_s,
+        5 => &mut p.prediction_decay_s,
+        6 => &mut p.jerk_weight,
+        _ => &mut p.rate_weight,
+    }
+}
+
+/// The MPC `params` on every case, its solves given all the time they
+/// need (a tuning must not depend on the machine's load).
+pub fn evaluate_mpc(
+    model: &Model,
+    params: &super::mpc::MpcParams,
+    fallback: &WashoutParams,
+    rate_hz: f64,
+    cases: &[Case],
+) -> Evaluation {
+    let p = super::mpc::MpcParams {
+        time_budget_s: f64::INFINITY,
+        ..*params
+    };
+    evaluate_law(model, rate_hz, cases, || {
+        Box::new(
+            super::mpc::MpcCueing::new(model, p, *fallback, 1.0 / rate_hz)
+                .expect("a valid MPC tuning"),
+        ) as Box<dyn CueLaw>
+    })
+}
+
+/// The mean over the cases of `e`'s perceived-force RMS error as a ratio
+/// to `reference`'s.
+pub fn mean_ratio(e: &Evaluation, reference: &Evaluation) -> f64 {
+    let n = e.cases.len().max(1) as f64;
+    e.cases
+        .iter()
+        .zip(&reference.cases)
+        .map(|(a, b)| a.perceived_force_rms_error_m_s2 / b.perceived_force_rms_error_m_s2)
+        .sum::<f64>()
+        / n
+}
+
+/// What the MPC's search runs on and against.
+#[derive(Debug, Clone, Copy)]
+pub struct MpcSearch<'a> {
+    /// The platform.
+    pub model: &'a Model,
+    /// The MPC's fall-back.
+    pub fallback: &'a WashoutParams,
+    /// The law's rate [Hz].
+    pub rate_hz: f64,
+    /// The signals.
+    pub cases: &'a [Case],
+    /// How far inside its stroke every leg must stay [m].
+    pub margin_m: f64,
+    /// The washout's evaluation on the same cases.
+    pub reference: &'a Evaluation,
+}
+
+/// The MPC's search from `start`, like the washout's ([`search`]) but on
+/// the mean ratio of its perceived-force RMS error to the washout's (the
+/// set's `reference`), every leg `margin_m` inside its stroke; the two moves of
+/// a knob are judged on two threads. `progress` gets each accepted move.
+pub fn search_mpc(
+    set: &MpcSearch,
+    start: super::mpc::MpcParams,
+    progress: &mut dyn FnMut(&str),
+) -> (super::mpc::MpcParams, Evaluation) {
+    let MpcSearch {
+        model,
+        fallback,
+        rate_hz,
+        cases,
+        margin_m,
+        reference,
+    } = *set;
+    let mut best = start;
+    let mut eval = evaluate_mpc(model, &best, fallback, rate_hz, cases);
+    let mut ratio = mean_ratio(&eval, reference);
+    progress(&format!(
+        "start: mean ratio {ratio:.4}, closest leg {:.1} mm",
+        eval.leg_margin_min_m * 1e3
+    ));
+    for factor in [2.0, 1.4, 1.15] {
+        loop {
+            let mut moved = false;
+            for (k, (name, lo, hi)) in MPC_KNOBS.iter().enumerate() {
+                let trials: Vec<super::mpc::MpcParams> = [factor, 1.0 / factor]
+                    .iter()
+                    .filter_map(|f| {
+                        let mut t = best;
+                        let v = mpc_knob(&mut t, k);
+                        let next = if v.is_finite() { *v * f } else { 10.0 };
+                        let next = next.clamp(*lo, *hi);
+                        if next == *v {
+                            return None;
+                        }
+                        *v = next;
+                        Some(t)
+                    })
+                    .collect();
+                let judged: Vec<Evaluation> = std::thread::scope(|s| {
+                    let handles: Vec<_> = trials
+                        .iter()
+                        .map(|t| s.spawn(move || evaluate_mpc(model, t, fallback, rate_hz, cases)))
+                        .collect();
+                    handles
+                        .into_iter()
+                        .map(|h| h.join().expect("an evaluation"))
+                        .collect()
+                });
+                let pick = trials
+                    .iter()
+                    .zip(judged)
+                    .filter(|(_, e)| e.leg_margin_min_m >= margin_m)
+                    .map(|(t, e)| (mean_ratio(&e, reference), *t, e))
+                    .filter(|(r, _, _)| *r < ratio - 1e-4)
+                    .min_by(|a, b| a.0.total_cmp(&b.0));
+                if let Some((r, t, e)) = pick {
+                    let mut probe = t;
+                    progress(&format!(
+                        "{name} → {:.4}: mean ratio {r:.4}, closest leg {:.1} mm",
+                        *mpc_knob(&mut probe, k),
+                        e.leg_margin_min_m * 1e3
+                    ));
+                    (best, eval, ratio) = (t, e, r);
+                    moved = true;
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+    }
+    (best, eval)
+}

@@ -14,8 +14,11 @@
 //! - rotation: the scaled angular velocity through a second-order
 //!   high-pass, integrated, `s / (s² + 2ζωₙs + ωₙ²)` on the rate.
 //!
-//! The pilot's head is at the {P} origin here; every filter is discretized
-//! exactly for inputs held over a step (`lti`). Allocates nothing per step.
+//! The filters make the motion of the pilot's head (at the {P} origin
+//! unless [`ClassicalWashout::with_head`] puts it elsewhere); the
+//! pilot-eye-point transform gives the origin's. Every filter is
+//! discretized exactly for inputs held over a step (`lti`). Allocates
+//! nothing per step.
 
 use nalgebra::{Rotation3, Vector3};
 
@@ -130,6 +133,8 @@ pub struct ClassicalWashout {
     /// The tilt's roll and pitch [rad].
     tilt_rad: [f64; 2],
     last: Cue,
+    /// The pilot's head in {P} [m].
+    head_m: Vector3<f64>,
 }
 
 fn high_pass_position(s: SecondOrder, break_rad_s: f64) -> TransferFunction {
@@ -174,7 +179,16 @@ impl ClassicalWashout {
             h_s,
             tilt_rad: [0.0; 2],
             last: Cue::default(),
+            head_m: Vector3::zeros(),
         }
+    }
+
+    /// The same law for a pilot whose head is `head_m` from the {P}
+    /// origin (in {P}): the filters then make the head's motion, and the
+    /// pilot-eye-point transform turns it into the origin's.
+    pub fn with_head(mut self, head_m: Vector3<f64>) -> Self {
+        self.head_m = head_m;
+        self
     }
 
     /// Its tuning.
@@ -231,6 +245,11 @@ impl ClassicalWashout {
             cue.rpy_rate_rad_s[k] = rate + tilt_rate;
             cue.rpy_accel_rad_s2[k] = accel;
         }
+        // the pilot-eye-point transform: the head moves as the filters say
+        let [r, v, a] = super::judge::head_offset(&cue, &self.head_m);
+        cue.position_m -= r - self.head_m;
+        cue.velocity_m_s -= v;
+        cue.acceleration_m_s2 -= a;
         self.last = cue;
         cue
     }

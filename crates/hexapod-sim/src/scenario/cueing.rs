@@ -11,90 +11,264 @@ use nalgebra::Vector6;
 use super::file::CueingFile;
 use super::validate::Ck;
 use super::ScenarioError;
+use crate::cueing::mpc::{MpcCueing, MpcError, MpcParams, MAX_BLOCKS};
+use crate::cueing::qp::QpSolverKind;
+use crate::cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
 use crate::cueing::signal::Signal;
+use crate::cueing::tune::CueLaw;
 use crate::cueing::washout::{ClassicalWashout, SecondOrder, WashoutParams};
 use crate::cueing::CueingSpec;
 use crate::trajectory::{Component, Trajectory};
 
 /// The laws there are, by the name a scenario gives.
-pub const LAWS: [&str; 1] = ["classical washout"];
+pub const LAWS: [&str; 2] = ["classical washout", "mpc"];
 
-/// The reference and the spec of `c`.
-pub(crate) fn cueing(
+/// The `[cueing]` tables of a scenario, each with the key its errors name
+/// (`cueing`, or `cueing[k]` in a list).
+pub(crate) fn tables(
     ck: &Ck,
+    value: &toml::Value,
+) -> Result<Vec<(String, CueingFile)>, ScenarioError> {
+    let read = |key: String, v: &toml::Value| -> Result<(String, CueingFile), ScenarioError> {
+        let c: CueingFile = v.clone().try_into().map_err(|e: toml::de::Error| {
+            ck.invalid(
+                &key,
+                e.message().trim(),
+                "a cueing table (`docs/scenario-format.md`)",
+            )
+        })?;
+        Ok((key, c))
+    };
+    match value {
+        toml::Value::Table(_) => Ok(vec![read("cueing".into(), value)?]),
+        toml::Value::Array(list) if !list.is_empty() => list
+            .iter()
+            .enumerate()
+            .map(|(k, v)| read(format!("cueing[{k}]"), v))
+            .collect(),
+        other => Err(ck.invalid(
+            "cueing",
+            other.type_str(),
+            "one [cueing] table or a non-empty [[cueing]] list",
+        )),
+    }
+}
+
+/// The law `c` describes, checked, not yet run; `key` names its table.
+pub(crate) fn plan(
+    ck: &Ck,
+    key: &str,
     c: &CueingFile,
-    model: &Model,
-    duration_s: f64,
     scenario_path: &Path,
-) -> Result<(Trajectory, CueingSpec), ScenarioError> {
+) -> Result<CueingSpec, ScenarioError> {
     if !LAWS.contains(&c.law.as_str()) {
         return Err(ck.invalid(
-            "cueing.law",
+            &format!("{key}.law"),
             format!("\"{}\"", c.law),
             &format!("one of {}", LAWS.map(|l| format!("\"{l}\"")).join(", ")),
         ));
     }
-    let rate_hz = ck.positive("cueing.rate_hz", c.rate_hz.unwrap_or(100.0))?;
-    let signal = signal(ck, c, scenario_path)?;
-    let washout = washout(ck, c)?;
-    let h = 1.0 / rate_hz;
-    let mut law = ClassicalWashout::new(washout, h);
-    let steps = (duration_s * rate_hz).ceil() as usize;
+    let rate_hz = ck.positive(&format!("{key}.rate_hz"), c.rate_hz.unwrap_or(100.0))?;
+    let signal = signal(ck, key, c, scenario_path)?;
+    let washout = washout(ck, key, c)?;
+    let mpc = if c.law == "mpc" {
+        Some(mpc(ck, key, c, rate_hz)?)
+    } else {
+        None
+    };
+    let head_m = match c.head_m {
+        Some(h) => {
+            let v = ck.vector3(&format!("{key}.head_m"), h)?;
+            if v.norm() > 3.0 {
+                return Err(ck.invalid(
+                    &format!("{key}.head_m"),
+                    format!("{h:?}"),
+                    "the head within 3 m of the platform's origin",
+                ));
+            }
+            v
+        }
+        None => nalgebra::Vector3::zeros(),
+    };
+    Ok(CueingSpec {
+        label: c.label.clone().unwrap_or_else(|| c.law.clone()),
+        head_m,
+        law: c.law.clone(),
+        rate_hz,
+        signal,
+        washout,
+        mpc,
+        tilt_rate_max_rad_s: 0.0,
+        step_times_s: Vec::new(),
+        fallbacks: 0,
+        safety_limited_steps: 0,
+    })
+}
+
+/// Run the law of `spec` over `duration_s` on `model`'s legs, every cue
+/// through the safety layer: the reference it makes, its tilt rates, step
+/// times, fall-backs and limited steps recorded in `spec`.
+pub(crate) fn reference(
+    spec: &mut CueingSpec,
+    model: &Model,
+    duration_s: f64,
+) -> Result<Trajectory, MpcError> {
+    let h = 1.0 / spec.rate_hz;
+    let mut law: Box<dyn CueLaw> = match spec.mpc {
+        Some(p) => Box::new(MpcCueing::new(model, p, spec.washout, h)?.with_head(spec.head_m)),
+        None => Box::new(ClassicalWashout::new(spec.washout, h).with_head(spec.head_m)),
+    };
+    let steps = (duration_s * spec.rate_hz).ceil() as usize;
     let mut knots = Vec::with_capacity(steps + 1);
     let mut step_times_s = Vec::with_capacity(steps + 1);
     let mut tilt_rate_max: f64 = 0.0;
+    let mut data = model.make_data();
+    let mut limited_steps = 0;
+    let mut guard = SafetyLayer::new(SAFETY_MARGIN_M, h);
+    let join = |a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>| {
+        Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+    };
     for k in 0..=steps {
-        let m = signal.at(k as f64 * h);
+        let m = spec.signal.at(k as f64 * h);
         let clock = std::time::Instant::now();
-        let cue = law.step(&m.force_m_s2, &m.rate_rad_s);
+        let mut cue = law.cue(&m.force_m_s2, &m.rate_rad_s);
         step_times_s.push(clock.elapsed().as_secs_f64());
+        if let Some(limited) = guard.apply(model, &mut data, &cue) {
+            cue = limited;
+            limited_steps += 1;
+        }
         tilt_rate_max = tilt_rate_max
             .max(cue.tilt_rate_rad_s[0].abs())
             .max(cue.tilt_rate_rad_s[1].abs());
-        let join = |a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>| {
-            Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
-        };
         knots.push([
             join(&cue.position_m, &cue.rpy_rad),
             join(&cue.velocity_m_s, &cue.rpy_rate_rad_s),
             join(&cue.acceleration_m_s2, &cue.rpy_accel_rad_s2),
         ]);
     }
+    spec.tilt_rate_max_rad_s = tilt_rate_max;
+    spec.step_times_s = step_times_s;
+    spec.fallbacks = law.fallbacks();
+    spec.safety_limited_steps = limited_steps;
     let home = model.home();
     let rpy = home.rpy_rad();
     let p = home.position_m;
-    let trajectory = Trajectory {
+    Ok(Trajectory {
         base: Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z),
         components: vec![Component::Sampled {
             start_s: 0.0,
             step_s: h,
             knots,
         }],
-    };
-    Ok((
-        trajectory,
-        CueingSpec {
-            law: c.law.clone(),
-            rate_hz,
-            signal,
-            washout,
-            tilt_rate_max_rad_s: tilt_rate_max,
-            step_times_s,
-        },
-    ))
+    })
 }
 
-fn signal(ck: &Ck, c: &CueingFile, scenario_path: &Path) -> Result<Signal, ScenarioError> {
+fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, ScenarioError> {
+    let f = &c.mpc;
+    let mut p = MpcParams::default();
+    let k = |name: &str| format!("{key}.mpc.{name}");
+    let pos = |name: &str, v: Option<f64>, default: f64| match v {
+        Some(v) => ck.positive(&k(name), v),
+        None => Ok(default),
+    };
+    let non_neg = |name: &str, v: Option<f64>, default: f64| match v {
+        Some(v) => ck.non_negative(&k(name), v),
+        None => Ok(default),
+    };
+    p.horizon_s = pos("horizon_s", f.horizon_s, p.horizon_s)?;
+    if let Some(b) = f.blocks {
+        if !(2..=MAX_BLOCKS as i64).contains(&b) {
+            return Err(ck.invalid(
+                &k("blocks"),
+                b,
+                &format!("a whole number from 2 to {MAX_BLOCKS}"),
+            ));
+        }
+        p.blocks = b as usize;
+    }
+    if p.horizon_s < 2.0 || p.horizon_s <= p.blocks as f64 / rate_hz {
+        return Err(ck.invalid(
+            &k("horizon_s"),
+            p.horizon_s,
+            "at least 2 s, and longer than one step per block",
+        ));
+    }
+    p.force_scale = pos("force_scale", f.force_scale, p.force_scale)?;
+    p.force_weight = non_neg("force_weight", f.force_weight, p.force_weight)?;
+    p.rate_weight = non_neg("rate_weight", f.rate_weight, p.rate_weight)?;
+    p.position_weight = non_neg("position_weight", f.position_weight, p.position_weight)?;
+    p.angle_weight = non_neg("angle_weight", f.angle_weight, p.angle_weight)?;
+    p.velocity_weight = non_neg("velocity_weight", f.velocity_weight, p.velocity_weight)?;
+    p.acceleration_weight = pos(
+        "acceleration_weight",
+        f.acceleration_weight,
+        p.acceleration_weight,
+    )?;
+    p.jerk_weight = non_neg("jerk_weight", f.jerk_weight, p.jerk_weight)?;
+    p.horizon_decay_s = pos("horizon_decay_s", f.horizon_decay_s, p.horizon_decay_s)?;
+    if let Some(v) = f.prediction_decay_s {
+        p.prediction_decay_s = ck.positive(&k("prediction_decay_s"), v)?;
+    }
+    p.tilt_rate_limit_rad_s = pos(
+        "tilt_rate_limit_deg_s",
+        f.tilt_rate_limit_deg_s,
+        p.tilt_rate_limit_rad_s.to_degrees(),
+    )?
+    .to_radians();
+    p.leg_margin_m = non_neg("leg_margin_m", f.leg_margin_m, p.leg_margin_m)?;
+    p.leg_speed_max_m_s = pos(
+        "leg_speed_max_m_s",
+        f.leg_speed_max_m_s,
+        p.leg_speed_max_m_s,
+    )?;
+    p.leg_brake_m_s2 = pos("leg_brake_m_s2", f.leg_brake_m_s2, p.leg_brake_m_s2)?;
+    p.slack_weight = pos("slack_weight", f.slack_weight, p.slack_weight)?;
+    if let Some(n) = f.max_iterations {
+        if !(1..=100_000).contains(&n) {
+            return Err(ck.invalid(&k("max_iterations"), n, "a whole number from 1 to 100000"));
+        }
+        p.max_iterations = n as u32;
+    }
+    p.time_budget_s = non_neg("time_budget_s", f.time_budget_s, p.time_budget_s)?;
+    if let Some(name) = &f.solver {
+        p.solver = match name.as_str() {
+            "clarabel" => QpSolverKind::Clarabel,
+            "osqp" => QpSolverKind::Osqp,
+            other => {
+                return Err(ck.invalid(
+                    &k("solver"),
+                    format!("\"{other}\""),
+                    "\"clarabel\" or \"osqp\"",
+                ))
+            }
+        };
+        if !p.solver.available() {
+            return Err(ck.invalid(
+                &k("solver"),
+                format!("\"{name}\""),
+                "a solver in this build (\"osqp\" needs hexapod built with the `osqp` feature)",
+            ));
+        }
+    }
+    Ok(p)
+}
+
+fn signal(
+    ck: &Ck,
+    key: &str,
+    c: &CueingFile,
+    scenario_path: &Path,
+) -> Result<Signal, ScenarioError> {
     let s = &c.signal;
-    let need = |key: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
+    let need = |name: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
         let v = v.ok_or_else(|| {
             ck.invalid(
-                &format!("cueing.signal.{key}"),
+                &format!("{key}.signal.{name}"),
                 "missing",
                 &format!("a number for a signal of kind \"{}\"", s.kind),
             )
         })?;
-        ck.finite(&format!("cueing.signal.{key}"), v)
+        ck.finite(&format!("{key}.signal.{name}"), v)
     };
     Ok(match s.kind.as_str() {
         "step" => Signal::Step {
@@ -103,7 +277,7 @@ fn signal(ck: &Ck, c: &CueingFile, scenario_path: &Path) -> Result<Signal, Scena
                 "y" => 1,
                 other => {
                     return Err(ck.invalid(
-                        "cueing.signal.axis",
+                        &format!("{key}.signal.axis"),
                         format!("\"{other}\""),
                         "\"x\" (surge) or \"y\" (sway)",
                     ))
@@ -115,21 +289,21 @@ fn signal(ck: &Ck, c: &CueingFile, scenario_path: &Path) -> Result<Signal, Scena
         "trapezoid" => Signal::Trapezoid {
             amplitude_m_s2: need("amplitude_m_s2", s.amplitude_m_s2)?,
             at_s: need("start_s", s.start_s)?,
-            ramp_s: ck.positive("cueing.signal.ramp_s", need("ramp_s", s.ramp_s)?)?,
-            hold_s: ck.non_negative("cueing.signal.hold_s", need("hold_s", s.hold_s)?)?,
+            ramp_s: ck.positive(&format!("{key}.signal.ramp_s"), need("ramp_s", s.ramp_s)?)?,
+            hold_s: ck.non_negative(&format!("{key}.signal.hold_s"), need("hold_s", s.hold_s)?)?,
         },
         "sines" => {
             let terms = s.terms.as_ref().filter(|t| !t.is_empty()).ok_or_else(|| {
                 ck.invalid(
-                    "cueing.signal.terms",
+                    &format!("{key}.signal.terms"),
                     "missing",
                     "a list of [amplitude m/s², frequency Hz, phase rad]",
                 )
             })?;
             let mut out = Vec::with_capacity(terms.len());
             for (k, t) in terms.iter().enumerate() {
-                let t = ck.array(&format!("cueing.signal.terms[{k}]"), *t)?;
-                ck.positive(&format!("cueing.signal.terms[{k}][1]"), t[1])?;
+                let t = ck.array(&format!("{key}.signal.terms[{k}]"), *t)?;
+                ck.positive(&format!("{key}.signal.terms[{k}][1]"), t[1])?;
                 out.push((t[0], t[1], t[2]));
             }
             Signal::Sines { terms: out }
@@ -149,7 +323,7 @@ fn signal(ck: &Ck, c: &CueingFile, scenario_path: &Path) -> Result<Signal, Scena
         "csv" => {
             let file = s.file.as_ref().ok_or_else(|| {
                 ck.invalid(
-                    "cueing.signal.file",
+                    &format!("{key}.signal.file"),
                     "missing",
                     "a CSV file of the vehicle's motion",
                 )
@@ -160,7 +334,7 @@ fn signal(ck: &Ck, c: &CueingFile, scenario_path: &Path) -> Result<Signal, Scena
                 .join(file);
             Signal::read_csv(&path).map_err(|e| {
                 ck.invalid(
-                    "cueing.signal.file",
+                    &format!("{key}.signal.file"),
                     format!("\"{file}\": {e}"),
                     "a readable CSV of the vehicle's motion",
                 )
@@ -168,7 +342,7 @@ fn signal(ck: &Ck, c: &CueingFile, scenario_path: &Path) -> Result<Signal, Scena
         }
         other => {
             return Err(ck.invalid(
-                "cueing.signal.kind",
+                &format!("{key}.signal.kind"),
                 format!("\"{other}\""),
                 "\"step\", \"trapezoid\", \"sines\", \"takeoff\", \"coordinated-turn\", \"lane-change\", \"braking\" or \"csv\"",
             ))
@@ -176,12 +350,12 @@ fn signal(ck: &Ck, c: &CueingFile, scenario_path: &Path) -> Result<Signal, Scena
     })
 }
 
-fn washout(ck: &Ck, c: &CueingFile) -> Result<WashoutParams, ScenarioError> {
+fn washout(ck: &Ck, key: &str, c: &CueingFile) -> Result<WashoutParams, ScenarioError> {
     let w = &c.washout;
     let mut p = WashoutParams::default();
-    let pos = |key: &str, v: Option<f64>, default: f64| -> Result<f64, ScenarioError> {
+    let pos = |name: &str, v: Option<f64>, default: f64| -> Result<f64, ScenarioError> {
         match v {
-            Some(v) => ck.positive(&format!("cueing.washout.{key}"), v),
+            Some(v) => ck.positive(&format!("{key}.washout.{name}"), v),
             None => Ok(default),
         }
     };

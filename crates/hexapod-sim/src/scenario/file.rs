@@ -25,8 +25,10 @@ pub struct ScenarioFile {
     pub rates: RatesFile,
     /// The reference motion (or give `[cueing]`).
     pub trajectory: Option<TrajectoryFile>,
-    /// A cueing law that makes the reference from the vehicle's motion.
-    pub cueing: Option<CueingFile>,
+    /// A cueing law that makes the reference from the vehicle's motion: one
+    /// `[cueing]` table, or several `[[cueing]]` (a run each), read into
+    /// [`CueingFile`]s by the validation so that an error names its table.
+    pub cueing: Option<toml::Value>,
     /// The controller and its gains (or give `[[controllers]]`): `kind`,
     /// `label`, `belief` and the kind's own keys, read by the controller
     /// (`hexapod_control::registry`); the span gives error lines.
@@ -137,15 +139,69 @@ pub struct RatesFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CueingFile {
-    /// The law: `"classical washout"`.
+    /// The law: `"classical washout"` or `"mpc"`.
     pub law: String,
+    /// The run's name when a scenario lists several laws; default the law.
+    pub label: Option<String>,
+    /// The pilot's head in {P} [m]; default the {P} origin.
+    pub head_m: Option<[f64; 3]>,
     /// The law's rate [Hz]; default 100.
     pub rate_hz: Option<f64>,
     /// The vehicle's motion.
     pub signal: CueSignalFile,
-    /// The classical washout's tuning; each key defaults to the law's.
+    /// The classical washout's tuning (the MPC's fall-back too); each key
+    /// defaults to the law's.
     #[serde(default)]
     pub washout: WashoutFile,
+    /// The MPC's tuning; each key defaults to the law's.
+    #[serde(default)]
+    pub mpc: MpcFile,
+}
+
+/// `[cueing.mpc]` (`docs/motion-cueing.md`).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MpcFile {
+    /// Horizon [s], at least 2.
+    pub horizon_s: Option<f64>,
+    /// Blocks over the horizon, 2 to 12.
+    pub blocks: Option<i64>,
+    /// Factor on the specific force's departure from 1 g [-].
+    pub force_scale: Option<f64>,
+    /// Weight of the perceived-force error.
+    pub force_weight: Option<f64>,
+    /// Weight of the perceived-rate error.
+    pub rate_weight: Option<f64>,
+    /// Weight of the displacement [1/m²].
+    pub position_weight: Option<f64>,
+    /// Weight of the attitude [1/rad²].
+    pub angle_weight: Option<f64>,
+    /// Weight of the velocity.
+    pub velocity_weight: Option<f64>,
+    /// Weight of the acceleration.
+    pub acceleration_weight: Option<f64>,
+    /// Weight of the acceleration's change from block to block.
+    pub jerk_weight: Option<f64>,
+    /// How fast the weights fade along the horizon [s].
+    pub horizon_decay_s: Option<f64>,
+    /// Time constant of the predicted vehicle motion's decay to rest [s].
+    pub prediction_decay_s: Option<f64>,
+    /// Largest roll and pitch rate [deg/s].
+    pub tilt_rate_limit_deg_s: Option<f64>,
+    /// Actuators kept this far inside their strokes [m].
+    pub leg_margin_m: Option<f64>,
+    /// Largest actuator speed [m/s].
+    pub leg_speed_max_m_s: Option<f64>,
+    /// Deceleration each actuator can always brake at [m/s²].
+    pub leg_brake_m_s2: Option<f64>,
+    /// Price of the slack.
+    pub slack_weight: Option<f64>,
+    /// Most iterations of a solve.
+    pub max_iterations: Option<i64>,
+    /// The longest a step may take before the washout's is used [s].
+    pub time_budget_s: Option<f64>,
+    /// `"clarabel"` or `"osqp"` (a build with the `osqp` feature).
+    pub solver: Option<String>,
 }
 
 /// `[cueing.signal]`.

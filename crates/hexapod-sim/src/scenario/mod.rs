@@ -35,6 +35,9 @@ pub struct ControllerEntry {
     pub config: Arc<dyn ControllerConfig>,
     /// How the model the controller believes in differs from the scenario's.
     pub belief: Belief,
+    /// Which of the scenario's cueing laws makes this run's reference
+    /// (`Scenario::cueings`); `None` for one law or none.
+    pub cueing: Option<usize>,
 }
 
 impl ControllerEntry {
@@ -55,16 +58,22 @@ impl ControllerEntry {
     /// A folder name for this run: the label in lowercase with every run of
     /// other characters than letters and digits turned into one `-`.
     pub fn slug(&self) -> String {
-        let mut out = String::new();
-        for c in self.label.chars() {
-            if c.is_ascii_alphanumeric() {
-                out.push(c.to_ascii_lowercase());
-            } else if !out.ends_with('-') {
-                out.push('-');
-            }
-        }
-        out.trim_matches('-').to_string()
+        slug(&self.label)
     }
+}
+
+/// `label` in lowercase with every run of other characters than letters
+/// and digits turned into one `-` (a folder name).
+pub fn slug(label: &str) -> String {
+    let mut out = String::new();
+    for c in label.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') {
+            out.push('-');
+        }
+    }
+    out.trim_matches('-').to_string()
 }
 
 /// The text of a scenario file; the error names it.
@@ -107,8 +116,11 @@ pub struct Scenario {
     pub substeps: usize,
     /// The reference.
     pub trajectory: Trajectory,
-    /// The cueing law that made the reference, for `[cueing]` scenarios.
+    /// The cueing law that made the reference, for `[cueing]` scenarios
+    /// (the first law, or the run's after [`Scenario::for_run`]).
     pub cueing: Option<crate::cueing::CueingSpec>,
+    /// Every cueing law the scenario lists, not yet run (a run each).
+    pub cueings: Vec<crate::cueing::CueingSpec>,
     /// The controllers to run, each on its own copy of the plant.
     pub controllers: Vec<ControllerEntry>,
     /// Whether the report compares this scenario's runs side by side.
@@ -193,6 +205,30 @@ impl Scenario {
             message: e.to_string(),
         })?;
         Self::from_toml_str(&text, path)
+    }
+
+    /// The scenario as the run of `entry` sees it: for a run of another
+    /// cueing law than the first, its law run now (the MPC takes seconds)
+    /// to make the reference, which is checked like the file's.
+    pub fn for_run(
+        &self,
+        entry: &ControllerEntry,
+    ) -> Result<std::borrow::Cow<'_, Scenario>, ScenarioError> {
+        match entry.cueing {
+            Some(i) if i > 0 && i < self.cueings.len() => {
+                let mut spec = self.cueings[i].clone();
+                let ck = validate::Ck::new(&self.path);
+                let key = format!("cueing[{i}]");
+                let trajectory = cueing::reference(&mut spec, &self.model, self.duration_s)
+                    .map_err(|e| ck.invalid(&key, e.to_string(), "a law that can run"))?;
+                validate::check_reference_in_range(&ck, &self.model, &trajectory, self.duration_s)?;
+                let mut s = self.clone();
+                s.trajectory = trajectory;
+                s.cueing = Some(spec);
+                Ok(std::borrow::Cow::Owned(s))
+            }
+            _ => Ok(std::borrow::Cow::Borrowed(self)),
+        }
     }
 
     /// The first (often the only) controller.

@@ -129,11 +129,31 @@ pub(super) fn validate(
         ));
     }
 
-    let (trajectory, cueing) = match (&file.trajectory, &file.cueing) {
-        (Some(t), None) => (trajectory(&ck, t, &model)?, None),
+    let (trajectory, cueing, cueings) = match (&file.trajectory, &file.cueing) {
+        (Some(t), None) => (trajectory(&ck, t, &model)?, None, Vec::new()),
         (None, Some(c)) => {
-            let (t, spec) = super::cueing::cueing(&ck, c, &model, duration_s, path)?;
-            (t, Some(spec))
+            let mut plans = Vec::new();
+            for (key, table) in super::cueing::tables(&ck, c)? {
+                let plan = super::cueing::plan(&ck, &key, &table, path)?;
+                if let Some(other) = plans.iter().find(|p: &&crate::cueing::CueingSpec| {
+                    p.label == plan.label || super::slug(&p.label) == super::slug(&plan.label)
+                }) {
+                    return Err(ck.invalid(
+                        &format!("{key}.label"),
+                        format!("\"{}\"", plan.label),
+                        &format!(
+                            "a label no other cueing table has, nor one naming the same folder (\"{}\")",
+                            other.label
+                        ),
+                    ));
+                }
+                plans.push(plan);
+            }
+            // the first law's reference now; the others' when their run starts
+            let mut first = plans[0].clone();
+            let t = super::cueing::reference(&mut first, &model, duration_s)
+                .map_err(|e| ck.invalid("cueing[0]", e.to_string(), "a law that can run"))?;
+            (t, Some(first), plans)
         }
         (Some(_), Some(_)) => {
             return Err(ck.invalid(
@@ -193,6 +213,25 @@ pub(super) fn validate(
             ));
         }
         controllers.push(entry);
+    }
+    // several cueing laws: a run for each law and controller
+    if cueings.len() > 1 {
+        let several = controllers.len() > 1;
+        controllers = cueings
+            .iter()
+            .enumerate()
+            .flat_map(|(i, c)| {
+                controllers.iter().map(move |e| ControllerEntry {
+                    label: if several {
+                        format!("{} / {}", c.label, e.label)
+                    } else {
+                        c.label.clone()
+                    },
+                    cueing: Some(i),
+                    ..e.clone()
+                })
+            })
+            .collect();
     }
     let plant_phases = payloads(&ck, file, &model)?;
 
@@ -337,6 +376,7 @@ pub(super) fn validate(
         substeps: substeps as usize,
         trajectory,
         cueing,
+        cueings,
         controllers,
         comparison: file.comparison,
         plant_phases,
@@ -451,7 +491,7 @@ fn trajectory(ck: &Ck, t: &TrajectoryFile, model: &Model) -> Result<Trajectory, 
 /// The reference must be reachable by every leg, keep every joint inside
 /// its range, stay clear of parallel singularities and (where the model
 /// gives them) inside its passive limits for the whole run.
-fn check_reference_in_range(
+pub(super) fn check_reference_in_range(
     ck: &Ck,
     model: &Model,
     traj: &Trajectory,
@@ -621,6 +661,7 @@ fn controller(
         label: label.unwrap_or_else(|| config.name()),
         config: Arc::from(config),
         belief,
+        cueing: None,
     })
 }
 

@@ -369,10 +369,27 @@ impl Sweep {
         };
         let mut rows = Vec::new();
         for entry in &scenario.controllers {
+            let scenario = match scenario.for_run(entry) {
+                Ok(s) => s,
+                Err(e) => {
+                    rows.push(Row {
+                        draw: k,
+                        seed,
+                        controller: entry.label.clone(),
+                        values: values.clone(),
+                        figures: vec![None; FIGURES.len()],
+                        stop_kind: Some("invalid draw".into()),
+                        stopped: Some(e.to_string()),
+                        stopped_at_s: Some(0.0),
+                    });
+                    continue;
+                }
+            };
+            let scenario = &*scenario;
             let mut controller = entry.build(&scenario.model);
             let mut sink = MemorySink::with_capacity(scenario.ticks());
             let outcome = run_until(
-                &scenario,
+                scenario,
                 controller.as_mut(),
                 &mut sink,
                 &mut |_, _| {},
@@ -381,7 +398,7 @@ impl Sweep {
             if matches!(outcome.stop, Some(StopReason::Interrupted { .. })) {
                 return None;
             }
-            let summary = Summary::new(&scenario, entry, &outcome);
+            let summary = Summary::new(scenario, entry, &outcome);
             rows.push(Row {
                 draw: k,
                 seed,

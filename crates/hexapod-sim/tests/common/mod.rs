@@ -47,6 +47,7 @@ pub fn run_all(s: &Scenario) -> Vec<(String, Run)> {
     s.controllers
         .iter()
         .map(|e| {
+            let s = &*s.for_run(e).expect("the run's reference");
             let mut c = e.build(&s.model);
             let mut sink = MemorySink::with_capacity(s.ticks());
             let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
@@ -79,6 +80,7 @@ pub fn run_labelled(s: &Scenario, label: &str) -> Run {
         .iter()
         .find(|e| e.label == label)
         .unwrap_or_else(|| panic!("no controller labelled {label}"));
+    let s = &*s.for_run(e).expect("the run's reference");
     let mut c = e.build(&s.model);
     let mut sink = MemorySink::with_capacity(s.ticks());
     let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
