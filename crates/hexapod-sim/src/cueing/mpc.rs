@@ -341,11 +341,6 @@ impl MpcCueing {
         self.fallbacks
     }
 
-    /// The block lengths of the horizon [s].
-    pub fn block_lengths_s(&self) -> &[f64] {
-        &self.tau[..self.blocks]
-    }
-
     /// Leg coordinates at `pose` (from home); `None` where out of reach.
     fn legs_at(&mut self, pose: &Vector6<f64>) -> Option<[f64; 6]> {
         let home = self.model.home();
@@ -455,10 +450,11 @@ impl MpcCueing {
         self.qp.p.begin();
         self.qp.g.begin();
         self.qp.q.fill(0.0);
+        // the state now, which the first block starts from
+        let (pose0, vel0) = (self.pose, self.velocity);
+        let xo0: [SVector<f64, 2>; 3] = std::array::from_fn(|k| *self.platform_otoliths[k].state());
         // the nominal state at the block's start, and the vehicle's perception
-        let (mut pose_n, mut vel_n) = (self.pose, self.velocity);
-        let mut xo_n: [SVector<f64, 2>; 3] =
-            std::array::from_fn(|k| *self.platform_otoliths[k].state());
+        let (mut pose_n, mut vel_n, mut xo_n) = (pose0, vel0, xo0);
         let mut xo_v: [SVector<f64, 2>; 3] =
             std::array::from_fn(|k| *self.vehicle_otoliths[k].state());
         let mut accel_before: [Lin; 6] = std::array::from_fn(|d| Lin::constant(self.applied[d]));
@@ -468,9 +464,6 @@ impl MpcCueing {
             let wj = tau * (-te / p.horizon_decay_s).exp();
             let base = PER_BLOCK * j;
             // a value at the block's start: the state now, or the last block's unknown
-            let (pose0, vel0) = (self.pose, self.velocity);
-            let xo0: [SVector<f64, 2>; 3] =
-                std::array::from_fn(|k| *self.platform_otoliths[k].state());
             let start = |l: &mut Lin, offset: usize, now: f64, coefficient: f64| {
                 if j == 0 {
                     l.c += coefficient * now;
