@@ -103,7 +103,7 @@ pub fn index(
         h.push_str(&table::html_table(&cueing, escape));
         let ratios = table::cueing_ratios(runs);
         if !ratios.is_empty() {
-            h.push_str("<p>The model-predictive cueing against the classical washout, signal by signal (below 1: the MPC's is smaller).</p>\n");
+            h.push_str("<p>The optimal washout and the model-predictive cueing against the classical washout, signal by signal (below 1: theirs is smaller).</p>\n");
             h.push_str(&table::html_table(&ratios, escape));
         }
     }

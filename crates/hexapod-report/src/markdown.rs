@@ -107,7 +107,7 @@ pub fn index(
         md.push_str("\n\n");
         let ratios = table::cueing_ratios(runs);
         if !ratios.is_empty() {
-            md.push_str("The model-predictive cueing against the classical washout (below 1: the MPC's is smaller):\n\n");
+            md.push_str("The optimal washout and the model-predictive cueing against the classical washout (below 1: theirs is smaller):\n\n");
             md.push_str(&ratios.join("\n"));
             md.push_str("\n\n");
         }

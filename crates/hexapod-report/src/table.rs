@@ -408,11 +408,21 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
     out
 }
 
-/// The MPC against the classical washout on each scenario that runs both
-/// (runs labelled `"mpc"` and `"classical washout"`): the ratios of their
-/// perceived-force RMS and peak errors and of their false-cue times, and
-/// the means over the scenarios.
+/// The optimal washout and the MPC against the classical washout on each
+/// scenario that runs them (runs labelled `"optimal washout"`, `"mpc"`
+/// and `"classical washout"`): the ratios of their perceived-force RMS
+/// and peak errors and of their false-cue times, and the means over the
+/// scenarios.
 pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
+    const LAWS: [(&str, &str); 2] = [("optimal washout", "optimal"), ("mpc", "MPC")];
+    const KEYS: [(&str, &str); 3] = [
+        (
+            "perceived_force_rms_error_m_s2",
+            "perceived force RMS error",
+        ),
+        ("perceived_force_peak_error_m_s2", "peak error"),
+        ("false_cue_time_s", "false-cue time"),
+    ];
     let figure = |scenario: &str, law: &str, key: &str| {
         runs.iter()
             .find(|r| r.summary.scenario == scenario && r.summary.controller == law)
@@ -421,27 +431,38 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
     };
     let mut scenarios: Vec<&str> = Vec::new();
     for r in runs {
-        if r.summary.controller == "mpc"
+        if LAWS.iter().any(|(l, _)| r.summary.controller == *l)
             && r.summary.extra.contains_key("cueing")
             && !scenarios.contains(&r.summary.scenario.as_str())
         {
             scenarios.push(&r.summary.scenario);
         }
     }
-    let keys = [
-        "perceived_force_rms_error_m_s2",
-        "perceived_force_peak_error_m_s2",
-        "false_cue_time_s",
+    if scenarios.is_empty() {
+        return Vec::new();
+    }
+    let columns: Vec<(&str, &str)> = KEYS
+        .iter()
+        .flat_map(|(k, _)| LAWS.iter().map(move |(l, _)| (*l, *k)))
+        .collect();
+    let mut head = vec!["scenario".to_string()];
+    for (_, name) in KEYS {
+        for (_, short) in LAWS {
+            head.push(format!("{name}, {short} / washout"));
+        }
+    }
+    let mut out = vec![
+        format!("| {} |", head.join(" | ")),
+        format!("|{}", " --- |".repeat(head.len())),
     ];
-    let mut out = Vec::new();
-    let mut sums = [0.0; 3];
-    let mut counts = [0usize; 3];
+    let mut sums = vec![0.0; columns.len()];
+    let mut counts = vec![0usize; columns.len()];
     for s in &scenarios {
-        let cells: Vec<String> = keys
+        let cells: Vec<String> = columns
             .iter()
             .enumerate()
             .map(
-                |(i, k)| match (figure(s, "mpc", k), figure(s, "classical washout", k)) {
+                |(i, (law, k))| match (figure(s, law, k), figure(s, "classical washout", k)) {
                     (Some(m), Some(w)) if w > 0.0 => {
                         sums[i] += m / w;
                         counts[i] += 1;
@@ -452,27 +473,18 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
                 },
             )
             .collect();
-        if out.is_empty() {
-            out.push(
-                "| scenario | perceived force RMS error, MPC / washout | peak | false-cue time |"
-                    .to_string(),
-            );
-            out.push("| --- | --- | --- | --- |".to_string());
-        }
         out.push(format!("| {s} | {} |", cells.join(" | ")));
     }
-    if !out.is_empty() {
-        let mean: Vec<String> = (0..3)
-            .map(|i| {
-                if counts[i] > 0 {
-                    format!("{:.2}", sums[i] / counts[i] as f64)
-                } else {
-                    "–".to_string()
-                }
-            })
-            .collect();
-        out.push(format!("| mean | {} |", mean.join(" | ")));
-    }
+    let mean: Vec<String> = (0..columns.len())
+        .map(|i| {
+            if counts[i] > 0 {
+                format!("{:.2}", sums[i] / counts[i] as f64)
+            } else {
+                "–".to_string()
+            }
+        })
+        .collect();
+    out.push(format!("| mean | {} |", mean.join(" | ")));
     out
 }
 

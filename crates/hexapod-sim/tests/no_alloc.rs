@@ -153,20 +153,23 @@ fn every_controller_steps_without_allocating() {
     }
 }
 
-/// The cueing law's step, the vestibular model's and a sampled reference's
+/// The cueing laws' steps (classical and optimal washout), the vestibular model's and a sampled reference's
 /// evaluation allocate nothing either.
 #[test]
 fn cueing_steps_allocate_nothing() {
+    use hexapod_sim::cueing::optimal::{OptimalParams, OptimalWashout};
     use hexapod_sim::cueing::perception::Vestibular;
     use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
     let _serial = SERIAL.lock().unwrap();
     let s = common::shipped("cueing-takeoff");
     let mut law = ClassicalWashout::new(WashoutParams::default(), 0.01);
+    let mut optimal = OptimalWashout::new(OptimalParams::default(), 0.01).unwrap();
     let mut pilot = Vestibular::new(0.01);
     let force = nalgebra::Vector3::new(1.0, 0.2, 9.9);
     let rate = nalgebra::Vector3::new(0.01, -0.02, 0.03);
     let mut all = || {
         let cue = law.step(&force, &rate);
+        optimal.step(&force, &rate);
         pilot.step(&force, &cue.rpy_rate_rad_s);
         s.trajectory.evaluate(7.345);
     };

@@ -5,7 +5,7 @@
 //! the sample instants for any input that is constant between them — a
 //! step is reproduced to rounding, not to O(h) as by Euler's rule.
 
-use nalgebra::{DMatrix, SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 /// A transfer function's coefficients, highest power first:
 /// `(b₀ sᵐ + … + b_m) / (a₀ sᴺ + … + a_N)`, `m ≤ N`.
@@ -43,6 +43,33 @@ impl TransferFunction {
     }
 }
 
+/// The continuous controllable canonical form `(A, B, C, D)` of `tf`
+/// (`x' = A x + B u`, `y = C·x + D u`, `x_k` the k-th derivative of the
+/// first state), for filters assembled into larger systems (the optimal
+/// washout's design). Panics if `tf` is not proper (the filters are
+/// built from fixed models, not from user input).
+pub fn companion(tf: &TransferFunction) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, f64) {
+    let n = tf.denominator.len() - 1;
+    assert!(tf.numerator.len() <= n + 1, "a proper transfer function");
+    let a0 = tf.denominator[0];
+    let a: Vec<f64> = tf.denominator.iter().map(|x| x / a0).collect();
+    let mut b = vec![0.0; n + 1 - tf.numerator.len()];
+    b.extend(tf.numerator.iter().map(|x| x / a0));
+    // y = d u + Σ c_k x_k with b(s) = d·a(s) + remainder
+    let d = b[0];
+    let mut am = DMatrix::zeros(n, n);
+    for k in 0..n.saturating_sub(1) {
+        am[(k, k + 1)] = 1.0;
+    }
+    for k in 0..n {
+        am[(n - 1, k)] = -a[n - k];
+    }
+    let mut bm = DVector::zeros(n);
+    bm[n - 1] = 1.0;
+    let c = DVector::from_fn(n, |k, _| b[n - k] - d * a[n - k]);
+    (am, bm, c, d)
+}
+
 /// The filter, discretized for a step of `h` seconds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lti<const N: usize> {
@@ -61,27 +88,16 @@ impl<const N: usize> Lti<N> {
     /// filters are built from fixed models, not from user input).
     pub fn new(tf: &TransferFunction, h_s: f64) -> Self {
         assert_eq!(tf.denominator.len(), N + 1, "denominator of degree N");
-        assert!(tf.numerator.len() <= N + 1, "a proper transfer function");
-        let a0 = tf.denominator[0];
-        let a: Vec<f64> = tf.denominator.iter().map(|x| x / a0).collect();
-        let mut b = vec![0.0; N + 1 - tf.numerator.len()];
-        b.extend(tf.numerator.iter().map(|x| x / a0));
-        // y = d u + Σ c_k x_k with b(s) = d·a(s) + remainder
-        let d = b[0];
-        // controllable canonical form: x' = A x + B u, x_k the (k)th derivative
+        let (a, b, c, d) = companion(tf);
+        // [A B; 0 0] exponentiated: e^{Ah} and ∫₀ʰ e^{Aτ} dτ B in one matrix
         let mut am = DMatrix::zeros(N + 1, N + 1);
-        for k in 0..N - 1 {
-            am[(k, k + 1)] = 1.0;
-        }
-        for k in 0..N {
-            am[(N - 1, k)] = -a[N - k];
-        }
-        am[(N - 1, N)] = 1.0; // B in the last column of the augmented matrix
-        let c = SVector::<f64, N>::from_fn(|k, _| b[N - k] - d * a[N - k]);
+        am.view_mut((0, 0), (N, N)).copy_from(&a);
+        am.view_mut((0, N), (N, 1)).copy_from(&b);
+        let c = SVector::<f64, N>::from_fn(|k, _| c[k]);
         let e = (am * h_s).exp();
         let ad = SMatrix::<f64, N, N>::from_fn(|i, j| e[(i, j)]);
         let bd = SVector::<f64, N>::from_fn(|i, _| e[(i, N)]);
-        let last_row = SVector::<f64, N>::from_fn(|k, _| -a[N - k]);
+        let last_row = SVector::<f64, N>::from_fn(|k, _| a[(N - 1, k)]);
         Self {
             ad,
             bd,

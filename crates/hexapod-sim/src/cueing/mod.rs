@@ -8,19 +8,33 @@
 pub mod judge;
 pub mod lti;
 pub mod mpc;
+pub mod optimal;
 pub mod perception;
 pub mod qp;
+pub mod riccati;
 pub mod safety;
 pub mod signal;
 pub mod tune;
 pub mod washout;
+
+/// Why a cueing law could not be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LawError {
+    /// The MPC's.
+    #[error(transparent)]
+    Mpc(#[from] mpc::MpcError),
+    /// The optimal washout's.
+    #[error(transparent)]
+    Optimal(#[from] optimal::OptimalError),
+}
 
 /// A scenario's cueing: the vehicle's motion, the law and what it did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CueingSpec {
     /// The run's name (the `label` key, else the law's).
     pub label: String,
-    /// The law's name, as the scenario gives it (`"classical washout"`, `"mpc"`).
+    /// The law's name, as the scenario gives it (`"classical washout"`,
+    /// `"optimal washout"`, `"mpc"`).
     pub law: String,
     /// Its rate [Hz].
     pub rate_hz: f64,
@@ -32,6 +46,8 @@ pub struct CueingSpec {
     pub washout: washout::WashoutParams,
     /// The MPC's tuning, for the law `"mpc"`.
     pub mpc: Option<mpc::MpcParams>,
+    /// The optimal washout's tuning, for the law `"optimal washout"`.
+    pub optimal: Option<optimal::OptimalParams>,
     /// The largest tilt-coordination rate the law asked for [rad/s].
     pub tilt_rate_max_rad_s: f64,
     /// How long each of the law's steps took [s].

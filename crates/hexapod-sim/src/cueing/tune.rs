@@ -32,6 +32,12 @@ impl CueLaw for ClassicalWashout {
     }
 }
 
+impl CueLaw for super::optimal::OptimalWashout {
+    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
+        self.step(force_m_s2, rate_rad_s)
+    }
+}
+
 impl CueLaw for super::mpc::MpcCueing {
     fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
         self.step(force_m_s2, rate_rad_s).cue
@@ -158,83 +164,111 @@ pub fn evaluate_law(
     }
 }
 
-/// The parameters the search moves, by name, with their bounds.
-const KNOBS: [(&str, f64, f64); 6] = [
-    ("force_scale", 0.05, 1.0),
-    ("rate_scale", 0.05, 1.0),
-    ("translation_omega_rad_s", 0.2, 20.0),
-    ("translation_break_rad_s", 0.01, 5.0),
-    ("tilt_omega_rad_s", 0.2, 20.0),
-    ("rotation_omega_rad_s", 0.05, 20.0),
-];
-
-fn get(p: &WashoutParams, k: usize) -> f64 {
-    match k {
-        0 => p.force_scale,
-        1 => p.rate_scale,
-        2 => p.translation[0].omega_rad_s,
-        3 => p.translation_break_rad_s[0],
-        4 => p.tilt.omega_rad_s,
-        _ => p.rotation[0].omega_rad_s,
-    }
+/// A parameter the search moves: its name, bounds and place in the tuning.
+#[derive(Debug, Clone, Copy)]
+pub struct Knob<P> {
+    /// Its name, as the search's log gives it.
+    pub name: &'static str,
+    /// The smallest value allowed.
+    pub lo: f64,
+    /// The largest.
+    pub hi: f64,
+    /// Where it is in the tuning.
+    pub value: fn(&mut P) -> &mut f64,
 }
 
-fn set(p: &mut WashoutParams, k: usize, v: f64) {
-    match k {
-        0 => p.force_scale = v,
-        1 => p.rate_scale = v,
-        2 => p.translation.iter_mut().for_each(|t| t.omega_rad_s = v),
-        3 => p.translation_break_rad_s = [v; 3],
-        4 => p.tilt.omega_rad_s = v,
-        _ => p.rotation.iter_mut().for_each(|r| r.omega_rad_s = v),
-    }
+/// What a coordinate search judges with: how a tuning does on the set,
+/// what it minimises, and how far inside its stroke every leg must stay.
+pub struct Judge<'a, P> {
+    /// The tuning on every case.
+    pub evaluate: &'a (dyn Fn(&P) -> Evaluation + Sync),
+    /// What the search minimises.
+    pub score: &'a (dyn Fn(&Evaluation) -> f64 + Sync),
+    /// Every leg this far inside its stroke [m].
+    pub margin_m: f64,
+    /// How much a move must lower the score to be kept.
+    pub tolerance: f64,
 }
 
-/// The search from `start`, keeping every leg `margin_m` inside its stroke:
-/// the tuning found, its evaluation, and a line per accepted move.
-pub fn search(
-    model: &Model,
-    start: WashoutParams,
-    rate_hz: f64,
-    cases: &[Case],
-    margin_m: f64,
-) -> (WashoutParams, Evaluation, Vec<String>) {
+/// The coordinate search every cueing law's one tuning comes from: each
+/// knob in turn multiplied and divided by a factor (the two moves judged
+/// on two threads), the better move kept when it lowers the score with
+/// every leg `judge.margin_m` inside its stroke — or, from a tuning that
+/// breaks that margin, when it brings the legs further in — while any
+/// knob moves; then the next, smaller factor. `progress` gets a line for
+/// the start and one per accepted move.
+pub fn coordinate_search<P: Copy + Send + Sync>(
+    start: P,
+    knobs: &[Knob<P>],
+    factors: &[f64],
+    judge: &Judge<P>,
+    progress: &mut dyn FnMut(&str),
+) -> (P, Evaluation) {
+    let feasible = |e: &Evaluation| e.leg_margin_min_m >= judge.margin_m;
     let mut best = start;
-    let mut eval = evaluate(model, &best, rate_hz, cases);
-    let mut log = vec![format!(
-        "start: objective {:.3}, mean perceived-force RMS error {:.4} m/s², rate {:.4} rad/s, closest leg {:.1} mm",
-        eval.objective,
+    let mut eval = (judge.evaluate)(&best);
+    let mut score = (judge.score)(&eval);
+    progress(&format!(
+        "start: score {score:.4}, mean perceived-force RMS error {:.4} m/s², rate {:.4} rad/s, closest leg {:.1} mm",
         eval.mean_force_rms_error_m_s2,
         eval.mean_rate_rms_error_rad_s,
         eval.leg_margin_min_m * 1e3
-    )];
-    let feasible = |e: &Evaluation| e.leg_margin_min_m >= margin_m;
-    for factor in [2.0, 1.4, 1.15, 1.05] {
+    ));
+    for &factor in factors {
         loop {
             let mut moved = false;
-            for (k, (name, lo, hi)) in KNOBS.iter().enumerate() {
-                for f in [factor, 1.0 / factor] {
-                    let v = (get(&best, k) * f).clamp(*lo, *hi);
-                    if v == get(&best, k) {
-                        continue;
-                    }
-                    let mut trial = best;
-                    set(&mut trial, k, v);
-                    let e = evaluate(model, &trial, rate_hz, cases);
-                    let better =
-                        e.mean_force_rms_error_m_s2 < eval.mean_force_rms_error_m_s2 - 1e-9;
-                    if feasible(&e) && (better || !feasible(&eval)) {
-                        log.push(format!(
-                            "{name} → {v:.4}: objective {:.3}, {:.4} m/s², {:.4} rad/s, closest leg {:.1} mm",
-                            e.objective,
-                            e.mean_force_rms_error_m_s2,
-                            e.mean_rate_rms_error_rad_s,
-                            e.leg_margin_min_m * 1e3
-                        ));
-                        (best, eval) = (trial, e);
-                        moved = true;
-                        break;
-                    }
+            for knob in knobs {
+                let trials: Vec<P> = [factor, 1.0 / factor]
+                    .iter()
+                    .filter_map(|f| {
+                        let mut t = best;
+                        let v = (knob.value)(&mut t);
+                        let next = if v.is_finite() { *v * f } else { 10.0 };
+                        let next = next.clamp(knob.lo, knob.hi);
+                        if next == *v {
+                            return None;
+                        }
+                        *v = next;
+                        Some(t)
+                    })
+                    .collect();
+                let judged: Vec<Evaluation> = std::thread::scope(|s| {
+                    let handles: Vec<_> = trials
+                        .iter()
+                        .map(|t| s.spawn(move || (judge.evaluate)(t)))
+                        .collect();
+                    handles
+                        .into_iter()
+                        .map(|h| h.join().expect("an evaluation"))
+                        .collect()
+                });
+                let pick = trials
+                    .iter()
+                    .zip(judged)
+                    .map(|(t, e)| ((judge.score)(&e), *t, e))
+                    .filter(|(r, _, e)| {
+                        if feasible(&eval) {
+                            feasible(e) && *r < score - judge.tolerance
+                        } else {
+                            feasible(e) || e.leg_margin_min_m > eval.leg_margin_min_m
+                        }
+                    })
+                    .min_by(|a, b| {
+                        feasible(&b.2)
+                            .cmp(&feasible(&a.2))
+                            .then(a.0.total_cmp(&b.0))
+                    });
+                if let Some((r, mut t, e)) = pick {
+                    progress(&format!(
+                        "{} → {:.4}: score {r:.4}, {:.4} m/s², {:.4} rad/s, closest leg {:.1} mm",
+                        knob.name,
+                        *(knob.value)(&mut t),
+                        e.mean_force_rms_error_m_s2,
+                        e.mean_rate_rms_error_rad_s,
+                        e.leg_margin_min_m * 1e3
+                    ));
+                    (best, eval, score) = (t, e, r);
+                    moved = true;
                 }
             }
             if !moved {
@@ -242,6 +276,84 @@ pub fn search(
             }
         }
     }
+    (best, eval)
+}
+
+/// The washout's knobs (one value for the three axes of each filter).
+pub const WASHOUT_KNOBS: [Knob<WashoutParams>; 6] = [
+    Knob {
+        name: "force_scale",
+        lo: 0.05,
+        hi: 1.0,
+        value: |p| &mut p.force_scale,
+    },
+    Knob {
+        name: "rate_scale",
+        lo: 0.05,
+        hi: 1.0,
+        value: |p| &mut p.rate_scale,
+    },
+    Knob {
+        name: "translation_omega_rad_s",
+        lo: 0.2,
+        hi: 20.0,
+        value: |p| &mut p.translation[0].omega_rad_s,
+    },
+    Knob {
+        name: "translation_break_rad_s",
+        lo: 0.01,
+        hi: 5.0,
+        value: |p| &mut p.translation_break_rad_s[0],
+    },
+    Knob {
+        name: "tilt_omega_rad_s",
+        lo: 0.2,
+        hi: 20.0,
+        value: |p| &mut p.tilt.omega_rad_s,
+    },
+    Knob {
+        name: "rotation_omega_rad_s",
+        lo: 0.05,
+        hi: 20.0,
+        value: |p| &mut p.rotation[0].omega_rad_s,
+    },
+];
+
+/// The washout's search from `start` on the mean perceived-force RMS
+/// error, every leg `margin_m` inside its stroke: the tuning found, its
+/// evaluation, and a line per accepted move.
+pub fn search(
+    model: &Model,
+    start: WashoutParams,
+    rate_hz: f64,
+    cases: &[Case],
+    margin_m: f64,
+) -> (WashoutParams, Evaluation, Vec<String>) {
+    // the knobs stand for all three axes: spread each one's value
+    let evaluate = |p: &WashoutParams| {
+        let mut p = *p;
+        p.translation = [p.translation[0]; 3];
+        p.translation_break_rad_s = [p.translation_break_rad_s[0]; 3];
+        p.rotation = [p.rotation[0]; 3];
+        evaluate(model, &p, rate_hz, cases)
+    };
+    let judge = Judge {
+        evaluate: &evaluate,
+        score: &|e: &Evaluation| e.mean_force_rms_error_m_s2,
+        margin_m,
+        tolerance: 1e-9,
+    };
+    let mut log = Vec::new();
+    let (mut best, eval) = coordinate_search(
+        start,
+        &WASHOUT_KNOBS,
+        &[2.0, 1.4, 1.15, 1.05],
+        &judge,
+        &mut |line| log.push(line.to_string()),
+    );
+    best.translation = [best.translation[0]; 3];
+    best.translation_break_rad_s = [best.translation_break_rad_s[0]; 3];
+    best.rotation = [best.rotation[0]; 3];
     (best, eval, log)
 }
 
@@ -280,30 +392,57 @@ pub fn shipped_cases(scenarios: &[crate::Scenario]) -> Vec<Case> {
         .collect()
 }
 
-/// The MPC's knobs the search moves, by name, with their bounds.
-const MPC_KNOBS: [(&str, f64, f64); 8] = [
-    ("force_scale", 0.3, 1.0),
-    ("position_weight", 10.0, 1e5),
-    ("angle_weight", 1e-2, 1e2),
-    ("velocity_weight", 1e-1, 1e3),
-    ("horizon_decay_s", 0.05, 5.0),
-    ("prediction_decay_s", 0.1, 100.0),
-    ("jerk_weight", 1e-3, 10.0),
-    ("rate_weight", 1e-3, 1.0),
+/// The MPC's knobs.
+pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 8] = [
+    Knob {
+        name: "force_scale",
+        lo: 0.3,
+        hi: 1.0,
+        value: |p| &mut p.force_scale,
+    },
+    Knob {
+        name: "position_weight",
+        lo: 10.0,
+        hi: 1e5,
+        value: |p| &mut p.position_weight,
+    },
+    Knob {
+        name: "angle_weight",
+        lo: 0.01,
+        hi: 100.0,
+        value: |p| &mut p.angle_weight,
+    },
+    Knob {
+        name: "velocity_weight",
+        lo: 0.1,
+        hi: 1000.0,
+        value: |p| &mut p.velocity_weight,
+    },
+    Knob {
+        name: "horizon_decay_s",
+        lo: 0.05,
+        hi: 5.0,
+        value: |p| &mut p.horizon_decay_s,
+    },
+    Knob {
+        name: "prediction_decay_s",
+        lo: 0.1,
+        hi: 100.0,
+        value: |p| &mut p.prediction_decay_s,
+    },
+    Knob {
+        name: "jerk_weight",
+        lo: 1e-3,
+        hi: 10.0,
+        value: |p| &mut p.jerk_weight,
+    },
+    Knob {
+        name: "rate_weight",
+        lo: 1e-3,
+        hi: 1.0,
+        value: |p| &mut p.rate_weight,
+    },
 ];
-
-fn mpc_knob(p: &mut super::mpc::MpcParams, k: usize) -> &mut f64 {
-    match k {
-        0 => &mut p.force_scale,
-        1 => &mut p.position_weight,
-        2 => &mut p.angle_weight,
-        3 => &mut p.velocity_weight,
-        4 => &mut p.horizon_decay_s,
-        5 => &mut p.prediction_decay_s,
-        6 => &mut p.jerk_weight,
-        _ => &mut p.rate_weight,
-    }
-}
 
 /// The MPC `params` on every case, its solves given all the time they
 /// need (a tuning must not depend on the machine's load).
@@ -327,9 +466,13 @@ pub fn evaluate_mpc(
 }
 
 /// The mean over the cases of `e`'s perceived-force RMS error as a ratio
-/// to `reference`'s.
+/// to `reference`'s (infinite when the two did not judge the same number of cases: a
+/// tuning that could not run).
 pub fn mean_ratio(e: &Evaluation, reference: &Evaluation) -> f64 {
-    let n = e.cases.len().max(1) as f64;
+    if e.cases.len() != reference.cases.len() || e.cases.is_empty() {
+        return f64::INFINITY;
+    }
+    let n = e.cases.len() as f64;
     e.cases
         .iter()
         .zip(&reference.cases)
@@ -355,80 +498,137 @@ pub struct MpcSearch<'a> {
     pub reference: &'a Evaluation,
 }
 
-/// The MPC's search from `start`, like the washout's ([`search`]) but on
-/// the mean ratio of its perceived-force RMS error to the washout's (the
-/// set's `reference`), every leg `margin_m` inside its stroke; the two moves of
-/// a knob are judged on two threads. `progress` gets each accepted move.
+/// The MPC's search from `start` ([`coordinate_search`]) on the mean
+/// ratio of its perceived-force RMS error to the washout's (the set's
+/// `reference`), every leg `margin_m` inside its stroke. `progress` gets
+/// each accepted move.
 pub fn search_mpc(
     set: &MpcSearch,
     start: super::mpc::MpcParams,
     progress: &mut dyn FnMut(&str),
 ) -> (super::mpc::MpcParams, Evaluation) {
-    let MpcSearch {
-        model,
-        fallback,
-        rate_hz,
-        cases,
-        margin_m,
-        reference,
-    } = *set;
-    let mut best = start;
-    let mut eval = evaluate_mpc(model, &best, fallback, rate_hz, cases);
-    let mut ratio = mean_ratio(&eval, reference);
-    progress(&format!(
-        "start: mean ratio {ratio:.4}, closest leg {:.1} mm",
-        eval.leg_margin_min_m * 1e3
-    ));
-    for factor in [2.0, 1.4, 1.15] {
-        loop {
-            let mut moved = false;
-            for (k, (name, lo, hi)) in MPC_KNOBS.iter().enumerate() {
-                let trials: Vec<super::mpc::MpcParams> = [factor, 1.0 / factor]
-                    .iter()
-                    .filter_map(|f| {
-                        let mut t = best;
-                        let v = mpc_knob(&mut t, k);
-                        let next = if v.is_finite() { *v * f } else { 10.0 };
-                        let next = next.clamp(*lo, *hi);
-                        if next == *v {
-                            return None;
-                        }
-                        *v = next;
-                        Some(t)
-                    })
-                    .collect();
-                let judged: Vec<Evaluation> = std::thread::scope(|s| {
-                    let handles: Vec<_> = trials
-                        .iter()
-                        .map(|t| s.spawn(move || evaluate_mpc(model, t, fallback, rate_hz, cases)))
-                        .collect();
-                    handles
-                        .into_iter()
-                        .map(|h| h.join().expect("an evaluation"))
-                        .collect()
-                });
-                let pick = trials
-                    .iter()
-                    .zip(judged)
-                    .filter(|(_, e)| e.leg_margin_min_m >= margin_m)
-                    .map(|(t, e)| (mean_ratio(&e, reference), *t, e))
-                    .filter(|(r, _, _)| *r < ratio - 1e-4)
-                    .min_by(|a, b| a.0.total_cmp(&b.0));
-                if let Some((r, t, e)) = pick {
-                    let mut probe = t;
-                    progress(&format!(
-                        "{name} → {:.4}: mean ratio {r:.4}, closest leg {:.1} mm",
-                        *mpc_knob(&mut probe, k),
-                        e.leg_margin_min_m * 1e3
-                    ));
-                    (best, eval, ratio) = (t, e, r);
-                    moved = true;
-                }
-            }
-            if !moved {
-                break;
-            }
-        }
+    let evaluate = |p: &super::mpc::MpcParams| {
+        evaluate_mpc(set.model, p, set.fallback, set.rate_hz, set.cases)
+    };
+    let judge = Judge {
+        evaluate: &evaluate,
+        score: &|e: &Evaluation| mean_ratio(e, set.reference),
+        margin_m: set.margin_m,
+        tolerance: 1e-4,
+    };
+    coordinate_search(start, &MPC_KNOBS, &[2.0, 1.4, 1.15], &judge, progress)
+}
+
+/// The optimal washout's knobs (its force weight fixes the cost's scale).
+pub const OPTIMAL_KNOBS: [Knob<super::optimal::OptimalParams>; 9] = [
+    Knob {
+        name: "force_scale",
+        lo: 0.3,
+        hi: 1.0,
+        value: |p| &mut p.force_scale,
+    },
+    Knob {
+        name: "rate_scale",
+        lo: 0.01,
+        hi: 1.0,
+        value: |p| &mut p.rate_scale,
+    },
+    Knob {
+        name: "rate_weight",
+        lo: 1e-3,
+        hi: 1e6,
+        value: |p| &mut p.rate_weight,
+    },
+    Knob {
+        name: "position_weight",
+        lo: 1e-2,
+        hi: 1e7,
+        value: |p| &mut p.position_weight,
+    },
+    Knob {
+        name: "velocity_weight",
+        lo: 1e-3,
+        hi: 1e6,
+        value: |p| &mut p.velocity_weight,
+    },
+    Knob {
+        name: "angle_weight",
+        lo: 1e-3,
+        hi: 1e6,
+        value: |p| &mut p.angle_weight,
+    },
+    Knob {
+        name: "acceleration_weight",
+        lo: 1e-5,
+        hi: 1e3,
+        value: |p| &mut p.acceleration_weight,
+    },
+    Knob {
+        name: "angular_rate_weight",
+        lo: 1e-4,
+        hi: 1e5,
+        value: |p| &mut p.angular_rate_weight,
+    },
+    Knob {
+        name: "input_bandwidth_rad_s",
+        lo: 1e-2,
+        hi: 1e2,
+        value: |p| &mut p.input_bandwidth_rad_s,
+    },
+];
+
+/// The optimal washout `params` at `rate_hz` on every case, with
+/// `model`'s legs; a tuning whose filters cannot be computed judges no
+/// case (its [`mean_ratio`] is infinite) and breaks every margin.
+pub fn evaluate_optimal(
+    model: &Model,
+    params: &super::optimal::OptimalParams,
+    rate_hz: f64,
+    cases: &[Case],
+) -> Evaluation {
+    let h = 1.0 / rate_hz;
+    match super::optimal::OptimalWashout::new(*params, h) {
+        Ok(law) => evaluate_law(model, rate_hz, cases, || {
+            Box::new(law.clone()) as Box<dyn CueLaw>
+        }),
+        Err(_) => Evaluation {
+            objective: f64::INFINITY,
+            mean_force_rms_error_m_s2: f64::INFINITY,
+            mean_rate_rms_error_rad_s: f64::INFINITY,
+            cases: Vec::new(),
+            leg_margin_min_m: f64::NEG_INFINITY,
+            tilt_rate_max_rad_s: 0.0,
+            step_times_s: Vec::new(),
+            fallbacks: 0,
+        },
     }
-    (best, eval)
+}
+
+/// The optimal washout's search from `start` ([`coordinate_search`]) on
+/// the mean ratio of its perceived-force RMS error to `reference`'s (the
+/// classical washout's on the same `cases`), every leg `margin_m` inside
+/// its stroke.
+pub fn search_optimal(
+    model: &Model,
+    start: super::optimal::OptimalParams,
+    rate_hz: f64,
+    cases: &[Case],
+    margin_m: f64,
+    reference: &Evaluation,
+    progress: &mut dyn FnMut(&str),
+) -> (super::optimal::OptimalParams, Evaluation) {
+    let evaluate = |p: &super::optimal::OptimalParams| evaluate_optimal(model, p, rate_hz, cases);
+    let judge = Judge {
+        evaluate: &evaluate,
+        score: &|e: &Evaluation| mean_ratio(e, reference),
+        margin_m,
+        tolerance: 1e-4,
+    };
+    coordinate_search(
+        start,
+        &OPTIMAL_KNOBS,
+        &[2.0, 1.4, 1.15, 1.05],
+        &judge,
+        progress,
+    )
 }

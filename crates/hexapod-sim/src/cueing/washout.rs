@@ -245,12 +245,17 @@ impl ClassicalWashout {
             cue.rpy_rate_rad_s[k] = rate + tilt_rate;
             cue.rpy_accel_rad_s2[k] = accel;
         }
-        // the pilot-eye-point transform: the head moves as the filters say
-        let [r, v, a] = super::judge::head_offset(&cue, &self.head_m);
-        cue.position_m -= r - self.head_m;
-        cue.velocity_m_s -= v;
-        cue.acceleration_m_s2 -= a;
+        to_origin(&mut cue, &self.head_m);
         self.last = cue;
         cue
     }
+}
+
+/// The pilot-eye-point transform: `cue` made for the head at `head_m` (in
+/// {P}) becomes the {P} origin's motion that moves the head so.
+pub(crate) fn to_origin(cue: &mut Cue, head_m: &Vector3<f64>) {
+    let [r, v, a] = super::judge::head_offset(cue, head_m);
+    cue.position_m -= r - head_m;
+    cue.velocity_m_s -= v;
+    cue.acceleration_m_s2 -= a;
 }

@@ -11,17 +11,18 @@ use nalgebra::Vector6;
 use super::file::CueingFile;
 use super::validate::Ck;
 use super::ScenarioError;
-use crate::cueing::mpc::{MpcCueing, MpcError, MpcParams, MAX_BLOCKS};
+use crate::cueing::mpc::{MpcCueing, MpcParams, MAX_BLOCKS};
+use crate::cueing::optimal::{OptimalParams, OptimalWashout};
 use crate::cueing::qp::QpSolverKind;
 use crate::cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
 use crate::cueing::signal::Signal;
 use crate::cueing::tune::CueLaw;
 use crate::cueing::washout::{ClassicalWashout, SecondOrder, WashoutParams};
-use crate::cueing::CueingSpec;
+use crate::cueing::{CueingSpec, LawError};
 use crate::trajectory::{Component, Trajectory};
 
 /// The laws there are, by the name a scenario gives.
-pub const LAWS: [&str; 2] = ["classical washout", "mpc"];
+pub const LAWS: [&str; 3] = ["classical washout", "optimal washout", "mpc"];
 
 /// The `[cueing]` tables of a scenario, each with the key its errors name
 /// (`cueing`, or `cueing[k]` in a list).
@@ -76,6 +77,11 @@ pub(crate) fn plan(
     } else {
         None
     };
+    let optimal = if c.law == "optimal washout" {
+        Some(optimal(ck, key, c, rate_hz)?)
+    } else {
+        None
+    };
     let head_m = match c.head_m {
         Some(h) => {
             let v = ck.vector3(&format!("{key}.head_m"), h)?;
@@ -98,6 +104,7 @@ pub(crate) fn plan(
         signal,
         washout,
         mpc,
+        optimal,
         tilt_rate_max_rad_s: 0.0,
         step_times_s: Vec::new(),
         fallbacks: 0,
@@ -112,11 +119,12 @@ pub(crate) fn reference(
     spec: &mut CueingSpec,
     model: &Model,
     duration_s: f64,
-) -> Result<Trajectory, MpcError> {
+) -> Result<Trajectory, LawError> {
     let h = 1.0 / spec.rate_hz;
-    let mut law: Box<dyn CueLaw> = match spec.mpc {
-        Some(p) => Box::new(MpcCueing::new(model, p, spec.washout, h)?.with_head(spec.head_m)),
-        None => Box::new(ClassicalWashout::new(spec.washout, h).with_head(spec.head_m)),
+    let mut law: Box<dyn CueLaw> = match (spec.mpc, spec.optimal) {
+        (Some(p), _) => Box::new(MpcCueing::new(model, p, spec.washout, h)?.with_head(spec.head_m)),
+        (None, Some(p)) => Box::new(OptimalWashout::new(p, h)?.with_head(spec.head_m)),
+        (None, None) => Box::new(ClassicalWashout::new(spec.washout, h).with_head(spec.head_m)),
     };
     let steps = (duration_s * spec.rate_hz).ceil() as usize;
     let mut knots = Vec::with_capacity(steps + 1);
@@ -250,6 +258,58 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
             ));
         }
     }
+    Ok(p)
+}
+
+fn optimal(
+    ck: &Ck,
+    key: &str,
+    c: &CueingFile,
+    rate_hz: f64,
+) -> Result<OptimalParams, ScenarioError> {
+    let f = &c.optimal;
+    let mut p = OptimalParams::default();
+    let pos = |name: &str, v: Option<f64>, default: f64| match v {
+        Some(v) => ck.positive(&format!("{key}.optimal.{name}"), v),
+        None => Ok(default),
+    };
+    p.force_scale = pos("force_scale", f.force_scale, p.force_scale)?;
+    p.rate_scale = pos("rate_scale", f.rate_scale, p.rate_scale)?;
+    p.force_weight = pos("force_weight", f.force_weight, p.force_weight)?;
+    p.rate_weight = pos("rate_weight", f.rate_weight, p.rate_weight)?;
+    p.position_weight = pos("position_weight", f.position_weight, p.position_weight)?;
+    p.velocity_weight = pos("velocity_weight", f.velocity_weight, p.velocity_weight)?;
+    p.angle_weight = pos("angle_weight", f.angle_weight, p.angle_weight)?;
+    p.acceleration_weight = pos(
+        "acceleration_weight",
+        f.acceleration_weight,
+        p.acceleration_weight,
+    )?;
+    p.angular_rate_weight = pos(
+        "angular_rate_weight",
+        f.angular_rate_weight,
+        p.angular_rate_weight,
+    )?;
+    p.input_bandwidth_rad_s = pos(
+        "input_bandwidth_rad_s",
+        f.input_bandwidth_rad_s,
+        p.input_bandwidth_rad_s,
+    )?;
+    p.tilt_rate_limit_rad_s = pos(
+        "tilt_rate_limit_deg_s",
+        f.tilt_rate_limit_deg_s,
+        p.tilt_rate_limit_rad_s.to_degrees(),
+    )?
+    .to_radians();
+    // the filters are computed now, so that a tuning without them is an
+    // error of the file rather than of the run
+    OptimalWashout::new(p, 1.0 / rate_hz).map_err(|e| {
+        ck.invalid(
+            &format!("{key}.optimal"),
+            e.to_string(),
+            "weights whose regulator exists and is stable",
+        )
+    })?;
     Ok(p)
 }
 

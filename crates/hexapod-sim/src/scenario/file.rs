@@ -139,7 +139,7 @@ pub struct RatesFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CueingFile {
-    /// The law: `"classical washout"` or `"mpc"`.
+    /// The law: `"classical washout"`, `"optimal washout"` or `"mpc"`.
     pub law: String,
     /// The run's name when a scenario lists several laws; default the law.
     pub label: Option<String>,
@@ -156,6 +156,38 @@ pub struct CueingFile {
     /// The MPC's tuning; each key defaults to the law's.
     #[serde(default)]
     pub mpc: MpcFile,
+    /// The optimal washout's tuning; each key defaults to the law's.
+    #[serde(default)]
+    pub optimal: OptimalFile,
+}
+
+/// `[cueing.optimal]` (`docs/motion-cueing.md`): the weights of the
+/// optimal washout's cost.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimalFile {
+    /// Factor on the specific force's departure from 1 g [-].
+    pub force_scale: Option<f64>,
+    /// Factor on the angular velocity [-].
+    pub rate_scale: Option<f64>,
+    /// Weight of the perceived specific-force error [1/(m/s²)²].
+    pub force_weight: Option<f64>,
+    /// Weight of the perceived angular-velocity error [1/(rad/s)²].
+    pub rate_weight: Option<f64>,
+    /// Weight of the displacement [1/m²].
+    pub position_weight: Option<f64>,
+    /// Weight of the velocity [1/(m/s)²].
+    pub velocity_weight: Option<f64>,
+    /// Weight of the attitude [1/rad²].
+    pub angle_weight: Option<f64>,
+    /// Weight of the acceleration [1/(m/s²)²].
+    pub acceleration_weight: Option<f64>,
+    /// Weight of the angular velocity [1/(rad/s)²].
+    pub angular_rate_weight: Option<f64>,
+    /// Bandwidth of the vehicle-motion model [rad/s].
+    pub input_bandwidth_rad_s: Option<f64>,
+    /// Largest tilt rate [deg/s]; default 3.
+    pub tilt_rate_limit_deg_s: Option<f64>,
 }
 
 /// `[cueing.mpc]` (`docs/motion-cueing.md`).
