@@ -468,6 +468,7 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
                         counts[i] += 1;
                         format!("{:.2}", m / w)
                     }
+                    (Some(0.0), Some(_)) => "none, as the washout".to_string(),
                     (Some(m), Some(_)) => format!("{m:.2} s against 0"),
                     _ => "–".to_string(),
                 },

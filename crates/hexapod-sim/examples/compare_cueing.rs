@@ -25,6 +25,7 @@ fn main() {
             match k {
                 "force_weight" => params.force_weight = v,
                 "rate_weight" => params.rate_weight = v,
+                "yaw_rate_weight" => params.yaw_rate_weight = v,
                 "position_weight" => params.position_weight = v,
                 "angle_weight" => params.angle_weight = v,
                 "velocity_weight" => params.velocity_weight = v,
@@ -34,6 +35,7 @@ fn main() {
                 "horizon_s" => params.horizon_s = v,
                 "blocks" => params.blocks = v as usize,
                 "force_scale" => params.force_scale = v,
+                "jerk_weight" => params.jerk_weight = v,
                 "max_iterations" => params.max_iterations = v as u32,
                 "time_budget_s" => params.time_budget_s = v,
                 other => panic!("unknown knob {other}"),
@@ -53,12 +55,14 @@ fn main() {
         ratios.push(r);
         peaks.push(pr);
         println!(
-            "{:<26} RMS {:.3}/{:.3} ({r:.2}) peak {:.3}/{:.3} ({pr:.2}) corr {:.2}/{:.2} false {:.2}/{:.2} s delay {:.2}/{:.2}",
+            "{:<26} RMS {:.3}/{:.3} ({r:.2}) peak {:.3}/{:.3} ({pr:.2}) rate RMS {:.3}/{:.3} rad/s corr {:.2}/{:.2} false {:.2}/{:.2} s delay {:.2}/{:.2}",
             case.name,
             m.perceived_force_rms_error_m_s2,
             w.perceived_force_rms_error_m_s2,
             m.perceived_force_peak_error_m_s2,
             w.perceived_force_peak_error_m_s2,
+            m.perceived_rate_rms_error_rad_s,
+            w.perceived_rate_rms_error_rad_s,
             m.correlation,
             w.correlation,
             m.false_cue_time_s,
@@ -72,9 +76,11 @@ fn main() {
     t.sort_by(f64::total_cmp);
     let p99 = t[(0.99 * (t.len() - 1) as f64).round() as usize];
     println!(
-        "mean RMS ratio {:.3}, mean peak ratio {:.3}; closest leg {:.1} / {:.1} mm; tilt rate max {:.2} / {:.2} °/s; fallbacks {}; step p99 {:.3} ms max {:.3} ms ({:?})",
+        "mean RMS ratio {:.3}, mean peak ratio {:.3}, mean rate RMS {:.4} / {:.4} rad/s; closest leg {:.1} / {:.1} mm; tilt rate max {:.2} / {:.2} °/s; fallbacks {}; step p99 {:.3} ms max {:.3} ms ({:?})",
         mean(&ratios),
         mean(&peaks),
+        mpc.mean_rate_rms_error_rad_s,
+        washout.mean_rate_rms_error_rad_s,
         mpc.leg_margin_min_m * 1e3,
         washout.leg_margin_min_m * 1e3,
         mpc.tilt_rate_max_rad_s.to_degrees(),

@@ -2,9 +2,10 @@
 //! hexapod-sim --example tune_mpc` searches it over the signals of every
 //! `scenarios/cueing-*.toml` (`cueing::tune::search_mpc`): the mean ratio
 //! of its perceived-force RMS error to the classical washout's, every leg
-//! kept 10 mm inside its stroke, the tilt rate at most 3 °/s (a constraint
-//! of the law), from `MpcParams::default()`; prints each accepted move and
-//! the result (`docs/motion-cueing.md`).
+//! kept 10 mm inside its stroke, the mean perceived-rate error no larger
+//! than the washout's, the tilt rate at most 3 °/s (a constraint of the
+//! law), from `MpcParams::default()`; prints each accepted move and the
+//! result (`docs/motion-cueing.md`).
 
 use std::io::Write;
 
@@ -35,11 +36,13 @@ fn main() {
     println!("{best:#?}");
     for ((case, j), w) in cases.iter().zip(&eval.cases).zip(&reference.cases) {
         println!(
-            "{:<26} RMS {:.3} ({:.2} of the washout's) peak {:.3} correlation {:.3} false cue {:.2} s",
+            "{:<26} RMS {:.3} ({:.2} of the washout's) peak {:.3} rate RMS {:.4} ({:.4}) correlation {:.3} false cue {:.2} s",
             case.name,
             j.perceived_force_rms_error_m_s2,
             j.perceived_force_rms_error_m_s2 / w.perceived_force_rms_error_m_s2,
             j.perceived_force_peak_error_m_s2,
+            j.perceived_rate_rms_error_rad_s,
+            w.perceived_rate_rms_error_rad_s,
             j.correlation,
             j.false_cue_time_s
         );

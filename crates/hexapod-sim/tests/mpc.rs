@@ -161,3 +161,30 @@ fn the_solver_meets_a_programme_whose_answer_is_known() {
         }
     }
 }
+
+/// A braking car makes no yaw; the MPC, whose stroke limits couple surge
+/// with yaw, would buy surge travel with a yaw swing the pilot feels (a
+/// false rotation) if the yaw-rate error were priced like the roll and
+/// pitch rates that tilt coordination needs. Priced apart, the platform
+/// hardly yaws; with the old, shared price the swing comes back.
+#[test]
+fn a_braking_is_cued_without_a_yaw_the_vehicle_never_made() {
+    let m = model();
+    let signal = hexapod_sim::cueing::signal::Signal::Braking { at_s: 1.0 };
+    let largest_yaw = |p: MpcParams| {
+        let mut mpc = MpcCueing::new(&m, p, WashoutParams::default(), H).unwrap();
+        (0..700)
+            .map(|k| {
+                let v = signal.at(k as f64 * H);
+                mpc.step(&v.force_m_s2, &v.rate_rad_s).cue.rpy_rad.z.abs()
+            })
+            .fold(0.0, f64::max)
+    };
+    let priced = largest_yaw(params());
+    let shared = largest_yaw(MpcParams {
+        yaw_rate_weight: params().rate_weight,
+        ..params()
+    });
+    assert!(priced < 1e-3, "{priced} rad");
+    assert!(shared > 0.2, "{shared} rad");
+}

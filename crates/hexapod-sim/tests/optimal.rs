@@ -329,3 +329,30 @@ fn the_optimal_washout_runs_in_a_scenario_and_its_keys_are_checked() {
         assert!(e.contains(key), "{e}");
     }
 }
+
+/// The optimal washout's default is the searched tuning: on the shipped
+/// signals its mean error ratio to the classical washout is below the
+/// start's and below 1, with every leg 10 mm inside its stroke.
+#[test]
+fn the_default_optimal_washout_is_the_searched_tuning() {
+    use hexapod_sim::cueing::optimal::START;
+    use hexapod_sim::cueing::tune::{
+        cueing_scenarios, evaluate, evaluate_optimal, mean_ratio, shipped_cases,
+    };
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let scenarios = cueing_scenarios(&dir).unwrap();
+    assert_eq!(scenarios.len(), 11);
+    let cases = shipped_cases(&scenarios);
+    let model = &scenarios[0].model;
+    let washout = evaluate(model, &Default::default(), 100.0, &cases);
+    let tuned = evaluate_optimal(model, &OptimalParams::default(), 100.0, &cases);
+    let start = evaluate_optimal(model, &START, 100.0, &cases);
+    let (r_tuned, r_start) = (mean_ratio(&tuned, &washout), mean_ratio(&start, &washout));
+    assert!(r_tuned < r_start && r_tuned < 1.0, "{r_tuned} vs {r_start}");
+    assert!(
+        tuned.leg_margin_min_m >= 0.010,
+        "{}",
+        tuned.leg_margin_min_m
+    );
+    assert!(tuned.tilt_rate_max_rad_s <= 3f64.to_radians() + 1e-12);
+}

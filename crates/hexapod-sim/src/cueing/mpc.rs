@@ -69,8 +69,13 @@ pub struct MpcParams {
     pub force_scale: f64,
     /// Weight of the perceived-force error, in units of its thresholds.
     pub force_weight: f64,
-    /// Weight of the perceived-rate error, in units of its thresholds.
+    /// Weight of the perceived roll- and pitch-rate error, in units of
+    /// their thresholds.
     pub rate_weight: f64,
+    /// Weight of the perceived yaw-rate error, in units of its threshold:
+    /// apart, because yaw never serves the tilt, so a yaw the vehicle does
+    /// not make buys no force and is a false cue of its own.
+    pub yaw_rate_weight: f64,
     /// Weight of the displacement from home [1/m²].
     pub position_weight: f64,
     /// Weight of the attitude from home [1/rad²].
@@ -115,13 +120,14 @@ impl Default for MpcParams {
             blocks: 10,
             force_scale: 1.0,
             force_weight: 1.0,
-            rate_weight: 0.003125,
-            position_weight: 125.0,
-            angle_weight: 8.0,
+            rate_weight: 0.0005,
+            yaw_rate_weight: 0.75,
+            position_weight: 0.15625,
+            angle_weight: 50.0,
             velocity_weight: 80.0,
             acceleration_weight: 1e-3,
             jerk_weight: 0.003125,
-            horizon_decay_s: 1.0,
+            horizon_decay_s: 2.0,
             prediction_decay_s: 2.5,
             tilt_rate_limit_rad_s: 3f64.to_radians(),
             leg_margin_m: 0.03,
@@ -568,7 +574,12 @@ impl MpcCueing {
                 add_square(&mut self.qp, &y, c.dot(&xo_v[k]), w);
                 // the canals pass a rate over the horizon's seconds at their
                 // high-frequency gain: the rate itself is costed
-                let w = p.rate_weight * wj / (rate_th[k] * rate_th[k]);
+                let rw = if k == 2 {
+                    p.yaw_rate_weight
+                } else {
+                    p.rate_weight
+                };
+                let w = rw * wj / (rate_th[k] * rate_th[k]);
                 add_square(&mut self.qp, &omega[k], w_v[k], w);
             }
             debug_assert_eq!(eq, EQ_PER_BLOCK * (j + 1));

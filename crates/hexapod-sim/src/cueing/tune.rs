@@ -177,26 +177,47 @@ pub struct Knob<P> {
     pub value: fn(&mut P) -> &mut f64,
 }
 
+/// A knob `name` in `[lo, hi]` at `value` of the tuning.
+pub const fn knob<P>(
+    name: &'static str,
+    lo: f64,
+    hi: f64,
+    value: fn(&mut P) -> &mut f64,
+) -> Knob<P> {
+    Knob {
+        name,
+        lo,
+        hi,
+        value,
+    }
+}
+
 /// What a coordinate search judges with: how a tuning does on the set,
-/// what it minimises, and how far inside its stroke every leg must stay.
+/// what it minimises, and how far it is from the limits it must keep.
 pub struct Judge<'a, P> {
     /// The tuning on every case.
     pub evaluate: &'a (dyn Fn(&P) -> Evaluation + Sync),
     /// What the search minimises.
     pub score: &'a (dyn Fn(&Evaluation) -> f64 + Sync),
-    /// Every leg this far inside its stroke [m].
-    pub margin_m: f64,
+    /// How far the tuning is outside the search's limits (0 inside them).
+    pub shortfall: &'a (dyn Fn(&Evaluation) -> f64 + Sync),
     /// How much a move must lower the score to be kept.
     pub tolerance: f64,
 }
 
+/// The shortfall of a tuning that must keep every leg `margin_m` inside
+/// its stroke: how many metres closer it comes [m].
+pub fn leg_shortfall(e: &Evaluation, margin_m: f64) -> f64 {
+    (margin_m - e.leg_margin_min_m).max(0.0)
+}
+
 /// The coordinate search every cueing law's one tuning comes from: each
 /// knob in turn multiplied and divided by a factor (the two moves judged
-/// on two threads), the better move kept when it lowers the score with
-/// every leg `judge.margin_m` inside its stroke — or, from a tuning that
-/// breaks that margin, when it brings the legs further in — while any
-/// knob moves; then the next, smaller factor. `progress` gets a line for
-/// the start and one per accepted move.
+/// on two threads), the better move kept when it lowers the score inside
+/// the search's limits — or, from a tuning outside them, when it comes
+/// nearer (a smaller `judge.shortfall`) — while any knob moves; then the
+/// next, smaller factor. `progress` gets a line for the start and one per
+/// accepted move.
 pub fn coordinate_search<P: Copy + Send + Sync>(
     start: P,
     knobs: &[Knob<P>],
@@ -204,7 +225,7 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
     judge: &Judge<P>,
     progress: &mut dyn FnMut(&str),
 ) -> (P, Evaluation) {
-    let feasible = |e: &Evaluation| e.leg_margin_min_m >= judge.margin_m;
+    let feasible = |e: &Evaluation| (judge.shortfall)(e) <= 0.0;
     let mut best = start;
     let mut eval = (judge.evaluate)(&best);
     let mut score = (judge.score)(&eval);
@@ -250,17 +271,17 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
                         if feasible(&eval) {
                             feasible(e) && *r < score - judge.tolerance
                         } else {
-                            feasible(e) || e.leg_margin_min_m > eval.leg_margin_min_m
+                            (judge.shortfall)(e) < (judge.shortfall)(&eval)
                         }
                     })
                     .min_by(|a, b| {
-                        feasible(&b.2)
-                            .cmp(&feasible(&a.2))
+                        (judge.shortfall)(&a.2)
+                            .total_cmp(&(judge.shortfall)(&b.2))
                             .then(a.0.total_cmp(&b.0))
                     });
                 if let Some((r, mut t, e)) = pick {
                     progress(&format!(
-                        "{} → {:.4}: score {r:.4}, {:.4} m/s², {:.4} rad/s, closest leg {:.1} mm",
+                        "{} → {}: score {r:.4}, {:.4} m/s², {:.4} rad/s, closest leg {:.1} mm",
                         knob.name,
                         *(knob.value)(&mut t),
                         e.mean_force_rms_error_m_s2,
@@ -281,42 +302,18 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
 
 /// The washout's knobs (one value for the three axes of each filter).
 pub const WASHOUT_KNOBS: [Knob<WashoutParams>; 6] = [
-    Knob {
-        name: "force_scale",
-        lo: 0.05,
-        hi: 1.0,
-        value: |p| &mut p.force_scale,
-    },
-    Knob {
-        name: "rate_scale",
-        lo: 0.05,
-        hi: 1.0,
-        value: |p| &mut p.rate_scale,
-    },
-    Knob {
-        name: "translation_omega_rad_s",
-        lo: 0.2,
-        hi: 20.0,
-        value: |p| &mut p.translation[0].omega_rad_s,
-    },
-    Knob {
-        name: "translation_break_rad_s",
-        lo: 0.01,
-        hi: 5.0,
-        value: |p| &mut p.translation_break_rad_s[0],
-    },
-    Knob {
-        name: "tilt_omega_rad_s",
-        lo: 0.2,
-        hi: 20.0,
-        value: |p| &mut p.tilt.omega_rad_s,
-    },
-    Knob {
-        name: "rotation_omega_rad_s",
-        lo: 0.05,
-        hi: 20.0,
-        value: |p| &mut p.rotation[0].omega_rad_s,
-    },
+    knob("force_scale", 0.05, 1.0, |p| &mut p.force_scale),
+    knob("rate_scale", 0.05, 1.0, |p| &mut p.rate_scale),
+    knob("translation_omega_rad_s", 0.2, 20.0, |p| {
+        &mut p.translation[0].omega_rad_s
+    }),
+    knob("translation_break_rad_s", 0.01, 5.0, |p| {
+        &mut p.translation_break_rad_s[0]
+    }),
+    knob("tilt_omega_rad_s", 0.2, 20.0, |p| &mut p.tilt.omega_rad_s),
+    knob("rotation_omega_rad_s", 0.05, 20.0, |p| {
+        &mut p.rotation[0].omega_rad_s
+    }),
 ];
 
 /// The washout's search from `start` on the mean perceived-force RMS
@@ -340,7 +337,7 @@ pub fn search(
     let judge = Judge {
         evaluate: &evaluate,
         score: &|e: &Evaluation| e.mean_force_rms_error_m_s2,
-        margin_m,
+        shortfall: &|e: &Evaluation| leg_shortfall(e, margin_m),
         tolerance: 1e-9,
     };
     let mut log = Vec::new();
@@ -392,56 +389,20 @@ pub fn shipped_cases(scenarios: &[crate::Scenario]) -> Vec<Case> {
         .collect()
 }
 
-/// The MPC's knobs.
+/// The MPC's knobs. The jerk weight is not one: the perceived-force
+/// objective cannot see the chattering that a small one lets through (the
+/// otoliths filter it), so the search would drive it down.
 pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 8] = [
-    Knob {
-        name: "force_scale",
-        lo: 0.3,
-        hi: 1.0,
-        value: |p| &mut p.force_scale,
-    },
-    Knob {
-        name: "position_weight",
-        lo: 10.0,
-        hi: 1e5,
-        value: |p| &mut p.position_weight,
-    },
-    Knob {
-        name: "angle_weight",
-        lo: 0.01,
-        hi: 100.0,
-        value: |p| &mut p.angle_weight,
-    },
-    Knob {
-        name: "velocity_weight",
-        lo: 0.1,
-        hi: 1000.0,
-        value: |p| &mut p.velocity_weight,
-    },
-    Knob {
-        name: "horizon_decay_s",
-        lo: 0.05,
-        hi: 5.0,
-        value: |p| &mut p.horizon_decay_s,
-    },
-    Knob {
-        name: "prediction_decay_s",
-        lo: 0.1,
-        hi: 100.0,
-        value: |p| &mut p.prediction_decay_s,
-    },
-    Knob {
-        name: "jerk_weight",
-        lo: 1e-3,
-        hi: 10.0,
-        value: |p| &mut p.jerk_weight,
-    },
-    Knob {
-        name: "rate_weight",
-        lo: 1e-3,
-        hi: 1.0,
-        value: |p| &mut p.rate_weight,
-    },
+    knob("force_scale", 0.3, 1.0, |p| &mut p.force_scale),
+    knob("position_weight", 0.1, 1e5, |p| &mut p.position_weight),
+    knob("angle_weight", 0.01, 1e4, |p| &mut p.angle_weight),
+    knob("velocity_weight", 0.1, 1000.0, |p| &mut p.velocity_weight),
+    knob("horizon_decay_s", 0.05, 5.0, |p| &mut p.horizon_decay_s),
+    knob("prediction_decay_s", 0.1, 100.0, |p| {
+        &mut p.prediction_decay_s
+    }),
+    knob("rate_weight", 1e-5, 1.0, |p| &mut p.rate_weight),
+    knob("yaw_rate_weight", 1e-3, 10.0, |p| &mut p.yaw_rate_weight),
 ];
 
 /// The MPC `params` on every case, its solves given all the time they
@@ -500,8 +461,10 @@ pub struct MpcSearch<'a> {
 
 /// The MPC's search from `start` ([`coordinate_search`]) on the mean
 /// ratio of its perceived-force RMS error to the washout's (the set's
-/// `reference`), every leg `margin_m` inside its stroke. `progress` gets
-/// each accepted move.
+/// `reference`), every leg `margin_m` inside its stroke and the mean
+/// perceived-rate RMS error at most the washout's (the shortfall the
+/// metres short of the margin plus the rad/s above that error).
+/// `progress` gets each accepted move.
 pub fn search_mpc(
     set: &MpcSearch,
     start: super::mpc::MpcParams,
@@ -513,7 +476,13 @@ pub fn search_mpc(
     let judge = Judge {
         evaluate: &evaluate,
         score: &|e: &Evaluation| mean_ratio(e, set.reference),
-        margin_m: set.margin_m,
+        // the legs inside, and the rotation felt no worse than the
+        // washout's: force bought with a yaw the vehicle never made is
+        // a false cue of its own
+        shortfall: &|e: &Evaluation| {
+            leg_shortfall(e, set.margin_m)
+                + (e.mean_rate_rms_error_rad_s - set.reference.mean_rate_rms_error_rad_s).max(0.0)
+        },
         tolerance: 1e-4,
     };
     coordinate_search(start, &MPC_KNOBS, &[2.0, 1.4, 1.15], &judge, progress)
@@ -521,60 +490,21 @@ pub fn search_mpc(
 
 /// The optimal washout's knobs (its force weight fixes the cost's scale).
 pub const OPTIMAL_KNOBS: [Knob<super::optimal::OptimalParams>; 9] = [
-    Knob {
-        name: "force_scale",
-        lo: 0.3,
-        hi: 1.0,
-        value: |p| &mut p.force_scale,
-    },
-    Knob {
-        name: "rate_scale",
-        lo: 0.01,
-        hi: 1.0,
-        value: |p| &mut p.rate_scale,
-    },
-    Knob {
-        name: "rate_weight",
-        lo: 1e-3,
-        hi: 1e6,
-        value: |p| &mut p.rate_weight,
-    },
-    Knob {
-        name: "position_weight",
-        lo: 1e-2,
-        hi: 1e7,
-        value: |p| &mut p.position_weight,
-    },
-    Knob {
-        name: "velocity_weight",
-        lo: 1e-3,
-        hi: 1e6,
-        value: |p| &mut p.velocity_weight,
-    },
-    Knob {
-        name: "angle_weight",
-        lo: 1e-3,
-        hi: 1e6,
-        value: |p| &mut p.angle_weight,
-    },
-    Knob {
-        name: "acceleration_weight",
-        lo: 1e-5,
-        hi: 1e3,
-        value: |p| &mut p.acceleration_weight,
-    },
-    Knob {
-        name: "angular_rate_weight",
-        lo: 1e-4,
-        hi: 1e5,
-        value: |p| &mut p.angular_rate_weight,
-    },
-    Knob {
-        name: "input_bandwidth_rad_s",
-        lo: 1e-2,
-        hi: 1e2,
-        value: |p| &mut p.input_bandwidth_rad_s,
-    },
+    knob("force_scale", 0.3, 1.0, |p| &mut p.force_scale),
+    knob("rate_scale", 0.01, 1.0, |p| &mut p.rate_scale),
+    knob("rate_weight", 1e-3, 1e6, |p| &mut p.rate_weight),
+    knob("position_weight", 1e-2, 1e7, |p| &mut p.position_weight),
+    knob("velocity_weight", 1e-3, 1e6, |p| &mut p.velocity_weight),
+    knob("angle_weight", 1e-3, 1e6, |p| &mut p.angle_weight),
+    knob("acceleration_weight", 1e-5, 1e3, |p| {
+        &mut p.acceleration_weight
+    }),
+    knob("angular_rate_weight", 1e-4, 1e5, |p| {
+        &mut p.angular_rate_weight
+    }),
+    knob("input_bandwidth_rad_s", 1e-2, 1e2, |p| {
+        &mut p.input_bandwidth_rad_s
+    }),
 ];
 
 /// The optimal washout `params` at `rate_hz` on every case, with
@@ -621,7 +551,7 @@ pub fn search_optimal(
     let judge = Judge {
         evaluate: &evaluate,
         score: &|e: &Evaluation| mean_ratio(e, reference),
-        margin_m,
+        shortfall: &|e: &Evaluation| leg_shortfall(e, margin_m),
         tolerance: 1e-4,
     };
     coordinate_search(

@@ -204,6 +204,7 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
     p.force_scale = pos("force_scale", f.force_scale, p.force_scale)?;
     p.force_weight = non_neg("force_weight", f.force_weight, p.force_weight)?;
     p.rate_weight = non_neg("rate_weight", f.rate_weight, p.rate_weight)?;
+    p.yaw_rate_weight = non_neg("yaw_rate_weight", f.yaw_rate_weight, p.yaw_rate_weight)?;
     p.position_weight = non_neg("position_weight", f.position_weight, p.position_weight)?;
     p.angle_weight = non_neg("angle_weight", f.angle_weight, p.angle_weight)?;
     p.velocity_weight = non_neg("velocity_weight", f.velocity_weight, p.velocity_weight)?;

@@ -202,8 +202,10 @@ pub struct MpcFile {
     pub force_scale: Option<f64>,
     /// Weight of the perceived-force error.
     pub force_weight: Option<f64>,
-    /// Weight of the perceived-rate error.
+    /// Weight of the perceived roll- and pitch-rate error.
     pub rate_weight: Option<f64>,
+    /// Weight of the perceived yaw-rate error.
+    pub yaw_rate_weight: Option<f64>,
     /// Weight of the displacement [1/m²].
     pub position_weight: Option<f64>,
     /// Weight of the attitude [1/rad²].
