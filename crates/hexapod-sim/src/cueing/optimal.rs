@@ -422,7 +422,7 @@ impl OptimalWashout {
             channel.advance(&u, &a);
         }
         // heave: the force's departure from 1 g (scaled like the classical's)
-        let a = SVector::<f64, 1>::new(force_m_s2.z * p.force_scale - G_M_S2 * p.force_scale);
+        let a = SVector::<f64, 1>::new(f.z - G_M_S2 * p.force_scale);
         let u = self.heave.command(&a);
         cue.position_m.z = self.heave.z[2];
         cue.velocity_m_s.z = self.heave.z[3];
