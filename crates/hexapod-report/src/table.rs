@@ -377,7 +377,7 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
             continue;
         };
         if out.is_empty() {
-            out.push("| scenario | law | perceived force RMS error [m/s²] | peak [m/s²] | rate RMS error [mrad/s] | correlation | delay [s] | false cue [s] | tilt rate max [°/s] | closest leg [mm] | law step p99 [ms] | max [ms] | fall-backs | limited steps |".to_string());
+            out.push("| scenario | law | perceived force RMS error [m/s²] | peak [m/s²] | rate RMS error [mrad/s] | correlation | delay [s] | false cue [s] | tilt rate max [°/s] | closest leg [mm] | law step p99 [ms] | max [ms] | fall-backs (to the washout) | limited steps |".to_string());
             out.push(
                 "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
                     .to_string(),
@@ -387,6 +387,11 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
             c[k].as_f64()
                 .map_or_else(|| "–".to_string(), |x| format!("{:.digits$}", x * scale))
         };
+        let fallbacks = format!(
+            "{} ({})",
+            num("fallbacks", 1.0, 0),
+            num("washout_steps", 1.0, 0)
+        );
         out.push(format!(
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.summary.scenario,
@@ -401,7 +406,7 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
             num("leg_margin_min_m", 1e3, 0),
             num("solve_time_p99_s", 1e3, 3),
             num("solve_time_max_s", 1e3, 3),
-            num("fallbacks", 1.0, 0),
+            fallbacks,
             num("safety_limited_steps", 1.0, 0),
         ));
     }

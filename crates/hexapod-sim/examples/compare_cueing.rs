@@ -3,12 +3,52 @@
 //! no plant): `cargo run --release -p hexapod-sim --example compare_cueing`
 //! prints each signal's figures, the MPC's ratios to the washout's and
 //! the MPC's step times (`docs/motion-cueing.md`). Add `--features osqp`
-//! and the argument `osqp` to solve with OSQP instead of Clarabel.
+//! and the argument `osqp` to solve with OSQP instead of Clarabel;
+//! `knob=value` sets a knob of `MpcParams`; `overruns=s outage_steps=n`
+//! gives up the solves of outages of `n` steps starting at random (a fixed
+//! seed) with probability `s/n` per step — about a share `s` of the steps —
+//! to measure the fall-back apart from the machine's speed.
 
 use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
 use hexapod_sim::cueing::qp::QpSolverKind;
 use hexapod_sim::cueing::tune::{evaluate, evaluate_law, shipped_cases, CueLaw};
-use hexapod_sim::cueing::washout::WashoutParams;
+use hexapod_sim::cueing::washout::{Cue, WashoutParams};
+use nalgebra::Vector3;
+
+/// The MPC with outages of its solver injected.
+struct Outages {
+    mpc: MpcCueing,
+    /// A linear congruential generator's state (reproducible runs).
+    state: u64,
+    share: f64,
+    steps: usize,
+    left: usize,
+}
+
+impl CueLaw for Outages {
+    fn cue(&mut self, force: &Vector3<f64>, rate: &Vector3<f64>) -> Cue {
+        self.state = self
+            .state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        let u = (self.state >> 11) as f64 / (1u64 << 53) as f64;
+        if self.left == 0 && u < self.share / self.steps as f64 {
+            self.left = self.steps;
+        }
+        if self.left > 0 {
+            self.left -= 1;
+            self.mpc.step_overrun(force, rate).cue
+        } else {
+            self.mpc.step(force, rate).cue
+        }
+    }
+    fn fallbacks(&self) -> usize {
+        self.mpc.fallbacks()
+    }
+    fn washout_steps(&self) -> usize {
+        self.mpc.washout_steps()
+    }
+}
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
@@ -17,6 +57,7 @@ fn main() {
     let cases = shipped_cases(&scenarios);
     let model = &scenarios[0].model;
     let mut params = MpcParams::default();
+    let (mut share, mut outage_steps) = (0.0, 1);
     for arg in std::env::args().skip(1) {
         if arg == "osqp" {
             params.solver = QpSolverKind::Osqp;
@@ -32,20 +73,34 @@ fn main() {
                 "acceleration_weight" => params.acceleration_weight = v,
                 "horizon_decay_s" => params.horizon_decay_s = v,
                 "prediction_decay_s" => params.prediction_decay_s = v,
+                "trend_horizon_s" => params.trend_horizon_s = v,
+                "trend_filter_s" => params.trend_filter_s = v,
+                "jump_jerk_m_s3" => params.jump_jerk_m_s3 = v,
+                "steady_jerk_m_s3" => params.steady_jerk_m_s3 = v,
+                "steady_hold_s" => params.steady_hold_s = v,
                 "horizon_s" => params.horizon_s = v,
                 "blocks" => params.blocks = v as usize,
                 "force_scale" => params.force_scale = v,
                 "jerk_weight" => params.jerk_weight = v,
                 "max_iterations" => params.max_iterations = v as u32,
                 "time_budget_s" => params.time_budget_s = v,
+                "stale_plan_s" => params.stale_plan_s = v,
+                "overruns" => share = v,
+                "outage_steps" => outage_steps = (v as usize).max(1),
                 other => panic!("unknown knob {other}"),
             }
         }
     }
     let washout = evaluate(model, &WashoutParams::default(), 100.0, &cases);
     let mpc = evaluate_law(model, 100.0, &cases, || {
-        Box::new(MpcCueing::new(model, params, WashoutParams::default(), 0.01).expect("an MPC"))
-            as Box<dyn CueLaw>
+        let mpc = MpcCueing::new(model, params, WashoutParams::default(), 0.01).expect("an MPC");
+        Box::new(Outages {
+            mpc,
+            state: 7,
+            share,
+            steps: outage_steps,
+            left: 0,
+        }) as Box<dyn CueLaw>
     });
     let mut ratios = Vec::new();
     let mut peaks = Vec::new();
@@ -76,7 +131,7 @@ fn main() {
     t.sort_by(f64::total_cmp);
     let p99 = t[(0.99 * (t.len() - 1) as f64).round() as usize];
     println!(
-        "mean RMS ratio {:.3}, mean peak ratio {:.3}, mean rate RMS {:.4} / {:.4} rad/s; closest leg {:.1} / {:.1} mm; tilt rate max {:.2} / {:.2} °/s; fallbacks {}; step p99 {:.3} ms max {:.3} ms ({:?})",
+        "mean RMS ratio {:.3}, mean peak ratio {:.3}, mean rate RMS {:.4} / {:.4} rad/s; closest leg {:.1} / {:.1} mm; tilt rate max {:.2} / {:.2} °/s; fallbacks {} ({} to the washout); step median {:.3} ms p99 {:.3} ms max {:.3} ms ({:?})",
         mean(&ratios),
         mean(&peaks),
         mpc.mean_rate_rms_error_rad_s,
@@ -86,6 +141,8 @@ fn main() {
         mpc.tilt_rate_max_rad_s.to_degrees(),
         washout.tilt_rate_max_rad_s.to_degrees(),
         mpc.fallbacks,
+        mpc.washout_steps,
+        t[t.len() / 2] * 1e3,
         p99 * 1e3,
         t[t.len() - 1] * 1e3,
         params.solver,

@@ -624,6 +624,7 @@ fn cueing_figures(
         "solve_time_p99_s": quantile(0.99),
         "solve_time_max_s": steps.last(),
         "fallbacks": c.fallbacks,
+        "washout_steps": c.washout_steps,
         "safety_limited_steps": c.safety_limited_steps,
     });
     (value, series)

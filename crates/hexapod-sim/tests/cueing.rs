@@ -202,6 +202,7 @@ fn a_cueing_scenario_is_judged_from_the_plants_motion() {
         "solve_time_p99_s",
         "solve_time_max_s",
         "fallbacks",
+        "washout_steps",
     ] {
         assert!(f(key).is_finite(), "{key}");
     }

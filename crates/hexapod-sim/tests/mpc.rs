@@ -1,8 +1,10 @@
 //! Model-predictive cueing: at rest it stays at home; a surge step is felt
 //! sooner than through the classical washout while every actuator keeps
-//! its margin and the tilt its rate limit; when the solve overruns its
-//! budget or fails, the step is the washout's and the platform ends on the
-//! washout's motion — and with the cause removed there is no fall-back.
+//! its margin and the tilt its rate limit; when solves overrun their
+//! budget or fail, the platform goes on along its last plan without a
+//! jolt (and jolts when the washout takes those steps instead), and with
+//! no plan at all the step is the washout's and the platform ends on the
+//! washout's motion — with the cause removed there is no fall-back.
 
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Model, Pose};
@@ -43,15 +45,15 @@ fn surge(t: f64, amplitude: f64) -> VehicleMotion {
 fn at_rest_the_platform_stays_at_home() {
     let m = model();
     let mut mpc = MpcCueing::new(&m, params(), WashoutParams::default(), H).unwrap();
-    for _ in 0..100 {
+    // over 10 s; the solver's tolerance on the cost (10⁻⁶) leaves
+    // speeds of a few µm/s unpriced: measured, a heave creeping at 2 µm/s
+    let mut worst: f64 = 0.0;
+    for _ in 0..1000 {
         let s = mpc.step(&Vector3::new(0.0, 0.0, G_M_S2), &Vector3::zeros());
         assert!(!s.fallback);
-        assert!(
-            s.cue.position_m.norm() < 1e-6 && s.cue.rpy_rad.norm() < 1e-6,
-            "{:?}",
-            s.cue
-        );
+        worst = worst.max(s.cue.position_m.norm()).max(s.cue.rpy_rad.norm());
     }
+    assert!(worst < 1e-4, "{worst} from home");
 }
 
 #[test]
@@ -187,4 +189,71 @@ fn a_braking_is_cued_without_a_yaw_the_vehicle_never_made() {
     });
     assert!(priced < 1e-3, "{priced} rad");
     assert!(shared > 0.2, "{shared} rad");
+}
+
+#[test]
+fn through_overruns_the_platform_goes_on_along_its_last_plan_without_a_jolt() {
+    let m = model();
+    // steps 30..45 (0.1 s after a 1 m/s² surge step began, while the MPC
+    // accelerates and tilts) give up their solves
+    let run = |p: MpcParams, overrun: bool| {
+        let mut mpc = MpcCueing::new(&m, p, WashoutParams::default(), H).unwrap();
+        let mut accel = Vec::new();
+        let (mut fallbacks, mut washout) = (0, 0);
+        for k in 0..80 {
+            let v = surge(k as f64 * H, 1.0);
+            let s = if overrun && (30..45).contains(&k) {
+                mpc.step_overrun(&v.force_m_s2, &v.rate_rad_s)
+            } else {
+                mpc.step(&v.force_m_s2, &v.rate_rad_s)
+            };
+            fallbacks += s.fallback as usize;
+            washout += s.washout as usize;
+            accel.push(nalgebra::Vector6::new(
+                s.cue.acceleration_m_s2.x,
+                s.cue.acceleration_m_s2.y,
+                s.cue.acceleration_m_s2.z,
+                s.cue.rpy_accel_rad_s2.x,
+                s.cue.rpy_accel_rad_s2.y,
+                s.cue.rpy_accel_rad_s2.z,
+            ));
+        }
+        // the largest change of acceleration from one step to the next
+        // around the overruns, and the largest departure from the
+        // uninterrupted accelerations
+        let jolt = (26..60)
+            .map(|k| (accel[k] - accel[k - 1]).norm())
+            .fold(0.0, f64::max);
+        (accel, jolt, fallbacks, washout)
+    };
+    let (reference, jolt_ref, f_ref, _) = run(params(), false);
+    assert_eq!(f_ref, 0);
+    let (followed, jolt, fallbacks, washout) = run(params(), true);
+    assert_eq!((fallbacks, washout), (15, 0));
+    let departure = (30..45)
+        .map(|k| (followed[k] - reference[k]).norm())
+        .fold(0.0, f64::max);
+    // cause removed: no plan may be followed, the washout takes the steps
+    let (_, jolt_washout, fallbacks, washout) = run(
+        MpcParams {
+            stale_plan_s: 0.0,
+            ..params()
+        },
+        true,
+    );
+    assert_eq!((fallbacks, washout), (15, 15));
+    // measured: 0.37 m/s² uninterrupted, 0.37 along the plan, 2.3 by the
+    // washout; 0.11 from the uninterrupted accelerations
+    assert!(
+        jolt < 1.5 * jolt_ref,
+        "{jolt} against {jolt_ref} uninterrupted"
+    );
+    assert!(
+        jolt_washout > 4.0 * jolt,
+        "{jolt_washout} by the washout, {jolt} along the plan"
+    );
+    assert!(
+        departure < 0.2,
+        "{departure} m/s² from the uninterrupted accelerations"
+    );
 }

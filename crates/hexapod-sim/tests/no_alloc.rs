@@ -231,4 +231,15 @@ fn the_mpc_step_allocates_only_what_the_solver_does() {
         }
     });
     assert_eq!(allocations, 20 * per_solve);
+    // its fall-backs: along the last plan, then the washout's
+    let allocations = count(|| {
+        for _ in 0..120 {
+            law.step_overrun(&force, &rate);
+        }
+    });
+    assert!(
+        law.washout_steps() > 0,
+        "the plan was followed past its time"
+    );
+    assert_eq!(allocations, 0);
 }

@@ -23,6 +23,7 @@ fn evaluation(p: &Toy) -> Evaluation {
         tilt_rate_max_rad_s: 0.0,
         step_times_s: Vec::new(),
         fallbacks: 0,
+        washout_steps: 0,
     }
 }
 

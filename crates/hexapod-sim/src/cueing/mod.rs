@@ -10,6 +10,7 @@ pub mod lti;
 pub mod mpc;
 pub mod optimal;
 pub mod perception;
+pub mod prediction;
 pub mod qp;
 pub mod riccati;
 pub mod safety;
@@ -52,8 +53,11 @@ pub struct CueingSpec {
     pub tilt_rate_max_rad_s: f64,
     /// How long each of the law's steps took [s].
     pub step_times_s: Vec<f64>,
-    /// Steps the law gave to its fall-back.
+    /// Steps that gave up their own solve (failed or overran): the last
+    /// plan followed, or the washout's step taken.
     pub fallbacks: usize,
+    /// Of those, the steps the washout took (no plan fresh enough).
+    pub washout_steps: usize,
     /// Steps whose cue the safety layer drew toward home to keep every
     /// actuator inside its stroke by the margin.
     pub safety_limited_steps: usize,

@@ -14,15 +14,18 @@
 //! Each actuator must be able to stop before its limit at `a_max`,
 //! `v² ≤ 2·a_max·(q_max − q)` (linearised about the planned speed), and the
 //! stroke and stopping constraints are soft (one slack per block, costed).
-//! The vehicle's future force is predicted from its present value,
-//! decaying toward 1 g with a time constant (held when that is infinite).
+//! The vehicle's future force is predicted (`prediction`) from its
+//! present value and trend, decaying toward 1 g, or held once it has been
+//! steady.
 //!
 //! The programme keeps its size for the whole run: a solver crate is set up
 //! once (`qp`) and only its numbers change; the step writes into buffers
 //! made at construction (the solver crate's own solve allocates once).
-//! When a solve fails or overruns its time budget the step is the
-//! classical washout's, which runs beside the MPC on the same input: the
-//! platform is pulled onto the washout's motion until a solve succeeds.
+//! When a solve fails or overruns its time budget the platform goes on
+//! along the last plan (it was feasible, and it is what the MPC was
+//! doing: no jolt), for at most `stale_plan_s`; past that the step is the
+//! classical washout's, which runs beside the MPC on the same input, and
+//! the platform is pulled onto the washout's motion until a solve succeeds.
 
 use std::time::Instant;
 
@@ -34,6 +37,7 @@ use nalgebra::{Matrix3, Rotation3, SVector, Vector3, Vector6};
 use super::judge::delivered_at;
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
+use super::prediction::{Prediction, PredictionParams};
 use super::qp::{solver, Qp, QpSolver, QpSolverKind};
 use super::washout::{ClassicalWashout, Cue, WashoutParams};
 
@@ -91,8 +95,19 @@ pub struct MpcParams {
     /// How fast the weights fade along the horizon (`exp(−t/τ)`) [s].
     pub horizon_decay_s: f64,
     /// Time constant of the vehicle's predicted force and rate decaying to
-    /// rest [s] (infinite: held).
+    /// rest [s] (infinite: held); the prediction's other knobs follow
+    /// (`cueing::prediction`).
     pub prediction_decay_s: f64,
+    /// How far ahead the force's trend is extrapolated, saturating [s].
+    pub trend_horizon_s: f64,
+    /// Time constant of the filter on the force's rate of change [s].
+    pub trend_filter_s: f64,
+    /// A change faster than this over one step is a jump, not a trend [m/s³].
+    pub jump_jerk_m_s3: f64,
+    /// Below this rate of change the force is steady [m/s³].
+    pub steady_jerk_m_s3: f64,
+    /// After being steady this long the force is predicted held [s].
+    pub steady_hold_s: f64,
     /// Largest roll and pitch rate of the platform [rad/s].
     pub tilt_rate_limit_rad_s: f64,
     /// How far inside its stroke each actuator is kept [m].
@@ -105,8 +120,13 @@ pub struct MpcParams {
     pub slack_weight: f64,
     /// Most iterations of a solve.
     pub max_iterations: u32,
-    /// The longest a step may take before the washout's step is used [s].
+    /// The longest a step may take before its solve is given up: the last
+    /// plan is followed, or past `stale_plan_s` the washout's step is used [s].
     pub time_budget_s: f64,
+    /// How long after its solve a plan may still be followed when the
+    /// solves that came after it failed or overran [s] (0: straight to
+    /// the washout).
+    pub stale_plan_s: f64,
     /// The QP solver.
     pub solver: QpSolverKind,
 }
@@ -117,18 +137,23 @@ impl Default for MpcParams {
     fn default() -> Self {
         Self {
             horizon_s: 2.0,
-            blocks: 10,
+            blocks: 6,
             force_scale: 1.0,
             force_weight: 1.0,
-            rate_weight: 0.0005,
-            yaw_rate_weight: 0.75,
-            position_weight: 0.15625,
-            angle_weight: 50.0,
-            velocity_weight: 80.0,
+            rate_weight: 0.00017857142857142857,
+            yaw_rate_weight: 1.5,
+            position_weight: 0.1,
+            angle_weight: 142.85714285714286,
+            velocity_weight: 34.78260869565218,
             acceleration_weight: 1e-3,
             jerk_weight: 0.003125,
             horizon_decay_s: 2.0,
-            prediction_decay_s: 2.5,
+            prediction_decay_s: 0.8928571428571429,
+            trend_horizon_s: 0.27999999999999997,
+            trend_filter_s: 0.05,
+            jump_jerk_m_s3: 10.0,
+            steady_jerk_m_s3: 0.3,
+            steady_hold_s: 0.025510204081632657,
             tilt_rate_limit_rad_s: 3f64.to_radians(),
             leg_margin_m: 0.03,
             leg_speed_max_m_s: 0.5,
@@ -136,7 +161,22 @@ impl Default for MpcParams {
             slack_weight: 1e4,
             max_iterations: 200,
             time_budget_s: 5e-3,
+            stale_plan_s: 1.0,
             solver: QpSolverKind::Clarabel,
+        }
+    }
+}
+
+impl MpcParams {
+    /// The prediction's part of the tuning.
+    pub fn prediction(&self) -> PredictionParams {
+        PredictionParams {
+            decay_s: self.prediction_decay_s,
+            trend_horizon_s: self.trend_horizon_s,
+            trend_filter_s: self.trend_filter_s,
+            jump_jerk_m_s3: self.jump_jerk_m_s3,
+            steady_jerk_m_s3: self.steady_jerk_m_s3,
+            steady_hold_s: self.steady_hold_s,
         }
     }
 }
@@ -185,8 +225,11 @@ impl Lin {
 pub struct MpcStep {
     /// The cue.
     pub cue: Cue,
-    /// Whether the washout's step was taken (the solve failed or overran).
+    /// Whether this step's own solve was given up (failed or overran): the
+    /// last plan was followed, or the washout's step taken.
     pub fallback: bool,
+    /// Whether the washout's step was taken (no plan fresh enough).
+    pub washout: bool,
     /// The solver's iterations.
     pub iterations: u32,
     /// How long the step took [s].
@@ -213,6 +256,10 @@ pub struct MpcCueing {
     velocity: Vector6<f64>,
     /// The last plan's accelerations per block.
     plan: [Vector6<f64>; MAX_BLOCKS],
+    /// Steps since the plan was made (its time now is `plan_age·h`), and
+    /// whether it is a solve's (not the washout's acceleration held).
+    plan_age: usize,
+    plan_solved: bool,
     /// The accelerations applied over the last step.
     applied: Vector6<f64>,
     warm: Vec<f64>,
@@ -220,6 +267,9 @@ pub struct MpcCueing {
     solver: Box<dyn QpSolver>,
     washout: ClassicalWashout,
     fallbacks: usize,
+    washout_steps: usize,
+    /// The vehicle's motion over the horizon, from what it has done.
+    prediction: Prediction,
     /// The pilot's head in {P} [m].
     head_m: Vector3<f64>,
 }
@@ -315,6 +365,8 @@ impl MpcCueing {
             pose: Vector6::zeros(),
             velocity: Vector6::zeros(),
             plan: [Vector6::zeros(); MAX_BLOCKS],
+            plan_age: 1,
+            plan_solved: false,
             applied: Vector6::zeros(),
             warm: vec![0.0; PER_BLOCK * m],
             qp: Qp::new(
@@ -325,6 +377,8 @@ impl MpcCueing {
             solver,
             washout: ClassicalWashout::new(fallback, h_s),
             fallbacks: 0,
+            washout_steps: 0,
+            prediction: Prediction::new(params.prediction(), h_s),
             head_m: Vector3::zeros(),
         })
     }
@@ -342,9 +396,14 @@ impl MpcCueing {
         &self.params
     }
 
-    /// How many steps were the washout's.
+    /// How many steps gave up their solve (failed or overran).
     pub fn fallbacks(&self) -> usize {
         self.fallbacks
+    }
+
+    /// How many of those were the washout's (no plan fresh enough).
+    pub fn washout_steps(&self) -> usize {
+        self.washout_steps
     }
 
     /// Leg coordinates at `pose` (from home); `None` where out of reach.
@@ -361,16 +420,68 @@ impl MpcCueing {
     /// The cue for the vehicle's specific force `force_m_s2` and angular
     /// velocity `rate_rad_s` at the head over the next step.
     pub fn step(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> MpcStep {
+        self.step_with(force_m_s2, rate_rad_s, true)
+    }
+
+    /// The step as it is when its solve is given up before it starts: what
+    /// a real-time loop calls when the solver has missed its deadline (and
+    /// how the fall-back is tested without depending on the machine's speed).
+    pub fn step_overrun(
+        &mut self,
+        force_m_s2: &Vector3<f64>,
+        rate_rad_s: &Vector3<f64>,
+    ) -> MpcStep {
+        self.step_with(force_m_s2, rate_rad_s, false)
+    }
+
+    /// The mean acceleration of the plan over `[t, t + h]` of its time, so
+    /// that following it step by step keeps its velocities at every step's
+    /// end (none past its horizon).
+    fn planned_accel(&self, t: f64) -> Vector6<f64> {
+        let h = self.h_s;
+        let mut sum = Vector6::zeros();
+        for j in 0..self.blocks {
+            let (a, b) = (self.start[j], self.start[j] + self.tau[j]);
+            let overlap = (b.min(t + h) - a.max(t)).max(0.0);
+            sum += self.plan[j] * overlap;
+        }
+        sum / h
+    }
+
+    fn step_with(
+        &mut self,
+        force_m_s2: &Vector3<f64>,
+        rate_rad_s: &Vector3<f64>,
+        try_solve: bool,
+    ) -> MpcStep {
         let clock = Instant::now();
         let shadow = self.washout.step(force_m_s2, rate_rad_s);
-        let solved = self.solve(force_m_s2, rate_rad_s);
+        self.prediction.observe(force_m_s2);
+        let solved = if try_solve {
+            self.solve(force_m_s2, rate_rad_s)
+        } else {
+            None
+        };
         let elapsed = clock.elapsed().as_secs_f64();
-        let (accel, fallback, iterations) = match solved {
-            Some((a, it)) if elapsed <= self.params.time_budget_s => (a, false, it),
+        let h = self.h_s;
+        let lim = self.params.tilt_rate_limit_rad_s;
+        let age_s = self.plan_age as f64 * h;
+        let (accel, fallback, washout, iterations) = match solved {
+            Some((a, it)) if elapsed <= self.params.time_budget_s => (a, false, false, it),
+            other if self.plan_solved && age_s < self.params.stale_plan_s - 1e-9 => {
+                // on along the last plan, which was feasible and is what the
+                // MPC was doing; the tilt's rate limit kept exactly
+                let mut a = self.planned_accel(age_s);
+                for d in [3, 4] {
+                    let v = self.velocity[d];
+                    a[d] = a[d].clamp((-lim - v) / h, (lim - v) / h);
+                }
+                (a, true, false, other.map_or(0, |(_, it)| it))
+            }
             other => {
                 // onto the washout's motion: its acceleration plus a gentle
                 // pull (critically damped at 3 rad/s, at most 1 m/s² and
-                // 0.1 rad/s²), so that one overrun is not a jolt
+                // 0.1 rad/s²)
                 let w: f64 = 3.0;
                 let join =
                     |a: &Vector3<f64>, b: &Vector3<f64>| Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z);
@@ -384,17 +495,27 @@ impl MpcCueing {
                 }
                 let mut a = acc + pull;
                 // the pull keeps the tilt's rate limit too
-                let lim = self.params.tilt_rate_limit_rad_s;
                 for d in [3, 4] {
                     let v = self.velocity[d];
-                    a[d] = a[d].clamp((-lim - v) / self.h_s, (lim - v) / self.h_s);
+                    a[d] = a[d].clamp((-lim - v) / h, (lim - v) / h);
                 }
-                (a, true, other.map_or(0, |(_, it)| it))
+                (a, true, true, other.map_or(0, |(_, it)| it))
             }
         };
         if fallback {
             self.fallbacks += 1;
+        }
+        if washout {
+            self.washout_steps += 1;
+            // the next solve is linearised about this acceleration, held
             self.plan = [accel; MAX_BLOCKS];
+            self.plan_solved = false;
+            self.plan_age = 1;
+        } else if fallback {
+            self.plan_age += 1;
+        } else {
+            self.plan_solved = true;
+            self.plan_age = 1;
         }
         let cue = Cue {
             position_m: self.pose.fixed_rows::<3>(0).into(),
@@ -411,13 +532,13 @@ impl MpcCueing {
             self.vehicle_otoliths[k].step(force_m_s2[k]);
             self.platform_otoliths[k].step(felt.force_m_s2[k]);
         }
-        let h = self.h_s;
         self.applied = accel;
         self.pose += self.velocity * h + accel * (h * h / 2.0);
         self.velocity += accel * h;
         MpcStep {
             cue,
             fallback,
+            washout,
             iterations,
             time_s: clock.elapsed().as_secs_f64(),
         }
@@ -438,7 +559,7 @@ impl MpcCueing {
         // the last plan shifted by a step: the trajectory linearised about
         let mut a_nom = [Vector6::zeros(); MAX_BLOCKS];
         for (j, a) in a_nom.iter_mut().enumerate().take(m) {
-            let t = self.start[j] + self.tau[j] / 2.0 + h;
+            let t = self.start[j] + self.tau[j] / 2.0 + self.plan_age as f64 * h;
             let i = (0..m).rev().find(|&i| self.start[i] <= t).unwrap_or(0);
             *a = self.plan[i];
         }
@@ -545,13 +666,10 @@ impl MpcCueing {
                 }
             }
             // the vehicle's predicted input at mid-block
-            let fade = if p.prediction_decay_s.is_finite() {
-                (-tm / p.prediction_decay_s).exp()
-            } else {
-                1.0
-            };
-            let f_v = rest + (force_m_s2 - rest) * (fade * p.force_scale);
-            let w_v = rate_rad_s * fade;
+            let f_v = self
+                .prediction
+                .force_m_s2(tm, force_m_s2, &rest, p.force_scale);
+            let w_v = rate_rad_s * self.prediction.fade(tm);
             for k in 0..3 {
                 let o = &self.otolith_blocks[j];
                 let (ad, bd, c, _) = o.matrices();

@@ -20,8 +20,12 @@ use nalgebra::Vector3;
 pub trait CueLaw {
     /// The cue for the next step.
     fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue;
-    /// Steps given to a fall-back law so far.
+    /// Steps that gave up their own solve so far.
     fn fallbacks(&self) -> usize {
+        0
+    }
+    /// Of those, the steps given to a fall-back law.
+    fn washout_steps(&self) -> usize {
         0
     }
 }
@@ -44,6 +48,9 @@ impl CueLaw for super::mpc::MpcCueing {
     }
     fn fallbacks(&self) -> usize {
         super::mpc::MpcCueing::fallbacks(self)
+    }
+    fn washout_steps(&self) -> usize {
+        super::mpc::MpcCueing::washout_steps(self)
     }
 }
 
@@ -78,8 +85,10 @@ pub struct Evaluation {
     pub tilt_rate_max_rad_s: f64,
     /// How long each step of the law took, every case one after the other [s].
     pub step_times_s: Vec<f64>,
-    /// Steps the law gave to its fall-back.
+    /// Steps that gave up their own solve.
     pub fallbacks: usize,
+    /// Of those, the steps the washout took.
+    pub washout_steps: usize,
 }
 
 /// The washout `params` at `rate_hz` on every case, with `model`'s legs.
@@ -106,7 +115,7 @@ pub fn evaluate_law(
     let mut judged = Vec::with_capacity(cases.len());
     let mut tilt_rate_max: f64 = 0.0;
     let mut step_times_s = Vec::new();
-    let mut fallbacks = 0;
+    let (mut fallbacks, mut washout_steps) = (0, 0);
     for case in cases {
         let mut law = make();
         let steps = (case.duration_s * rate_hz).ceil() as usize;
@@ -135,6 +144,7 @@ pub fn evaluate_law(
             platform.push(delivered(&cue));
         }
         fallbacks += law.fallbacks();
+        washout_steps += law.washout_steps();
         judged.push(judge(h, &vehicle, &platform));
     }
     let n = judged.len().max(1) as f64;
@@ -161,6 +171,7 @@ pub fn evaluate_law(
         tilt_rate_max_rad_s: tilt_rate_max,
         step_times_s,
         fallbacks,
+        washout_steps,
     }
 }
 
@@ -392,7 +403,7 @@ pub fn shipped_cases(scenarios: &[crate::Scenario]) -> Vec<Case> {
 /// The MPC's knobs. The jerk weight is not one: the perceived-force
 /// objective cannot see the chattering that a small one lets through (the
 /// otoliths filter it), so the search would drive it down.
-pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 8] = [
+pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 11] = [
     knob("force_scale", 0.3, 1.0, |p| &mut p.force_scale),
     knob("position_weight", 0.1, 1e5, |p| &mut p.position_weight),
     knob("angle_weight", 0.01, 1e4, |p| &mut p.angle_weight),
@@ -403,6 +414,9 @@ pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 8] = [
     }),
     knob("rate_weight", 1e-5, 1.0, |p| &mut p.rate_weight),
     knob("yaw_rate_weight", 1e-3, 10.0, |p| &mut p.yaw_rate_weight),
+    knob("trend_horizon_s", 0.01, 2.0, |p| &mut p.trend_horizon_s),
+    knob("steady_jerk_m_s3", 0.01, 5.0, |p| &mut p.steady_jerk_m_s3),
+    knob("steady_hold_s", 0.01, 5.0, |p| &mut p.steady_hold_s),
 ];
 
 /// The MPC `params` on every case, its solves given all the time they
@@ -530,6 +544,7 @@ pub fn evaluate_optimal(
             tilt_rate_max_rad_s: 0.0,
             step_times_s: Vec::new(),
             fallbacks: 0,
+            washout_steps: 0,
         },
     }
 }

@@ -108,6 +108,7 @@ pub(crate) fn plan(
         tilt_rate_max_rad_s: 0.0,
         step_times_s: Vec::new(),
         fallbacks: 0,
+        washout_steps: 0,
         safety_limited_steps: 0,
     })
 }
@@ -157,6 +158,7 @@ pub(crate) fn reference(
     spec.tilt_rate_max_rad_s = tilt_rate_max;
     spec.step_times_s = step_times_s;
     spec.fallbacks = law.fallbacks();
+    spec.washout_steps = law.washout_steps();
     spec.safety_limited_steps = limited_steps;
     let home = model.home();
     let rpy = home.rpy_rad();
@@ -218,6 +220,13 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
     if let Some(v) = f.prediction_decay_s {
         p.prediction_decay_s = ck.positive(&k("prediction_decay_s"), v)?;
     }
+    p.trend_horizon_s = non_neg("trend_horizon_s", f.trend_horizon_s, p.trend_horizon_s)?;
+    p.trend_filter_s = non_neg("trend_filter_s", f.trend_filter_s, p.trend_filter_s)?;
+    p.jump_jerk_m_s3 = pos("jump_jerk_m_s3", f.jump_jerk_m_s3, p.jump_jerk_m_s3)?;
+    p.steady_jerk_m_s3 = non_neg("steady_jerk_m_s3", f.steady_jerk_m_s3, p.steady_jerk_m_s3)?;
+    if let Some(v) = f.steady_hold_s {
+        p.steady_hold_s = ck.positive(&k("steady_hold_s"), v)?;
+    }
     p.tilt_rate_limit_rad_s = pos(
         "tilt_rate_limit_deg_s",
         f.tilt_rate_limit_deg_s,
@@ -239,6 +248,7 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
         p.max_iterations = n as u32;
     }
     p.time_budget_s = non_neg("time_budget_s", f.time_budget_s, p.time_budget_s)?;
+    p.stale_plan_s = non_neg("stale_plan_s", f.stale_plan_s, p.stale_plan_s)?;
     if let Some(name) = &f.solver {
         p.solver = match name.as_str() {
             "clarabel" => QpSolverKind::Clarabel,

@@ -220,6 +220,16 @@ pub struct MpcFile {
     pub horizon_decay_s: Option<f64>,
     /// Time constant of the predicted vehicle motion's decay to rest [s].
     pub prediction_decay_s: Option<f64>,
+    /// How far ahead the force's trend is extrapolated [s].
+    pub trend_horizon_s: Option<f64>,
+    /// Time constant of the filter on the force's rate of change [s].
+    pub trend_filter_s: Option<f64>,
+    /// A faster change over one step is a jump, not a trend [m/s³].
+    pub jump_jerk_m_s3: Option<f64>,
+    /// Below this rate of change the force is steady [m/s³].
+    pub steady_jerk_m_s3: Option<f64>,
+    /// After being steady this long the force is predicted held [s].
+    pub steady_hold_s: Option<f64>,
     /// Largest roll and pitch rate [deg/s].
     pub tilt_rate_limit_deg_s: Option<f64>,
     /// Actuators kept this far inside their strokes [m].
@@ -232,8 +242,10 @@ pub struct MpcFile {
     pub slack_weight: Option<f64>,
     /// Most iterations of a solve.
     pub max_iterations: Option<i64>,
-    /// The longest a step may take before the washout's is used [s].
+    /// The longest a step may take before its solve is given up [s].
     pub time_budget_s: Option<f64>,
+    /// How long a plan may still be followed after its solve [s].
+    pub stale_plan_s: Option<f64>,
     /// `"clarabel"` or `"osqp"` (a build with the `osqp` feature).
     pub solver: Option<String>,
 }
