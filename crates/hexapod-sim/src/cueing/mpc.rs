@@ -161,7 +161,7 @@ impl Default for MpcParams {
             slack_weight: 1e4,
             max_iterations: 200,
             time_budget_s: 5e-3,
-            stale_plan_s: 1.0,
+            stale_plan_s: 0.25,
             solver: QpSolverKind::Clarabel,
         }
     }
