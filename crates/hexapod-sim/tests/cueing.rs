@@ -377,6 +377,27 @@ fn a_bad_second_cueing_table_is_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("cueing[1].mpc.blocks"), "{e}");
+    // the prediction's keys: read, and checked
+    for (key, value) in [
+        ("jump_jerk_m_s3", "0.0"),
+        ("steady_hold_s", "-1.0"),
+        ("trend_horizon_s", "nan"),
+    ] {
+        let text = TWO_LAWS.replace("time_budget_s = 10.0", &format!("{key} = {value}"));
+        let e =
+            hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+                .unwrap_err()
+                .to_string();
+        assert!(e.contains(&format!("cueing[1].mpc.{key}")), "{e}");
+    }
+    let text = TWO_LAWS.replace(
+        "time_budget_s = 10.0",
+        "time_budget_s = 10.0\ntrend_horizon_s = 0.5\nstale_plan_s = 0.1",
+    );
+    let s = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .expect("the prediction's and the fall-back's keys are read");
+    let mpc = s.cueings[1].mpc.expect("the MPC's tuning");
+    assert_eq!((mpc.trend_horizon_s, mpc.stale_plan_s), (0.5, 0.1));
     let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"mpc\"\nhead_m = [9.0, 0.0, 0.0]");
     let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .unwrap_err()
