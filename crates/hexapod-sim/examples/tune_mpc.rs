@@ -5,12 +5,15 @@
 //! kept 10 mm inside its stroke, the mean perceived-rate error no larger
 //! than the washout's, the tilt rate at most 3 °/s (a constraint of the
 //! law), from `MpcParams::default()`; prints each accepted move and the
-//! result (`docs/motion-cueing.md`).
+//! result (`docs/motion-cueing.md`). `factors=1.4,1.15` runs only those
+//! rounds (to resume a search from the present default).
 
 use std::io::Write;
 
 use hexapod_sim::cueing::mpc::MpcParams;
-use hexapod_sim::cueing::tune::{cueing_scenarios, evaluate, search_mpc, shipped_cases, MpcSearch};
+use hexapod_sim::cueing::tune::{
+    cueing_scenarios, evaluate, search_mpc_with, shipped_cases, MpcSearch,
+};
 use hexapod_sim::cueing::washout::WashoutParams;
 
 fn main() {
@@ -29,7 +32,16 @@ fn main() {
         margin_m: 0.010,
         reference: &reference,
     };
-    let (best, eval) = search_mpc(&set, MpcParams::default(), &mut |line| {
+    let mut factors = vec![2.0, 1.4, 1.15];
+    for arg in std::env::args().skip(1) {
+        if let Some(list) = arg.strip_prefix("factors=") {
+            factors = list
+                .split(',')
+                .map(|f| f.parse().expect("factors=a,b,… of numbers above 1"))
+                .collect();
+        }
+    }
+    let (best, eval) = search_mpc_with(&set, MpcParams::default(), &factors, &mut |line| {
         println!("{line}");
         let _ = std::io::stdout().flush();
     });

@@ -484,6 +484,17 @@ pub fn search_mpc(
     start: super::mpc::MpcParams,
     progress: &mut dyn FnMut(&str),
 ) -> (super::mpc::MpcParams, Evaluation) {
+    search_mpc_with(set, start, &[2.0, 1.4, 1.15], progress)
+}
+
+/// [`search_mpc`] with its factors given (to resume a search in a later
+/// round).
+pub fn search_mpc_with(
+    set: &MpcSearch,
+    start: super::mpc::MpcParams,
+    factors: &[f64],
+    progress: &mut dyn FnMut(&str),
+) -> (super::mpc::MpcParams, Evaluation) {
     let evaluate = |p: &super::mpc::MpcParams| {
         evaluate_mpc(set.model, p, set.fallback, set.rate_hz, set.cases)
     };
@@ -499,7 +510,7 @@ pub fn search_mpc(
         },
         tolerance: 1e-4,
     };
-    coordinate_search(start, &MPC_KNOBS, &[2.0, 1.4, 1.15], &judge, progress)
+    coordinate_search(start, &MPC_KNOBS, factors, &judge, progress)
 }
 
 /// The optimal washout's knobs (its force weight fixes the cost's scale).
