@@ -397,7 +397,10 @@ fn a_bad_second_cueing_table_is_named() {
     let s = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .expect("the prediction's and the fall-back's keys are read");
     let mpc = s.cueings[1].mpc.expect("the MPC's tuning");
-    assert_eq!((mpc.trend_horizon_s, mpc.stale_plan_s), (0.5, 0.1));
+    assert_eq!(
+        (mpc.prediction.trend_horizon_s, mpc.stale_plan_s),
+        (0.5, 0.1)
+    );
     let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"mpc\"\nhead_m = [9.0, 0.0, 0.0]");
     let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .unwrap_err()

@@ -94,20 +94,8 @@ pub struct MpcParams {
     pub jerk_weight: f64,
     /// How fast the weights fade along the horizon (`exp(−t/τ)`) [s].
     pub horizon_decay_s: f64,
-    /// Time constant of the vehicle's predicted force and rate decaying to
-    /// rest [s] (infinite: held); the prediction's other knobs follow
-    /// (`cueing::prediction`).
-    pub prediction_decay_s: f64,
-    /// How far ahead the force's trend is extrapolated, saturating [s].
-    pub trend_horizon_s: f64,
-    /// Time constant of the filter on the force's rate of change [s].
-    pub trend_filter_s: f64,
-    /// A change faster than this over one step is a jump, not a trend [m/s³].
-    pub jump_jerk_m_s3: f64,
-    /// Below this rate of change the force is steady [m/s³].
-    pub steady_jerk_m_s3: f64,
-    /// After being steady this long the force is predicted held [s].
-    pub steady_hold_s: f64,
+    /// How the vehicle's force and rate over the horizon are predicted.
+    pub prediction: PredictionParams,
     /// Largest roll and pitch rate of the platform [rad/s].
     pub tilt_rate_limit_rad_s: f64,
     /// How far inside its stroke each actuator is kept [m].
@@ -148,12 +136,7 @@ impl Default for MpcParams {
             acceleration_weight: 1e-3,
             jerk_weight: 0.003125,
             horizon_decay_s: 2.0,
-            prediction_decay_s: 0.8928571428571429,
-            trend_horizon_s: 0.27999999999999997,
-            trend_filter_s: 0.05,
-            jump_jerk_m_s3: 10.0,
-            steady_jerk_m_s3: 0.3,
-            steady_hold_s: 0.025510204081632657,
+            prediction: PredictionParams::default(),
             tilt_rate_limit_rad_s: 3f64.to_radians(),
             leg_margin_m: 0.03,
             leg_speed_max_m_s: 0.5,
@@ -163,20 +146,6 @@ impl Default for MpcParams {
             time_budget_s: 5e-3,
             stale_plan_s: 0.25,
             solver: QpSolverKind::Clarabel,
-        }
-    }
-}
-
-impl MpcParams {
-    /// The prediction's part of the tuning.
-    pub fn prediction(&self) -> PredictionParams {
-        PredictionParams {
-            decay_s: self.prediction_decay_s,
-            trend_horizon_s: self.trend_horizon_s,
-            trend_filter_s: self.trend_filter_s,
-            jump_jerk_m_s3: self.jump_jerk_m_s3,
-            steady_jerk_m_s3: self.steady_jerk_m_s3,
-            steady_hold_s: self.steady_hold_s,
         }
     }
 }
@@ -378,7 +347,7 @@ impl MpcCueing {
             washout: ClassicalWashout::new(fallback, h_s),
             fallbacks: 0,
             washout_steps: 0,
-            prediction: Prediction::new(params.prediction(), h_s),
+            prediction: Prediction::new(params.prediction, h_s),
             head_m: Vector3::zeros(),
         })
     }
@@ -466,16 +435,12 @@ impl MpcCueing {
         let h = self.h_s;
         let lim = self.params.tilt_rate_limit_rad_s;
         let age_s = self.plan_age as f64 * h;
-        let (accel, fallback, washout, iterations) = match solved {
+        let (mut accel, fallback, washout, iterations) = match solved {
             Some((a, it)) if elapsed <= self.params.time_budget_s => (a, false, false, it),
             other if self.plan_solved && age_s < self.params.stale_plan_s - 1e-9 => {
                 // on along the last plan, which was feasible and is what the
-                // MPC was doing; the tilt's rate limit kept exactly
-                let mut a = self.planned_accel(age_s);
-                for d in [3, 4] {
-                    let v = self.velocity[d];
-                    a[d] = a[d].clamp((-lim - v) / h, (lim - v) / h);
-                }
+                // MPC was doing
+                let a = self.planned_accel(age_s);
                 (a, true, false, other.map_or(0, |(_, it)| it))
             }
             other => {
@@ -493,17 +458,17 @@ impl MpcCueing {
                     let most = if d < 3 { 1.0 } else { 0.1 };
                     pull[d] = pull[d].clamp(-most, most);
                 }
-                let mut a = acc + pull;
-                // the pull keeps the tilt's rate limit too
-                for d in [3, 4] {
-                    let v = self.velocity[d];
-                    a[d] = a[d].clamp((-lim - v) / h, (lim - v) / h);
-                }
-                (a, true, true, other.map_or(0, |(_, it)| it))
+                (acc + pull, true, true, other.map_or(0, |(_, it)| it))
             }
         };
         if fallback {
             self.fallbacks += 1;
+            // along the plan or onto the washout, the tilt's rate limit
+            // kept exactly
+            for d in [3, 4] {
+                let v = self.velocity[d];
+                accel[d] = accel[d].clamp((-lim - v) / h, (lim - v) / h);
+            }
         }
         if washout {
             self.washout_steps += 1;

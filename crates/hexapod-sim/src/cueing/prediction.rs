@@ -38,9 +38,17 @@ pub struct PredictionParams {
 }
 
 impl Default for PredictionParams {
-    /// The MPC's tuning (`docs/motion-cueing.md`).
+    /// The MPC's tuning, found with the rest of it by `cargo run --release
+    /// -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`).
     fn default() -> Self {
-        super::mpc::MpcParams::default().prediction()
+        Self {
+            decay_s: 0.8928571428571429,
+            trend_horizon_s: 0.27999999999999997,
+            trend_filter_s: 0.05,
+            jump_jerk_m_s3: 10.0,
+            steady_jerk_m_s3: 0.3,
+            steady_hold_s: 0.025510204081632657,
+        }
     }
 }
 

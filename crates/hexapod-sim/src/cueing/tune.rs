@@ -410,13 +410,19 @@ pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 11] = [
     knob("velocity_weight", 0.1, 1000.0, |p| &mut p.velocity_weight),
     knob("horizon_decay_s", 0.05, 5.0, |p| &mut p.horizon_decay_s),
     knob("prediction_decay_s", 0.1, 100.0, |p| {
-        &mut p.prediction_decay_s
+        &mut p.prediction.decay_s
     }),
     knob("rate_weight", 1e-5, 1.0, |p| &mut p.rate_weight),
     knob("yaw_rate_weight", 1e-3, 10.0, |p| &mut p.yaw_rate_weight),
-    knob("trend_horizon_s", 0.01, 2.0, |p| &mut p.trend_horizon_s),
-    knob("steady_jerk_m_s3", 0.01, 5.0, |p| &mut p.steady_jerk_m_s3),
-    knob("steady_hold_s", 0.01, 5.0, |p| &mut p.steady_hold_s),
+    knob("trend_horizon_s", 0.01, 2.0, |p| {
+        &mut p.prediction.trend_horizon_s
+    }),
+    knob("steady_jerk_m_s3", 0.01, 5.0, |p| {
+        &mut p.prediction.steady_jerk_m_s3
+    }),
+    knob("steady_hold_s", 0.01, 5.0, |p| {
+        &mut p.prediction.steady_hold_s
+    }),
 ];
 
 /// The MPC `params` on every case, its solves given all the time they

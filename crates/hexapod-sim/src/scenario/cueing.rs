@@ -217,16 +217,13 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
     )?;
     p.jerk_weight = non_neg("jerk_weight", f.jerk_weight, p.jerk_weight)?;
     p.horizon_decay_s = pos("horizon_decay_s", f.horizon_decay_s, p.horizon_decay_s)?;
-    if let Some(v) = f.prediction_decay_s {
-        p.prediction_decay_s = ck.positive(&k("prediction_decay_s"), v)?;
-    }
-    p.trend_horizon_s = non_neg("trend_horizon_s", f.trend_horizon_s, p.trend_horizon_s)?;
-    p.trend_filter_s = non_neg("trend_filter_s", f.trend_filter_s, p.trend_filter_s)?;
-    p.jump_jerk_m_s3 = pos("jump_jerk_m_s3", f.jump_jerk_m_s3, p.jump_jerk_m_s3)?;
-    p.steady_jerk_m_s3 = non_neg("steady_jerk_m_s3", f.steady_jerk_m_s3, p.steady_jerk_m_s3)?;
-    if let Some(v) = f.steady_hold_s {
-        p.steady_hold_s = ck.positive(&k("steady_hold_s"), v)?;
-    }
+    let q = &mut p.prediction;
+    q.decay_s = pos("prediction_decay_s", f.prediction_decay_s, q.decay_s)?;
+    q.trend_horizon_s = non_neg("trend_horizon_s", f.trend_horizon_s, q.trend_horizon_s)?;
+    q.trend_filter_s = non_neg("trend_filter_s", f.trend_filter_s, q.trend_filter_s)?;
+    q.jump_jerk_m_s3 = pos("jump_jerk_m_s3", f.jump_jerk_m_s3, q.jump_jerk_m_s3)?;
+    q.steady_jerk_m_s3 = non_neg("steady_jerk_m_s3", f.steady_jerk_m_s3, q.steady_jerk_m_s3)?;
+    q.steady_hold_s = pos("steady_hold_s", f.steady_hold_s, q.steady_hold_s)?;
     p.tilt_rate_limit_rad_s = pos(
         "tilt_rate_limit_deg_s",
         f.tilt_rate_limit_deg_s,
