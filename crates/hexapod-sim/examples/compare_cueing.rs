@@ -82,6 +82,8 @@ fn main() {
                 "blocks" => params.blocks = v as usize,
                 "force_scale" => params.force_scale = v,
                 "jerk_weight" => params.jerk_weight = v,
+                "false_cue_weight" => params.false_cue_weight = v,
+                "slack_weight" => params.slack_weight = v,
                 "max_iterations" => params.max_iterations = v as u32,
                 "time_budget_s" => params.time_budget_s = v,
                 "stale_plan_s" => params.stale_plan_s = v,
@@ -127,6 +129,15 @@ fn main() {
         );
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let false_cues = |e: &hexapod_sim::cueing::tune::Evaluation| {
+        e.cases.iter().map(|j| j.false_cue_time_s).sum::<f64>()
+    };
+    println!(
+        "false cues {:.2} / {:.2} s ({:.3})",
+        false_cues(&mpc),
+        false_cues(&washout),
+        false_cues(&mpc) / false_cues(&washout)
+    );
     let mut t = mpc.step_times_s.clone();
     t.sort_by(f64::total_cmp);
     let p99 = t[(0.99 * (t.len() - 1) as f64).round() as usize];

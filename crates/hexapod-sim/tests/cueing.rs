@@ -382,6 +382,7 @@ fn a_bad_second_cueing_table_is_named() {
         ("jump_jerk_m_s3", "0.0"),
         ("steady_hold_s", "-1.0"),
         ("trend_horizon_s", "nan"),
+        ("false_cue_weight", "-1.0"),
     ] {
         let text = TWO_LAWS.replace("time_budget_s = 10.0", &format!("{key} = {value}"));
         let e =
@@ -392,14 +393,18 @@ fn a_bad_second_cueing_table_is_named() {
     }
     let text = TWO_LAWS.replace(
         "time_budget_s = 10.0",
-        "time_budget_s = 10.0\ntrend_horizon_s = 0.5\nstale_plan_s = 0.1",
+        "time_budget_s = 10.0\ntrend_horizon_s = 0.5\nstale_plan_s = 0.1\nfalse_cue_weight = 0",
     );
     let s = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .expect("the prediction's and the fall-back's keys are read");
     let mpc = s.cueings[1].mpc.expect("the MPC's tuning");
     assert_eq!(
-        (mpc.prediction.trend_horizon_s, mpc.stale_plan_s),
-        (0.5, 0.1)
+        (
+            mpc.prediction.trend_horizon_s,
+            mpc.stale_plan_s,
+            mpc.false_cue_weight
+        ),
+        (0.5, 0.1, 0.0)
     );
     let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"mpc\"\nhead_m = [9.0, 0.0, 0.0]");
     let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
@@ -411,4 +416,22 @@ fn a_bad_second_cueing_table_is_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("cueing[1].label"), "{e}");
+}
+
+/// OSQP does not hold the false-cue price: a scenario that asks for both
+/// is refused by name, and runs with the price off.
+#[cfg(feature = "osqp")]
+#[test]
+fn osqp_is_refused_with_false_cues_priced() {
+    let text = TWO_LAWS.replace("time_budget_s = 10.0", "solver = \"osqp\"");
+    let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cueing[1].mpc.false_cue_weight"), "{e}");
+    let text = TWO_LAWS.replace(
+        "time_budget_s = 10.0",
+        "solver = \"osqp\"\nfalse_cue_weight = 0",
+    );
+    hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .expect("OSQP without the false-cue price");
 }

@@ -14,6 +14,11 @@
 //! Each actuator must be able to stop before its limit at `a_max`,
 //! `v² ≤ 2·a_max·(q_max − q)` (linearised about the planned speed), and the
 //! stroke and stopping constraints are soft (one slack per block, costed).
+//! So is the absence of false cues: at each block's end the perceived
+//! surge and sway may pass their thresholds only the way the vehicle's
+//! predicted perception does (an exact penalty, priced per second and per
+//! threshold): without it the plan winds up, running the platform the
+//! wrong way first to gain travel for a long cue the prediction holds.
 //! The vehicle's future force is predicted (`prediction`) from its
 //! present value and trend, decaying toward 1 g, or held once it has been
 //! steady.
@@ -45,19 +50,24 @@ use super::washout::{ClassicalWashout, Cue, WashoutParams};
 pub const MAX_BLOCKS: usize = 12;
 /// Unknowns per block: the pose and velocity at its end (the block's
 /// accelerations are their difference over its length), the otoliths'
-/// states there (3 × 2), a slack.
-const PER_BLOCK: usize = 19;
+/// states there (3 × 2), the actuators' slack, the false cue's slack.
+const PER_BLOCK: usize = 20;
 /// Where each unknown sits in its block.
 const P: usize = 0;
 const V: usize = 6;
 const XO: usize = 12;
 const SLACK: usize = 18;
+const FALSE: usize = 19;
 /// Equalities per block: the pose (6), the otoliths (6).
 const EQ_PER_BLOCK: usize = 12;
 /// Inequalities per block: six stroke and six stopping (toward the nearer
 /// end), six leg-speed (the way the plan moves), four tilt-rate, one slack
-/// sign.
-const INEQ_PER_BLOCK: usize = 23;
+/// sign, four false-cue (surge and sway, either way) and their slack's sign.
+const INEQ_PER_BLOCK: usize = 28;
+/// The share of a threshold of perception the plan keeps a perceived
+/// force inside where it would be a false cue beyond: the plan's
+/// perception is linearised and seen only at block ends.
+const FALSE_CUE_BAND: f64 = 0.8;
 /// The most terms of one linear expression.
 const TERMS: usize = 24;
 
@@ -92,6 +102,12 @@ pub struct MpcParams {
     /// (the first from the one applied last) [s⁴/m²]: what keeps the plan
     /// from chattering from step to step.
     pub jerk_weight: f64,
+    /// Cost per second of the perceived surge or sway force pointing the
+    /// wrong way above its threshold (the other way than the vehicle's
+    /// predicted perception, or either way where that is below threshold),
+    /// per threshold of excess: a soft constraint at each block's end
+    /// (0: none).
+    pub false_cue_weight: f64,
     /// How fast the weights fade along the horizon (`exp(−t/τ)`) [s].
     pub horizon_decay_s: f64,
     /// How the vehicle's force and rate over the horizon are predicted.
@@ -129,12 +145,13 @@ impl Default for MpcParams {
             force_scale: 1.0,
             force_weight: 1.0,
             rate_weight: 0.00017857142857142857,
-            yaw_rate_weight: 1.5,
+            yaw_rate_weight: 6.0,
             position_weight: 0.1,
-            angle_weight: 142.85714285714286,
+            angle_weight: 124.22360248447207,
             velocity_weight: 34.78260869565218,
             acceleration_weight: 1e-3,
             jerk_weight: 0.003125,
+            false_cue_weight: 100.0,
             horizon_decay_s: 2.0,
             prediction: PredictionParams::default(),
             tilt_rate_limit_rad_s: 3f64.to_radians(),
@@ -654,7 +671,31 @@ impl MpcCueing {
                     y.push(base + XO + 2 * k + s_, c[s_]);
                 }
                 let w = p.force_weight * wj / (force_th[k] * force_th[k]);
-                add_square(&mut self.qp, &y, c.dot(&xo_v[k]), w);
+                let felt_v = c.dot(&xo_v[k]);
+                add_square(&mut self.qp, &y, felt_v, w);
+                if k < 2 {
+                    // no false cue: above threshold only the vehicle's
+                    // way, in units of the threshold; a side the vehicle's
+                    // perception leaves free keeps its row, all zeros
+                    let th = force_th[k];
+                    let band = FALSE_CUE_BAND * th;
+                    let row = eq_rows + INEQ_PER_BLOCK * j + 23 + 2 * k;
+                    for (r, (sign, free)) in [(1.0, felt_v > th), (-1.0, felt_v < -th)]
+                        .into_iter()
+                        .enumerate()
+                    {
+                        // sign·y − band ≤ slack
+                        let mut side = if free {
+                            scaled(&y, 0.0)
+                        } else {
+                            let mut l = scaled(&y, sign / band);
+                            l.c -= 1.0;
+                            l
+                        };
+                        side.push(base + FALSE, -1.0);
+                        put_row(&mut self.qp, row + r, &side);
+                    }
+                }
                 // the canals pass a rate over the horizon's seconds at their
                 // high-frequency gain: the rate itself is costed
                 let rw = if k == 2 {
@@ -693,6 +734,14 @@ impl MpcCueing {
                 p.slack_weight,
             );
             self.qp.q[base + SLACK] += p.slack_weight;
+            let wf = p.false_cue_weight * wj;
+            add_square(&mut self.qp, &Lin::var(base + FALSE, 1.0), 0.0, wf);
+            self.qp.q[base + FALSE] += wf;
+            put_row(
+                &mut self.qp,
+                eq_rows + INEQ_PER_BLOCK * j + 27,
+                &Lin::var(base + FALSE, -1.0),
+            );
 
             // the nominal state at the block's end; the warm start
             pose_n += vel_n * tau + a_n * (tau * tau / 2.0);
@@ -707,6 +756,7 @@ impl MpcCueing {
                 }
             }
             self.warm[base + SLACK] = 0.0;
+            self.warm[base + FALSE] = 0.0;
 
             // the legs at the block's end, linearised about the plan
             let q_bar = self.legs_at(&pose_n)?;
@@ -806,6 +856,13 @@ fn add_square(qp: &mut Qp, lin: &Lin, target: f64, w: f64) {
             qp.p.add(ia.min(ib), ia.max(ib), v);
         }
     }
+}
+
+/// `s·lin`.
+fn scaled(lin: &Lin, s: f64) -> Lin {
+    let mut l = Lin::constant(0.0);
+    l.add(s, lin);
+    l
 }
 
 /// Row `row` of the constraints: `lin = 0` (an equality row) or `lin ≤ 0`.

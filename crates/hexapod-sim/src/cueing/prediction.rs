@@ -42,8 +42,8 @@ impl Default for PredictionParams {
     /// -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`).
     fn default() -> Self {
         Self {
-            decay_s: 0.8928571428571429,
-            trend_horizon_s: 0.27999999999999997,
+            decay_s: 1.1808035714285712,
+            trend_horizon_s: 0.42584499999999986,
             trend_filter_s: 0.05,
             jump_jerk_m_s3: 10.0,
             steady_jerk_m_s3: 0.3,

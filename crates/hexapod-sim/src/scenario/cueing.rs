@@ -216,6 +216,7 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
         p.acceleration_weight,
     )?;
     p.jerk_weight = non_neg("jerk_weight", f.jerk_weight, p.jerk_weight)?;
+    p.false_cue_weight = non_neg("false_cue_weight", f.false_cue_weight, p.false_cue_weight)?;
     p.horizon_decay_s = pos("horizon_decay_s", f.horizon_decay_s, p.horizon_decay_s)?;
     let q = &mut p.prediction;
     q.decay_s = pos("prediction_decay_s", f.prediction_decay_s, q.decay_s)?;
@@ -265,6 +266,15 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
                 "a solver in this build (\"osqp\" needs hexapod built with the `osqp` feature)",
             ));
         }
+    }
+    // OSQP's ADMM does not hold the exact penalty of the false cues: with
+    // it, plans left the legs' strokes (docs/motion-cueing.md)
+    if p.solver == QpSolverKind::Osqp && p.false_cue_weight > 0.0 {
+        return Err(ck.invalid(
+            &k("false_cue_weight"),
+            p.false_cue_weight,
+            "0 with \"osqp\" (OSQP does not hold the false-cue price; use \"clarabel\" to price false cues)",
+        ));
     }
     Ok(p)
 }

@@ -216,6 +216,8 @@ pub struct MpcFile {
     pub acceleration_weight: Option<f64>,
     /// Weight of the acceleration's change from block to block.
     pub jerk_weight: Option<f64>,
+    /// Cost of a perceived surge or sway force pointing the wrong way.
+    pub false_cue_weight: Option<f64>,
     /// How fast the weights fade along the horizon [s].
     pub horizon_decay_s: Option<f64>,
     /// Time constant of the predicted vehicle motion's decay to rest [s].
