@@ -3,7 +3,8 @@
 //! no plant): `cargo run --release -p hexapod-sim --example compare_cueing`
 //! prints each signal's figures, the MPC's ratios to the washout's and
 //! the MPC's step times (`docs/motion-cueing.md`). Add `--features osqp`
-//! and the argument `osqp` to solve with OSQP instead of Clarabel;
+//! and the argument `osqp` to solve with OSQP instead of Clarabel (false
+//! cues unpriced, which OSQP does not hold);
 //! `knob=value` sets a knob of `MpcParams`; `overruns=s outage_steps=n`
 //! gives up the solves of outages of `n` steps starting at random (a fixed
 //! seed) with probability `s/n` per step — about a share `s` of the steps —
@@ -60,7 +61,9 @@ fn main() {
     let (mut share, mut outage_steps) = (0.0, 1);
     for arg in std::env::args().skip(1) {
         if arg == "osqp" {
+            // OSQP does not hold the false-cue price (`MpcError`)
             params.solver = QpSolverKind::Osqp;
+            params.false_cue_weight = 0.0;
         } else if let Some((k, v)) = arg.split_once('=') {
             let v: f64 = v.parse().expect("a number");
             match k {

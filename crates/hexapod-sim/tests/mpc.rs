@@ -225,21 +225,20 @@ fn through_overruns_the_platform_goes_on_along_its_last_plan_without_a_jolt() {
         // the largest change of acceleration from one step to the next
         // around the overruns, and the largest departure from the
         // uninterrupted accelerations
-        let change = |k: usize| (accel[k] - accel[k - 1]).norm();
-        let jolt = (26..60).map(change).fold(0.0, f64::max);
-        // and over the whole run, the step's onset with it
-        let onset = (1..80).map(change).fold(0.0, f64::max);
-        (accel, jolt, fallbacks, washout, onset)
+        let jolt = (26..60)
+            .map(|k| (accel[k] - accel[k - 1]).norm())
+            .fold(0.0, f64::max);
+        (accel, jolt, fallbacks, washout)
     };
-    let (reference, jolt_ref, f_ref, _, onset_ref) = run(params(), false);
+    let (reference, jolt_ref, f_ref, _) = run(params(), false);
     assert_eq!(f_ref, 0);
-    let (followed, jolt, fallbacks, washout, _) = run(params(), true);
+    let (followed, jolt, fallbacks, washout) = run(params(), true);
     assert_eq!((fallbacks, washout), (15, 0));
     let departure = (30..45)
         .map(|k| (followed[k] - reference[k]).norm())
         .fold(0.0, f64::max);
     // cause removed: no plan may be followed, the washout takes the steps
-    let (by_washout, jolt_washout, fallbacks, washout, _) = run(
+    let (by_washout, jolt_washout, fallbacks, washout) = run(
         MpcParams {
             stale_plan_s: 0.0,
             ..params()
@@ -249,12 +248,12 @@ fn through_overruns_the_platform_goes_on_along_its_last_plan_without_a_jolt() {
     assert_eq!((fallbacks, washout), (15, 15));
     // measured: 0.17 m/s² uninterrupted, 0.37 along the plan (at the
     // first fresh solve: the stale plan kept its perception inside the
-    // false-cue band at its old block ends only), 2.4 by the washout, 5.4
-    // at the step's onset; 0.29 from the uninterrupted accelerations (0.11 before
-    // false cues were priced), against 0.66 by the washout
+    // false-cue band at its old block ends only), 2.4 by the washout; 0.29
+    // from the uninterrupted accelerations (0.11 before false cues were
+    // priced), against 0.66 by the washout
     assert!(
         jolt < 2.5 * jolt_ref,
-        "{jolt} against {jolt_ref} uninterrupted, {onset_ref} at the onset"
+        "{jolt} against {jolt_ref} uninterrupted"
     );
     assert!(
         jolt_washout > 4.0 * jolt,
@@ -310,4 +309,28 @@ fn a_braking_onset_is_never_felt_the_wrong_way_once_false_cues_are_priced() {
     assert!(priced <= FORCE_THRESHOLD_M_S2[0], "{priced} m/s² forward");
     assert!(free > 0.5, "{free} m/s² forward");
     assert!(forward > 0.3, "the wind-up: {forward} m forward");
+}
+
+/// OSQP does not hold the false-cue price: the MPC refuses the pair, and
+/// takes OSQP with the price off.
+#[test]
+fn osqp_is_refused_with_false_cues_priced() {
+    use hexapod_sim::cueing::mpc::MpcError;
+    let m = model();
+    let osqp = MpcParams {
+        solver: QpSolverKind::Osqp,
+        ..params()
+    };
+    let e = MpcCueing::new(&m, osqp, WashoutParams::default(), H).unwrap_err();
+    assert_eq!(e, MpcError::FalseCuesWithOsqp(osqp.false_cue_weight));
+    let unpriced = MpcParams {
+        false_cue_weight: 0.0,
+        ..osqp
+    };
+    let made = MpcCueing::new(&m, unpriced, WashoutParams::default(), H);
+    if QpSolverKind::Osqp.available() {
+        assert!(made.is_ok());
+    } else {
+        assert_eq!(made.unwrap_err(), MpcError::SolverMissing("osqp"));
+    }
 }

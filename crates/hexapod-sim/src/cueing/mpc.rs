@@ -64,6 +64,14 @@ const EQ_PER_BLOCK: usize = 12;
 /// end), six leg-speed (the way the plan moves), four tilt-rate, one slack
 /// sign, four false-cue (surge and sway, either way) and their slack's sign.
 const INEQ_PER_BLOCK: usize = 28;
+/// Where each kind of inequality sits in its block's rows.
+const STROKE_ROWS: usize = 0;
+const STOP_ROWS: usize = 6;
+const SPEED_ROWS: usize = 12;
+const TILT_ROWS: usize = 18;
+const SLACK_ROW: usize = 22;
+const FALSE_ROWS: usize = 23;
+const FALSE_ROW: usize = 27;
 /// The share of a threshold of perception the plan keeps a perceived
 /// force inside where it would be a false cue beyond: the plan's
 /// perception is linearised and seen only at block ends.
@@ -278,6 +286,9 @@ pub enum MpcError {
     /// Too many or too few blocks.
     #[error("{0} blocks: expected 2 to {MAX_BLOCKS}")]
     Blocks(usize),
+    /// OSQP asked to price false cues, which it does not hold.
+    #[error("false cues priced ({0}) with OSQP: its ADMM does not hold the price (plans left the legs' strokes); set false_cue_weight = 0 or use Clarabel")]
+    FalseCuesWithOsqp(f64),
     /// A horizon shorter than the blocks can fill.
     #[error("a horizon of {0} s: expected at least 2 s and more than the blocks' first steps")]
     Horizon(f64),
@@ -299,6 +310,9 @@ impl MpcCueing {
         if params.horizon_s.is_nan() || params.horizon_s < 2.0 || params.horizon_s <= m as f64 * h_s
         {
             return Err(MpcError::Horizon(params.horizon_s));
+        }
+        if params.solver == QpSolverKind::Osqp && params.false_cue_weight > 0.0 {
+            return Err(MpcError::FalseCuesWithOsqp(params.false_cue_weight));
         }
         let solver = solver(
             params.solver,
@@ -572,6 +586,7 @@ impl MpcCueing {
             let (tm, te) = (self.start[j] + tau / 2.0, self.start[j] + tau);
             let wj = tau * (-te / p.horizon_decay_s).exp();
             let base = PER_BLOCK * j;
+            let row0 = eq_rows + INEQ_PER_BLOCK * j;
             // a value at the block's start: the state now, or the last block's unknown
             let start = |l: &mut Lin, offset: usize, now: f64, coefficient: f64| {
                 if j == 0 {
@@ -679,7 +694,7 @@ impl MpcCueing {
                     // perception leaves free keeps its row, all zeros
                     let th = force_th[k];
                     let band = FALSE_CUE_BAND * th;
-                    let row = eq_rows + INEQ_PER_BLOCK * j + 23 + 2 * k;
+                    let row = row0 + FALSE_ROWS + 2 * k;
                     for (r, (sign, free)) in [(1.0, felt_v > th), (-1.0, felt_v < -th)]
                         .into_iter()
                         .enumerate()
@@ -727,21 +742,9 @@ impl MpcCueing {
                 add_square(&mut self.qp, &change, 0.0, p.jerk_weight);
             }
             accel_before = accel;
-            add_square(
-                &mut self.qp,
-                &Lin::var(base + SLACK, 1.0),
-                0.0,
-                p.slack_weight,
-            );
-            self.qp.q[base + SLACK] += p.slack_weight;
+            add_slack(&mut self.qp, base + SLACK, row0 + SLACK_ROW, p.slack_weight);
             let wf = p.false_cue_weight * wj;
-            add_square(&mut self.qp, &Lin::var(base + FALSE, 1.0), 0.0, wf);
-            self.qp.q[base + FALSE] += wf;
-            put_row(
-                &mut self.qp,
-                eq_rows + INEQ_PER_BLOCK * j + 27,
-                &Lin::var(base + FALSE, -1.0),
-            );
+            add_slack(&mut self.qp, base + FALSE, row0 + FALSE_ROW, wf);
 
             // the nominal state at the block's end; the warm start
             pose_n += vel_n * tau + a_n * (tau * tau / 2.0);
@@ -770,7 +773,6 @@ impl MpcCueing {
                     jac[i][d] = (qa[i] - qb[i]) / (2.0 * eps);
                 }
             }
-            let row0 = eq_rows + INEQ_PER_BLOCK * j;
             let slack = Lin::var(base + SLACK, -1.0);
             for i in 0..6 {
                 let mut q = Lin::constant(q_bar[i]);
@@ -793,7 +795,7 @@ impl MpcCueing {
                     row.c += qmin[i];
                 }
                 row.add(1.0, &slack);
-                put_row(&mut self.qp, row0 + i, &row);
+                put_row(&mut self.qp, row0 + STROKE_ROWS + i, &row);
                 // v² ≤ 2a(q_max − q) toward the upper end, 2a(q − q_min) toward
                 // the lower, v² linearised about the planned speed
                 let a = p.leg_brake_m_s2;
@@ -807,20 +809,19 @@ impl MpcCueing {
                     stop.c += 2.0 * a * qmin[i];
                 }
                 stop.add(1.0, &slack);
-                put_row(&mut self.qp, row0 + 6 + i, &stop);
+                put_row(&mut self.qp, row0 + STOP_ROWS + i, &stop);
                 // the speed toward the way the plan moves
                 let mut speed = Lin::constant(-p.leg_speed_max_m_s);
                 speed.add(if v_bar >= 0.0 { 1.0 } else { -1.0 }, &v);
-                put_row(&mut self.qp, row0 + 12 + i, &speed);
+                put_row(&mut self.qp, row0 + SPEED_ROWS + i, &speed);
             }
             for (r_, d) in [3usize, 4].iter().enumerate() {
                 for (s_, sign) in [1.0, -1.0].iter().enumerate() {
                     let mut tilt = Lin::var(base + V + d, *sign);
                     tilt.c = -p.tilt_rate_limit_rad_s;
-                    put_row(&mut self.qp, row0 + 18 + 2 * r_ + s_, &tilt);
+                    put_row(&mut self.qp, row0 + TILT_ROWS + 2 * r_ + s_, &tilt);
                 }
             }
-            put_row(&mut self.qp, row0 + 22, &slack);
         }
         self.qp.p.finish();
         self.qp.g.finish();
@@ -856,6 +857,14 @@ fn add_square(qp: &mut Qp, lin: &Lin, target: f64, w: f64) {
             qp.p.add(ia.min(ib), ia.max(ib), v);
         }
     }
+}
+
+/// A slack `z[index] ≥ 0` (its sign in row `row`) priced `w` per unit
+/// and per unit squared: linear, an exact penalty.
+fn add_slack(qp: &mut Qp, index: usize, row: usize, w: f64) {
+    add_square(qp, &Lin::var(index, 1.0), 0.0, w);
+    qp.q[index] += w;
+    put_row(qp, row, &Lin::var(index, -1.0));
 }
 
 /// `s·lin`.

@@ -267,8 +267,8 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
             ));
         }
     }
-    // OSQP's ADMM does not hold the exact penalty of the false cues: with
-    // it, plans left the legs' strokes (docs/motion-cueing.md)
+    // named here, by its key, before the MPC would refuse it
+    // (`MpcError::FalseCuesWithOsqp`)
     if p.solver == QpSolverKind::Osqp && p.false_cue_weight > 0.0 {
         return Err(ck.invalid(
             &k("false_cue_weight"),
