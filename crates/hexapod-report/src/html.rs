@@ -99,11 +99,11 @@ pub fn index(
         h.push_str(&table::html_table(&faults, escape));
     }
     if !cueing.is_empty() {
-        h.push_str("<h2 id=\"cueing\">Motion cueing</h2>\n<p>What a pilot would perceive on the platform against the vehicle, through the vestibular model (docs/motion-cueing.md); each run's plot cueing.svg shows both per axis.</p>\n");
+        h.push_str("<h2 id=\"cueing\">Motion cueing</h2>\n<p>What a pilot would perceive on the platform against the vehicle, through the vestibular model (docs/motion-cueing.md); each run's plot cueing.svg shows both per axis. The clairvoyant reference knows the vehicle's whole motion and is planned before the run (its step's maximum is that planning): not a law a simulator can run, but what the platform could do at best under the same limits, for a law that cannot move before the vehicle does.</p>\n");
         h.push_str(&table::html_table(&cueing, escape));
         let ratios = table::cueing_ratios(runs);
         if !ratios.is_empty() {
-            h.push_str("<p>The optimal washout and the model-predictive cueing against the classical washout, signal by signal (below 1: theirs is smaller).</p>\n");
+            h.push_str("<p>The optimal washout, the model-predictive cueing and the clairvoyant reference against the classical washout, signal by signal (below 1: theirs is smaller).</p>\n");
             h.push_str(&table::html_table(&ratios, escape));
         }
     }

@@ -102,12 +102,12 @@ pub fn index(
     }
     let cueing = table::cueing(runs);
     if !cueing.is_empty() {
-        md.push_str("## Motion cueing\n\n");
+        md.push_str("## Motion cueing\n\nThe clairvoyant reference knows the vehicle's whole motion and is planned before the run (its step's maximum is that planning): not a law a simulator can run, but what the platform could do at best under the same limits, for a law that cannot move before the vehicle does.\n\n");
         md.push_str(&cueing.join("\n"));
         md.push_str("\n\n");
         let ratios = table::cueing_ratios(runs);
         if !ratios.is_empty() {
-            md.push_str("The optimal washout and the model-predictive cueing against the classical washout (below 1: theirs is smaller):\n\n");
+            md.push_str("The optimal washout, the model-predictive cueing and the clairvoyant reference against the classical washout (below 1: theirs is smaller):\n\n");
             md.push_str(&ratios.join("\n"));
             md.push_str("\n\n");
         }

@@ -413,13 +413,17 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
     out
 }
 
-/// The optimal washout and the MPC against the classical washout on each
-/// scenario that runs them (runs labelled `"optimal washout"`, `"mpc"`
-/// and `"classical washout"`): the ratios of their perceived-force RMS
-/// and peak errors and of their false-cue times, and the means over the
-/// scenarios.
+/// The optimal washout, the MPC and the clairvoyant reference against the
+/// classical washout on each scenario that runs them (runs labelled
+/// `"optimal washout"`, `"mpc"`, `"clairvoyant"` and `"classical
+/// washout"`): the ratios of their perceived-force RMS and peak errors and
+/// of their false-cue times, and the means over the scenarios.
 pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
-    const LAWS: [(&str, &str); 2] = [("optimal washout", "optimal"), ("mpc", "MPC")];
+    const LAWS: [(&str, &str); 3] = [
+        ("optimal washout", "optimal"),
+        ("mpc", "MPC"),
+        ("clairvoyant", "clairvoyant"),
+    ];
     const KEYS: [(&str, &str); 3] = [
         (
             "perceived_force_rms_error_m_s2",

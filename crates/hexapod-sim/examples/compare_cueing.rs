@@ -90,6 +90,7 @@ fn main() {
                 "max_iterations" => params.max_iterations = v as u32,
                 "time_budget_s" => params.time_budget_s = v,
                 "stale_plan_s" => params.stale_plan_s = v,
+                "leg_margin_m" => params.leg_margin_m = v,
                 "overruns" => share = v,
                 "outage_steps" => outage_steps = (v as usize).max(1),
                 other => panic!("unknown knob {other}"),

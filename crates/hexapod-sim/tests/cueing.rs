@@ -364,6 +364,32 @@ fn each_cueing_table_is_a_run_labelled_by_its_law() {
     assert!(delay(m) < delay(w), "{} vs {}", delay(m), delay(w));
 }
 
+/// The clairvoyant reference runs as a law of a scenario: through the
+/// plant like the others, its cue nearer the vehicle's than the washout's,
+/// its planning counted as its first step's time.
+#[test]
+fn the_clairvoyant_reference_runs_as_a_scenario_law() {
+    let text = TWO_LAWS
+        .replace("law = \"mpc\"", "law = \"clairvoyant\"")
+        .replace("[cueing.mpc]\ntime_budget_s = 10.0\n", "");
+    let s = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .unwrap();
+    let runs = common::run_all(&s);
+    let (w, c) = (
+        common::find(&runs, "classical washout"),
+        common::find(&runs, "clairvoyant"),
+    );
+    assert!(c.summary.stopped.is_none());
+    let rms = |r: &common::Run| common::figure(r, "cueing", "perceived_force_rms_error_m_s2");
+    assert!(rms(c) < 0.8 * rms(w), "{} vs {}", rms(c), rms(w));
+    // the plan (of 3 s) takes longer than any step of playing it back
+    let run = s.for_run(&s.controllers[1]).unwrap();
+    let spec = run.cueing.as_ref().unwrap();
+    let (first, rest) = spec.step_times_s.split_first().unwrap();
+    assert!(rest.iter().all(|t| t < first), "{first} s planning");
+    assert!(common::figure(c, "cueing", "leg_margin_min_m") > 0.010);
+}
+
 /// A second table's mistakes name it: `cueing[1]`.
 #[test]
 fn a_bad_second_cueing_table_is_named() {
@@ -371,7 +397,10 @@ fn a_bad_second_cueing_table_is_named() {
     let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("cueing[1].law") && e.contains("\"mpc\""), "{e}");
+    assert!(
+        e.contains("cueing[1].law") && e.contains("\"mpc\"") && e.contains("\"clairvoyant\""),
+        "{e}"
+    );
     let text = TWO_LAWS.replace("time_budget_s = 10.0", "blocks = 40");
     let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .unwrap_err()

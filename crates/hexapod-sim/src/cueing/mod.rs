@@ -5,12 +5,14 @@
 //! cueing law can be judged by the difference of the two perceptions
 //! (`docs/motion-cueing.md`).
 
+pub mod clairvoyant;
 pub mod judge;
 pub mod lti;
 pub mod mpc;
 pub mod optimal;
 pub mod perception;
 pub mod prediction;
+mod programme;
 pub mod qp;
 pub mod riccati;
 pub mod safety;
@@ -27,6 +29,9 @@ pub enum LawError {
     /// The optimal washout's.
     #[error(transparent)]
     Optimal(#[from] optimal::OptimalError),
+    /// The clairvoyant reference's.
+    #[error(transparent)]
+    Clairvoyant(#[from] clairvoyant::ClairvoyantError),
 }
 
 /// A scenario's cueing: the vehicle's motion, the law and what it did.
@@ -35,7 +40,7 @@ pub struct CueingSpec {
     /// The run's name (the `label` key, else the law's).
     pub label: String,
     /// The law's name, as the scenario gives it (`"classical washout"`,
-    /// `"optimal washout"`, `"mpc"`).
+    /// `"optimal washout"`, `"mpc"`, `"clairvoyant"`).
     pub law: String,
     /// Its rate [Hz].
     pub rate_hz: f64,

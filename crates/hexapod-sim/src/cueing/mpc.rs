@@ -34,15 +34,16 @@
 
 use std::time::Instant;
 
-use hexapod_core::kinematics::inverse_position;
-use hexapod_core::math::so3::euler_rate_matrix;
-use hexapod_core::{Data, Model, Pose};
-use nalgebra::{Matrix3, Rotation3, SVector, Vector3, Vector6};
+use hexapod_core::{Data, Model};
+use nalgebra::{SVector, Vector3, Vector6};
 
 use super::judge::delivered_at;
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::prediction::{Prediction, PredictionParams};
+use super::programme::{
+    add_slack, add_square, legs_linearised, put_row, BlockAt, BlockMotion, Lin, P, V,
+};
 use super::qp::{solver, Qp, QpSolver, QpSolverKind};
 use super::washout::{ClassicalWashout, Cue, WashoutParams};
 
@@ -53,8 +54,6 @@ pub const MAX_BLOCKS: usize = 12;
 /// states there (3 × 2), the actuators' slack, the false cue's slack.
 const PER_BLOCK: usize = 20;
 /// Where each unknown sits in its block.
-const P: usize = 0;
-const V: usize = 6;
 const XO: usize = 12;
 const SLACK: usize = 18;
 const FALSE: usize = 19;
@@ -76,8 +75,6 @@ const FALSE_ROW: usize = 27;
 /// force inside where it would be a false cue beyond: the plan's
 /// perception is linearised and seen only at block ends.
 const FALSE_CUE_BAND: f64 = 0.8;
-/// The most terms of one linear expression.
-const TERMS: usize = 24;
 
 /// The MPC's tuning.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -171,45 +168,6 @@ impl Default for MpcParams {
             time_budget_s: 5e-3,
             stale_plan_s: 0.25,
             solver: QpSolverKind::Clarabel,
-        }
-    }
-}
-
-/// A linear expression of the unknowns, `c + Σ coefficient·z[index]`,
-/// its terms always written (zeros too), so that the programme's pattern
-/// never depends on its numbers.
-#[derive(Clone, Copy)]
-struct Lin {
-    c: f64,
-    terms: [(usize, f64); TERMS],
-    len: usize,
-}
-
-impl Lin {
-    fn constant(c: f64) -> Self {
-        Lin {
-            c,
-            terms: [(0, 0.0); TERMS],
-            len: 0,
-        }
-    }
-
-    fn var(index: usize, coefficient: f64) -> Self {
-        let mut l = Self::constant(0.0);
-        l.push(index, coefficient);
-        l
-    }
-
-    #[inline]
-    fn push(&mut self, index: usize, coefficient: f64) {
-        self.terms[self.len] = (index, coefficient);
-        self.len += 1;
-    }
-
-    fn add(&mut self, s: f64, other: &Lin) {
-        self.c += s * other.c;
-        for &(i, v) in &other.terms[..other.len] {
-            self.push(i, s * v);
         }
     }
 }
@@ -406,17 +364,6 @@ impl MpcCueing {
         self.washout_steps
     }
 
-    /// Leg coordinates at `pose` (from home); `None` where out of reach.
-    fn legs_at(&mut self, pose: &Vector6<f64>) -> Option<[f64; 6]> {
-        let home = self.model.home();
-        let p = Pose::from_rpy(
-            home.position_m + pose.fixed_rows::<3>(0),
-            home.rpy_rad() + pose.fixed_rows::<3>(3),
-        );
-        inverse_position(&self.model, &mut self.data, &p).ok()?;
-        Some(std::array::from_fn(|i| self.data.q_m[i]))
-    }
-
     /// The cue for the vehicle's specific force `force_m_s2` and angular
     /// velocity `rate_rad_s` at the head over the next step.
     pub fn step(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> MpcStep {
@@ -567,8 +514,6 @@ impl MpcCueing {
         );
         let force_th = FORCE_THRESHOLD_M_S2;
         let rate_th = RATE_THRESHOLD_DEG_S.map(f64::to_radians);
-        let eps = 1e-6;
-        let rot = |t: &Vector3<f64>| Rotation3::from_euler_angles(t.x, t.y, t.z);
 
         self.qp.p.begin();
         self.qp.g.begin();
@@ -587,81 +532,23 @@ impl MpcCueing {
             let wj = tau * (-te / p.horizon_decay_s).exp();
             let base = PER_BLOCK * j;
             let row0 = eq_rows + INEQ_PER_BLOCK * j;
-            // a value at the block's start: the state now, or the last block's unknown
-            let start = |l: &mut Lin, offset: usize, now: f64, coefficient: f64| {
-                if j == 0 {
-                    l.c += coefficient * now;
-                } else {
-                    l.push(base - PER_BLOCK + offset, coefficient);
-                }
+            let at = BlockAt {
+                first: j == 0,
+                base,
+                per_block: PER_BLOCK,
             };
             let theta_n = Vector3::from_fn(|k, _| {
                 pose_n[3 + k] + vel_n[3 + k] * tau / 2.0 + a_n[3 + k] * tau * tau / 8.0
             });
-            let acc = a_n.fixed_rows::<3>(0).into_owned();
-            let acc_ang = a_n.fixed_rows::<3>(3).into_owned();
-            let r = rot(&theta_n);
-            // ∂(R·r)/∂θ for the head, and ∂(Rᵀ·v)/∂θ for the force
-            let mut jr = Matrix3::zeros();
-            let mut jt = Matrix3::zeros();
-            let push = acc + rest;
-            for c in 0..3 {
-                let (mut tp, mut tn) = (theta_n, theta_n);
-                tp[c] += eps;
-                tn[c] -= eps;
-                jr.set_column(c, &((rot(&tp) * head - rot(&tn) * head) / (2.0 * eps)));
-                let df = (rot(&tp).transpose() * push - rot(&tn).transpose() * push) / (2.0 * eps);
-                jt.set_column(c, &df);
-            }
-            let rt = r.transpose();
-            let rt_jr = rt * jr;
-            let f_bar = rt * (push + jr * acc_ang);
-            let omega_map = rt * euler_rate_matrix(&theta_n);
-
             // the block's acceleration, (V_end − V_start)/τ; its mid-block
-            // rate and attitude
-            let accel: [Lin; 6] = std::array::from_fn(|d| {
-                let mut l = Lin::var(base + V + d, 1.0 / tau);
-                start(&mut l, V + d, vel0[d], -1.0 / tau);
-                l
-            });
-            let rate_mid: [Lin; 3] = std::array::from_fn(|k| {
-                let mut l = Lin::var(base + V + 3 + k, 0.5);
-                start(&mut l, V + 3 + k, vel0[3 + k], 0.5);
-                l
-            });
-            let theta_mid: [Lin; 3] = std::array::from_fn(|k| {
-                let mut l = Lin::var(base + V + 3 + k, tau / 8.0);
-                start(&mut l, P + 3 + k, pose0[3 + k], 1.0);
-                start(&mut l, V + 3 + k, vel0[3 + k], 3.0 * tau / 8.0);
-                l
-            });
-            // the motion: the pose at the block's end
+            // rate and attitude; the pose at its end
+            let motion = BlockMotion::new(&at, tau, &pose0, &vel0);
+            let accel = motion.accel;
             let mut eq = EQ_PER_BLOCK * j;
-            for d in 0..6 {
-                let mut l = Lin::var(base + P + d, 1.0);
-                l.push(base + V + d, -tau / 2.0);
-                start(&mut l, P + d, pose0[d], -1.0);
-                start(&mut l, V + d, vel0[d], -tau / 2.0);
-                put_row(&mut self.qp, eq, &l);
-                eq += 1;
-            }
+            at.put_pose_rows(&mut self.qp, eq, tau, &pose0, &vel0);
+            eq += 6;
             // the platform's specific force and rate over the block
-            let mut force = [Lin::constant(0.0); 3];
-            let mut omega = [Lin::constant(0.0); 3];
-            for k in 0..3 {
-                let mut c = f_bar[k];
-                for l in 0..3 {
-                    c -= rt[(k, l)] * acc[l] + rt_jr[(k, l)] * acc_ang[l] + jt[(k, l)] * theta_n[l];
-                }
-                force[k].c = c;
-                for l in 0..3 {
-                    force[k].add(rt[(k, l)], &accel[l]);
-                    force[k].add(rt_jr[(k, l)], &accel[3 + l]);
-                    force[k].add(jt[(k, l)], &theta_mid[l]);
-                    omega[k].add(omega_map[(k, l)], &rate_mid[l]);
-                }
-            }
+            let (force, omega, f_bar) = motion.felt(&theta_n, &a_n, &head);
             // the vehicle's predicted input at mid-block
             let f_v = self
                 .prediction
@@ -673,7 +560,7 @@ impl MpcCueing {
                 for r_ in 0..2 {
                     let mut l = Lin::var(base + XO + 2 * k + r_, 1.0);
                     for s_ in 0..2 {
-                        start(&mut l, XO + 2 * k + s_, xo0[k][s_], -ad[(r_, s_)]);
+                        at.start(&mut l, XO + 2 * k + s_, xo0[k][s_], -ad[(r_, s_)]);
                     }
                     l.add(-bd[r_], &force[k]);
                     put_row(&mut self.qp, eq, &l);
@@ -701,9 +588,9 @@ impl MpcCueing {
                     {
                         // sign·y − band ≤ slack
                         let mut side = if free {
-                            scaled(&y, 0.0)
+                            y.scaled(0.0)
                         } else {
-                            let mut l = scaled(&y, sign / band);
+                            let mut l = y.scaled(sign / band);
                             l.c -= 1.0;
                             l
                         };
@@ -762,17 +649,7 @@ impl MpcCueing {
             self.warm[base + FALSE] = 0.0;
 
             // the legs at the block's end, linearised about the plan
-            let q_bar = self.legs_at(&pose_n)?;
-            let mut jac = [[0.0; 6]; 6];
-            for d in 0..6 {
-                let (mut pp, mut pn) = (pose_n, pose_n);
-                pp[d] += eps;
-                pn[d] -= eps;
-                let (qa, qb) = (self.legs_at(&pp)?, self.legs_at(&pn)?);
-                for i in 0..6 {
-                    jac[i][d] = (qa[i] - qb[i]) / (2.0 * eps);
-                }
-            }
+            let (q_bar, jac) = legs_linearised(&self.model, &mut self.data, &pose_n)?;
             let slack = Lin::var(base + SLACK, -1.0);
             for i in 0..6 {
                 let mut q = Lin::constant(q_bar[i]);
@@ -841,43 +718,4 @@ impl MpcCueing {
         }
         Some((self.plan[0], outcome.iterations))
     }
-}
-
-/// Add `w·(lin − target)²` to the cost `½·zᵀPz + qᵀz` (P's upper triangle).
-fn add_square(qp: &mut Qp, lin: &Lin, target: f64, w: f64) {
-    let r = lin.c - target;
-    let terms = &lin.terms[..lin.len];
-    for (a, &(ia, ga)) in terms.iter().enumerate() {
-        qp.q[ia] += 2.0 * w * r * ga;
-        for (b, &(ib, gb)) in terms.iter().enumerate().skip(a) {
-            let v = 2.0 * w * ga * gb;
-            // a pair of two terms stands for (a, b) and (b, a): once above
-            // the diagonal, twice on it when both terms are one unknown's
-            let v = if b > a && ia == ib { 2.0 * v } else { v };
-            qp.p.add(ia.min(ib), ia.max(ib), v);
-        }
-    }
-}
-
-/// A slack `z[index] ≥ 0` (its sign in row `row`) priced `w` per unit
-/// and per unit squared: linear, an exact penalty.
-fn add_slack(qp: &mut Qp, index: usize, row: usize, w: f64) {
-    add_square(qp, &Lin::var(index, 1.0), 0.0, w);
-    qp.q[index] += w;
-    put_row(qp, row, &Lin::var(index, -1.0));
-}
-
-/// `s·lin`.
-fn scaled(lin: &Lin, s: f64) -> Lin {
-    let mut l = Lin::constant(0.0);
-    l.add(s, lin);
-    l
-}
-
-/// Row `row` of the constraints: `lin = 0` (an equality row) or `lin ≤ 0`.
-fn put_row(qp: &mut Qp, row: usize, lin: &Lin) {
-    for &(i, v) in &lin.terms[..lin.len] {
-        qp.g.add(row, i, v);
-    }
-    qp.h[row] = -lin.c;
 }

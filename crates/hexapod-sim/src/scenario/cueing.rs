@@ -11,6 +11,7 @@ use nalgebra::Vector6;
 use super::file::CueingFile;
 use super::validate::Ck;
 use super::ScenarioError;
+use crate::cueing::clairvoyant::{self, ClairvoyantParams};
 use crate::cueing::mpc::{MpcCueing, MpcParams, MAX_BLOCKS};
 use crate::cueing::optimal::{OptimalParams, OptimalWashout};
 use crate::cueing::qp::QpSolverKind;
@@ -21,8 +22,9 @@ use crate::cueing::washout::{ClassicalWashout, SecondOrder, WashoutParams};
 use crate::cueing::{CueingSpec, LawError};
 use crate::trajectory::{Component, Trajectory};
 
-/// The laws there are, by the name a scenario gives.
-pub const LAWS: [&str; 3] = ["classical washout", "optimal washout", "mpc"];
+/// The laws there are, by the name a scenario gives (`"clairvoyant"` the
+/// reference that knows the vehicle's whole motion, planned before the run).
+pub const LAWS: [&str; 4] = ["classical washout", "optimal washout", "mpc", "clairvoyant"];
 
 /// The `[cueing]` tables of a scenario, each with the key its errors name
 /// (`cueing`, or `cueing[k]` in a list).
@@ -122,12 +124,26 @@ pub(crate) fn reference(
     duration_s: f64,
 ) -> Result<Trajectory, LawError> {
     let h = 1.0 / spec.rate_hz;
+    let steps = (duration_s * spec.rate_hz).ceil() as usize;
+    let clock = std::time::Instant::now();
     let mut law: Box<dyn CueLaw> = match (spec.mpc, spec.optimal) {
         (Some(p), _) => Box::new(MpcCueing::new(model, p, spec.washout, h)?.with_head(spec.head_m)),
         (None, Some(p)) => Box::new(OptimalWashout::new(p, h)?.with_head(spec.head_m)),
+        (None, None) if spec.law == "clairvoyant" => {
+            // the whole run planned now: its time is the first step's
+            let vehicle: Vec<_> = (0..=steps).map(|k| spec.signal.at(k as f64 * h)).collect();
+            let params = ClairvoyantParams::default();
+            Box::new(clairvoyant::plan(model, &vehicle, h, &spec.head_m, &params)?.replay(h))
+        }
         (None, None) => Box::new(ClassicalWashout::new(spec.washout, h).with_head(spec.head_m)),
     };
-    let steps = (duration_s * spec.rate_hz).ceil() as usize;
+    // a law set up at once steps from the first step; the reference's
+    // planning is its first step's time
+    let planned_s = if spec.law == "clairvoyant" {
+        clock.elapsed().as_secs_f64()
+    } else {
+        0.0
+    };
     let mut knots = Vec::with_capacity(steps + 1);
     let mut step_times_s = Vec::with_capacity(steps + 1);
     let mut tilt_rate_max: f64 = 0.0;
@@ -141,7 +157,7 @@ pub(crate) fn reference(
         let m = spec.signal.at(k as f64 * h);
         let clock = std::time::Instant::now();
         let mut cue = law.cue(&m.force_m_s2, &m.rate_rad_s);
-        step_times_s.push(clock.elapsed().as_secs_f64());
+        step_times_s.push(clock.elapsed().as_secs_f64() + if k == 0 { planned_s } else { 0.0 });
         if let Some(limited) = guard.apply(model, &mut data, &cue) {
             cue = limited;
             limited_steps += 1;
