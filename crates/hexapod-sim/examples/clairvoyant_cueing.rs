@@ -29,6 +29,7 @@ fn main() {
                 "yaw_rate_weight" => params.yaw_rate_weight = v,
                 "leg_margin_m" => params.leg_margin_m = v,
                 "proximal_weight" => params.proximal_weight = v,
+                "false_cue_weight" => params.false_cue_weight = v,
                 "leg_speed_max_m_s" => params.leg_speed_max_m_s = v,
                 "anticipate" => params.anticipate = v != 0.0,
                 other => panic!("unknown setting {other}"),

@@ -2,7 +2,8 @@
 //! cued almost without error; on a step it is no worse than the MPC (it
 //! solves the MPC's programme for the whole run, knowing it) and keeps the
 //! same limits; it holds still until the vehicle moves unless it may
-//! anticipate, and anticipating can only help; bad settings are refused.
+//! anticipate, and anticipating can only help; unpriced it buys force with
+//! a false cue that the MPC's price removes; bad settings are refused.
 
 use hexapod_core::Model;
 use hexapod_sim::cueing::clairvoyant::{
@@ -77,7 +78,7 @@ fn on_a_step_it_is_no_worse_than_the_mpc_and_keeps_the_limits() {
         best.cases[0].perceived_force_rms_error_m_s2,
         mpc.cases[0].perceived_force_rms_error_m_s2,
     );
-    // measured 0.083 against 0.088 m/s² over the shipped 20 s step
+    // measured 0.085 against 0.088 m/s² over the shipped 20 s step
     assert!(b < c, "clairvoyant {b} against the MPC's {c}");
     assert!(b > 0.5 * c, "{b} against {c}: the limits must still bite");
     // the legs are checked at the blocks' ends only: a millimetre's leeway
@@ -166,4 +167,42 @@ fn a_vehicle_at_rest_leaves_the_platform_at_rest() {
     )
     .expect("a plan");
     assert!(p.accelerations.iter().all(|a| a.amax() == 0.0));
+}
+
+#[test]
+fn unpriced_it_buys_force_with_a_false_cue_and_priced_it_does_not() {
+    // unpriced, the plan kicks the platform the wrong way at the onset to
+    // gain stroke for later (measured −11 m/s² over the first block on the
+    // lateral step), a false cue; the MPC's price removes it
+    let m = model();
+    let case = Case {
+        name: "lateral step".into(),
+        signal: Signal::Step {
+            axis: 1,
+            amplitude_m_s2: 1.0,
+            at_s: 1.0,
+        },
+        duration_s: 8.0,
+    };
+    let cases = [case];
+    let free = ClairvoyantParams {
+        false_cue_weight: 0.0,
+        ..ClairvoyantParams::default()
+    };
+    let (e_free, _) = evaluate_clairvoyant(&m, &free, RATE_HZ, &cases).unwrap();
+    let (e_priced, _) =
+        evaluate_clairvoyant(&m, &ClairvoyantParams::default(), RATE_HZ, &cases).unwrap();
+    let (f, p) = (
+        e_free.cases[0].false_cue_time_s,
+        e_priced.cases[0].false_cue_time_s,
+    );
+    // measured 0.21 s unpriced, none priced
+    assert!(f > 0.1, "{f} s of false cue unpriced");
+    assert!(p < 0.02, "{p} s of false cue priced");
+    // and the freedom is worth something to the force error
+    let (rf, rp) = (
+        e_free.cases[0].perceived_force_rms_error_m_s2,
+        e_priced.cases[0].perceived_force_rms_error_m_s2,
+    );
+    assert!(rf < rp, "{rf} unpriced against {rp} priced");
 }

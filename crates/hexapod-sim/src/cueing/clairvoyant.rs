@@ -8,9 +8,9 @@
 //! The run is cut into blocks of `block_s` over which the six
 //! accelerations are held. The cost is the perceived specific force's
 //! error at every block's end (the judge's vector norm, in units of the
-//! fore-aft threshold) and the MPC's costs of the perceived rates; there
-//! is no washout to home (the whole run is planned, nothing is left for
-//! later). The specific force and the legs are linearised about the
+//! fore-aft threshold) and the MPC's prices of the perceived rates and
+//! of false cues (on the vehicle's true perception); there is no washout
+//! to home (the whole run is planned, nothing is left for later). The specific force and the legs are linearised about the
 //! plan, and the programme solved again about its own solution, `passes`
 //! times (sequential quadratic programming).
 
@@ -21,7 +21,8 @@ use super::judge::perceive;
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::programme::{
-    add_slack, add_square, legs_linearised, put_row, BlockAt, BlockMotion, Lin, P, V,
+    add_slack, add_square, legs_linearised, put_false_cue_rows, put_row, BlockAt, BlockMotion, Lin,
+    P, V,
 };
 use super::qp::{solver, Qp, QpSolverKind};
 use super::signal::VehicleMotion;
@@ -29,15 +30,17 @@ use super::tune::{evaluate_law, Case, CueLaw, Evaluation};
 use super::washout::Cue;
 
 /// Unknowns per block: pose and velocity at its end, the otoliths' states
-/// there (3 × 2), the legs' slack.
-const PER_BLOCK: usize = 19;
+/// there (3 × 2), the legs' slack, the false cues' slack.
+const PER_BLOCK: usize = 20;
 const XO: usize = 12;
 const SLACK: usize = 18;
+const FALSE: usize = 19;
 /// Equalities per block: the pose (6), the otoliths (6).
 const EQ_PER_BLOCK: usize = 12;
 /// Inequalities per block: twelve stroke (both ends), twelve leg-speed
-/// (both ways), four tilt-rate, the slack's sign.
-const INEQ_PER_BLOCK: usize = 29;
+/// (both ways), four tilt-rate, the slack's sign, four false-cue (surge
+/// and sway, either way) and their slack's sign.
+const INEQ_PER_BLOCK: usize = 34;
 
 /// The reference's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,6 +55,10 @@ pub struct ClairvoyantParams {
     pub rate_weight: f64,
     /// Weight of the perceived yaw-rate error (as the MPC's).
     pub yaw_rate_weight: f64,
+    /// Cost per second of a perceived surge or sway force the wrong way
+    /// above its threshold, per threshold of excess, as the MPC's (0: no
+    /// price, the reference free to buy force with false cues).
+    pub false_cue_weight: f64,
     /// Weight of the accelerations, per second [s⁴/m²]: only what keeps
     /// the programme's solution unique.
     pub acceleration_weight: f64,
@@ -85,6 +92,7 @@ impl Default for ClairvoyantParams {
             passes: 8,
             rate_weight: mpc.rate_weight,
             yaw_rate_weight: mpc.yaw_rate_weight,
+            false_cue_weight: mpc.false_cue_weight,
             acceleration_weight: 1e-4,
             proximal_weight: 10.0,
             anticipate: false,
@@ -191,7 +199,8 @@ pub fn plan(
         *o.state()
     });
     let rate_th = RATE_THRESHOLD_DEG_S.map(f64::to_radians);
-    let force_th = FORCE_THRESHOLD_M_S2[0];
+    let force_ths = FORCE_THRESHOLD_M_S2;
+    let force_th = force_ths[0];
     let (qmin, qmax): ([f64; 6], [f64; 6]) = (
         std::array::from_fn(|i| model.legs()[i].range.min_m + params.leg_margin_m),
         std::array::from_fn(|i| model.legs()[i].range.max_m - params.leg_margin_m),
@@ -242,6 +251,10 @@ pub fn plan(
                     y.push(base + XO + 2 * k + s_, c[s_]);
                 }
                 add_square(&mut qp, &y, felt_v[k], tau / (force_th * force_th));
+                if k < 2 {
+                    let row = row0 + 29 + 2 * k;
+                    put_false_cue_rows(&mut qp, row, &y, felt_v[k], force_ths[k], base + FALSE);
+                }
                 let rw = if k == 2 {
                     params.yaw_rate_weight
                 } else {
@@ -269,6 +282,12 @@ pub fn plan(
                 add_square(&mut qp, &Lin::var(base + V + d, 1.0), vel_next[d], w);
             }
             add_slack(&mut qp, base + SLACK, row0 + 28, params.slack_weight);
+            add_slack(
+                &mut qp,
+                base + FALSE,
+                row0 + 33,
+                params.false_cue_weight * tau,
+            );
 
             pose_n += vel_n * tau + a_n * (tau * tau / 2.0);
             vel_n += a_n * tau;
@@ -281,6 +300,7 @@ pub fn plan(
                 warm[base + XO + 2 * k + 1] = x[1];
             }
             warm[base + SLACK] = 0.0;
+            warm[base + FALSE] = 0.0;
 
             // the legs at the block's end, linearised about the nominal
             let (q_bar, jac) = legs_linearised(model, &mut data, &pose_n)

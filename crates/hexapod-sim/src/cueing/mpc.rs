@@ -42,7 +42,8 @@ use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::prediction::{Prediction, PredictionParams};
 use super::programme::{
-    add_slack, add_square, legs_linearised, put_row, BlockAt, BlockMotion, Lin, P, V,
+    add_slack, add_square, legs_linearised, put_false_cue_rows, put_row, BlockAt, BlockMotion, Lin,
+    P, V,
 };
 use super::qp::{solver, Qp, QpSolver, QpSolverKind};
 use super::washout::{ClassicalWashout, Cue, WashoutParams};
@@ -71,10 +72,6 @@ const TILT_ROWS: usize = 18;
 const SLACK_ROW: usize = 22;
 const FALSE_ROWS: usize = 23;
 const FALSE_ROW: usize = 27;
-/// The share of a threshold of perception the plan keeps a perceived
-/// force inside where it would be a false cue beyond: the plan's
-/// perception is linearised and seen only at block ends.
-const FALSE_CUE_BAND: f64 = 0.8;
 
 /// The MPC's tuning.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -576,27 +573,8 @@ impl MpcCueing {
                 let felt_v = c.dot(&xo_v[k]);
                 add_square(&mut self.qp, &y, felt_v, w);
                 if k < 2 {
-                    // no false cue: above threshold only the vehicle's
-                    // way, in units of the threshold; a side the vehicle's
-                    // perception leaves free keeps its row, all zeros
-                    let th = force_th[k];
-                    let band = FALSE_CUE_BAND * th;
                     let row = row0 + FALSE_ROWS + 2 * k;
-                    for (r, (sign, free)) in [(1.0, felt_v > th), (-1.0, felt_v < -th)]
-                        .into_iter()
-                        .enumerate()
-                    {
-                        // sign·y − band ≤ slack
-                        let mut side = if free {
-                            y.scaled(0.0)
-                        } else {
-                            let mut l = y.scaled(sign / band);
-                            l.c -= 1.0;
-                            l
-                        };
-                        side.push(base + FALSE, -1.0);
-                        put_row(&mut self.qp, row + r, &side);
-                    }
+                    put_false_cue_rows(&mut self.qp, row, &y, felt_v, force_th[k], base + FALSE);
                 }
                 // the canals pass a rate over the horizon's seconds at their
                 // high-frequency gain: the rate itself is costed

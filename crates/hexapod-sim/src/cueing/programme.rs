@@ -99,6 +99,43 @@ pub(super) fn put_row(qp: &mut Qp, row: usize, lin: &Lin) {
     qp.h[row] = -lin.c;
 }
 
+/// The share of a threshold of perception a plan keeps a perceived force
+/// inside where it would be a false cue beyond: the plan's perception is
+/// linearised and seen only at block ends.
+pub(super) const FALSE_CUE_BAND: f64 = 0.8;
+
+/// No false cue on one axis at a block's end, rows `row` and `row + 1`
+/// (`sign·y − band ≤ slack`, in units of the band, for either sign): the
+/// platform's perceived force `y` may pass the threshold `threshold` only
+/// the way the vehicle's `felt_vehicle` does; a side the vehicle's
+/// perception leaves free keeps its row, all zeros, so that the pattern
+/// never changes. The slack is the unknown `slack`.
+pub(super) fn put_false_cue_rows(
+    qp: &mut Qp,
+    row: usize,
+    y: &Lin,
+    felt_vehicle: f64,
+    threshold: f64,
+    slack: usize,
+) {
+    let band = FALSE_CUE_BAND * threshold;
+    let sides = [
+        (1.0, felt_vehicle > threshold),
+        (-1.0, felt_vehicle < -threshold),
+    ];
+    for (r, (sign, free)) in sides.into_iter().enumerate() {
+        let mut side = if free {
+            y.scaled(0.0)
+        } else {
+            let mut l = y.scaled(sign / band);
+            l.c -= 1.0;
+            l
+        };
+        side.push(slack, -1.0);
+        put_row(qp, row + r, &side);
+    }
+}
+
 /// Where a block sits among the unknowns: its own start at `base`, and
 /// its start's values — the previous block's unknowns (`per_block`
 /// before), or for the first block the state now.
