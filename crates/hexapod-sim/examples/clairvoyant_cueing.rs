@@ -53,8 +53,14 @@ fn main() {
         }
     };
     println!(
-        "{:<26} {:>22} {:>22} {:>8} {:>8}",
-        "signal", "RMS clairvoyant (×w)", "RMS MPC (×w)", "corr", "Δpass"
+        "{:<26} {:>22} {:>22} {:>13} {:>13} {:>13} {:>8}",
+        "signal",
+        "RMS clairvoyant (×w)",
+        "RMS MPC (×w)",
+        "corr (MPC)",
+        "false [s]",
+        "delay [s]",
+        "Δpass"
     );
     let (mut sum_c, mut sum_m) = (0.0, 0.0);
     for (i, case) in cases.iter().enumerate() {
@@ -67,11 +73,16 @@ fn main() {
         sum_c += rc;
         sum_m += rm;
         println!(
-            "{:<26} {:>12.3} ({rc:.3}) {:>12.3} ({rm:.3}) {:>8.3} {:>8.1e}",
+            "{:<26} {:>12.3} ({rc:.3}) {:>12.3} ({rm:.3}) {:>6.3} ({:.3}) {:>6.2} ({:.2}) {:>6.2} ({:.2}) {:>8.1e}",
             case.name,
             c.perceived_force_rms_error_m_s2,
             m.perceived_force_rms_error_m_s2,
             c.correlation,
+            m.correlation,
+            c.false_cue_time_s,
+            m.false_cue_time_s,
+            c.delay_s,
+            m.delay_s,
             changes[i]
         );
     }
