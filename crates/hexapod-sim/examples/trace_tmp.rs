@@ -15,8 +15,18 @@ fn main() {
         .iter()
         .filter(|c| want.iter().any(|w| c.name.contains(w.as_str())))
     {
-        let vehicle_all: Vec<_> = (0..(case.duration_s * 100.0) as usize).map(|k| case.signal.at(k as f64 * 0.01)).collect();
-        let mut clair = hexapod_sim::cueing::clairvoyant::plan(model, &vehicle_all, 0.01, &nalgebra::Vector3::zeros(), &Default::default()).unwrap().replay(0.01);
+        let vehicle_all: Vec<_> = (0..(case.duration_s * 100.0) as usize)
+            .map(|k| case.signal.at(k as f64 * 0.01))
+            .collect();
+        let mut clair = hexapod_sim::cueing::clairvoyant::plan(
+            model,
+            &vehicle_all,
+            0.01,
+            &nalgebra::Vector3::zeros(),
+            &Default::default(),
+        )
+        .unwrap()
+        .replay(0.01);
         let mut mpc =
             MpcCueing::new(model, MpcParams::default(), WashoutParams::default(), 0.01).unwrap();
         let mut data = model.make_data();
@@ -25,7 +35,11 @@ fn main() {
         for k in 0..(case.duration_s * 100.0) as usize {
             let m = case.signal.at(k as f64 * 0.01);
             use hexapod_sim::cueing::tune::CueLaw;
-            let cue = if std::env::var("CLAIR").is_ok() { clair.cue(&m.force_m_s2, &m.rate_rad_s) } else { mpc.step(&m.force_m_s2, &m.rate_rad_s).cue };
+            let cue = if std::env::var("CLAIR").is_ok() {
+                clair.cue(&m.force_m_s2, &m.rate_rad_s)
+            } else {
+                mpc.step(&m.force_m_s2, &m.rate_rad_s).cue
+            };
             veh.push(m);
             plat.push(delivered(&cue));
             cues.push(cue);

@@ -41,6 +41,13 @@ const EQ_PER_BLOCK: usize = 12;
 /// (both ways), four tilt-rate, the slack's sign, four false-cue (surge
 /// and sway, either way) and their slack's sign.
 const INEQ_PER_BLOCK: usize = 34;
+/// Where each kind of inequality sits in its block's rows.
+const STROKE_ROWS: usize = 0;
+const SPEED_ROWS: usize = 12;
+const TILT_ROWS: usize = 24;
+const SLACK_ROW: usize = 28;
+const FALSE_ROWS: usize = 29;
+const FALSE_ROW: usize = 33;
 
 /// The reference's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -236,23 +243,13 @@ pub fn plan(
             let rate_v = motion_at(j * per + per / 2).rate_rad_s;
             let mut eq = EQ_PER_BLOCK * j + 6;
             for k in 0..3 {
-                for r_ in 0..2 {
-                    let mut l = Lin::var(base + XO + 2 * k + r_, 1.0);
-                    for s_ in 0..2 {
-                        at.start(&mut l, XO + 2 * k + s_, xo0[k][s_], -ad[(r_, s_)]);
-                    }
-                    l.add(-bd[r_], &force[k]);
-                    put_row(&mut qp, eq, &l);
-                    eq += 1;
-                }
+                at.put_otolith_rows(&mut qp, eq, XO + 2 * k, &xo0[k], ad, bd, &force[k]);
+                eq += 2;
                 xo_n[k] = oto.propagate(&xo_n[k], f_bar[k]);
-                let mut y = Lin::constant(0.0);
-                for s_ in 0..2 {
-                    y.push(base + XO + 2 * k + s_, c[s_]);
-                }
+                let y = at.otolith_output(XO + 2 * k, c);
                 add_square(&mut qp, &y, felt_v[k], tau / (force_th * force_th));
                 if k < 2 {
-                    let row = row0 + 29 + 2 * k;
+                    let row = row0 + FALSE_ROWS + 2 * k;
                     put_false_cue_rows(&mut qp, row, &y, felt_v[k], force_ths[k], base + FALSE);
                 }
                 let rw = if k == 2 {
@@ -281,11 +278,11 @@ pub fn plan(
                 add_square(&mut qp, &Lin::var(base + P + d, 1.0), pose_next[d], w);
                 add_square(&mut qp, &Lin::var(base + V + d, 1.0), vel_next[d], w);
             }
-            add_slack(&mut qp, base + SLACK, row0 + 28, params.slack_weight);
+            add_slack(&mut qp, base + SLACK, row0 + SLACK_ROW, params.slack_weight);
             add_slack(
                 &mut qp,
                 base + FALSE,
-                row0 + 33,
+                row0 + FALSE_ROW,
                 params.false_cue_weight * tau,
             );
 
@@ -305,32 +302,20 @@ pub fn plan(
             // the legs at the block's end, linearised about the nominal
             let (q_bar, jac) = legs_linearised(model, &mut data, &pose_n)
                 .ok_or(ClairvoyantError::OutOfReach(pass))?;
-            for i in 0..6 {
-                let mut q = Lin::constant(q_bar[i]);
-                let mut v = Lin::constant(0.0);
-                for d in 0..6 {
-                    q.push(base + P + d, jac[i][d]);
-                    q.c -= jac[i][d] * pose_n[d];
-                    v.push(base + V + d, jac[i][d]);
-                }
+            let (legs, speeds) = at.legs(&q_bar, &jac, &pose_n);
+            for (i, (q, v)) in legs.iter().zip(&speeds).enumerate() {
                 for (r, sign, bound) in [(0, 1.0, qmax[i]), (1, -1.0, qmin[i])] {
                     // sign·(q − bound) ≤ slack
                     let mut row = q.scaled(sign);
                     row.c -= sign * bound;
                     row.push(base + SLACK, -1.0);
-                    put_row(&mut qp, row0 + 2 * i + r, &row);
+                    put_row(&mut qp, row0 + STROKE_ROWS + 2 * i + r, &row);
                     let mut speed = v.scaled(sign);
                     speed.c -= params.leg_speed_max_m_s;
-                    put_row(&mut qp, row0 + 12 + 2 * i + r, &speed);
+                    put_row(&mut qp, row0 + SPEED_ROWS + 2 * i + r, &speed);
                 }
             }
-            for (r_, d) in [3usize, 4].iter().enumerate() {
-                for (s_, sign) in [1.0, -1.0].iter().enumerate() {
-                    let mut tilt = Lin::var(base + V + d, *sign);
-                    tilt.c = -params.tilt_rate_limit_rad_s;
-                    put_row(&mut qp, row0 + 24 + 2 * r_ + s_, &tilt);
-                }
-            }
+            at.put_tilt_rows(&mut qp, row0 + TILT_ROWS, params.tilt_rate_limit_rad_s);
         }
         qp.p.finish();
         qp.g.finish();

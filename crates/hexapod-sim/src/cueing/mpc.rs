@@ -554,21 +554,11 @@ impl MpcCueing {
             for k in 0..3 {
                 let o = &self.otolith_blocks[j];
                 let (ad, bd, c, _) = o.matrices();
-                for r_ in 0..2 {
-                    let mut l = Lin::var(base + XO + 2 * k + r_, 1.0);
-                    for s_ in 0..2 {
-                        at.start(&mut l, XO + 2 * k + s_, xo0[k][s_], -ad[(r_, s_)]);
-                    }
-                    l.add(-bd[r_], &force[k]);
-                    put_row(&mut self.qp, eq, &l);
-                    eq += 1;
-                }
+                at.put_otolith_rows(&mut self.qp, eq, XO + 2 * k, &xo0[k], ad, bd, &force[k]);
+                eq += 2;
                 xo_v[k] = o.propagate(&xo_v[k], f_v[k]);
                 xo_n[k] = o.propagate(&xo_n[k], f_bar[k]);
-                let mut y = Lin::constant(0.0);
-                for s_ in 0..2 {
-                    y.push(base + XO + 2 * k + s_, c[s_]);
-                }
+                let y = at.otolith_output(XO + 2 * k, c);
                 let w = p.force_weight * wj / (force_th[k] * force_th[k]);
                 let felt_v = c.dot(&xo_v[k]);
                 add_square(&mut self.qp, &y, felt_v, w);
@@ -629,16 +619,10 @@ impl MpcCueing {
             // the legs at the block's end, linearised about the plan
             let (q_bar, jac) = legs_linearised(&self.model, &mut self.data, &pose_n)?;
             let slack = Lin::var(base + SLACK, -1.0);
+            let (legs, speeds) = at.legs(&q_bar, &jac, &pose_n);
             for i in 0..6 {
-                let mut q = Lin::constant(q_bar[i]);
-                let mut v = Lin::constant(0.0);
-                let mut v_bar = 0.0;
-                for d in 0..6 {
-                    q.push(base + P + d, jac[i][d]);
-                    q.c -= jac[i][d] * pose_n[d];
-                    v.push(base + V + d, jac[i][d]);
-                    v_bar += jac[i][d] * vel_n[d];
-                }
+                let (q, v) = (legs[i], speeds[i]);
+                let v_bar: f64 = (0..6).map(|d| jac[i][d] * vel_n[d]).sum();
                 let mid = 0.5 * (qmin[i] + qmax[i]);
                 // the nearer end of the stroke
                 let mut row = Lin::constant(0.0);
@@ -670,13 +654,7 @@ impl MpcCueing {
                 speed.add(if v_bar >= 0.0 { 1.0 } else { -1.0 }, &v);
                 put_row(&mut self.qp, row0 + SPEED_ROWS + i, &speed);
             }
-            for (r_, d) in [3usize, 4].iter().enumerate() {
-                for (s_, sign) in [1.0, -1.0].iter().enumerate() {
-                    let mut tilt = Lin::var(base + V + d, *sign);
-                    tilt.c = -p.tilt_rate_limit_rad_s;
-                    put_row(&mut self.qp, row0 + TILT_ROWS + 2 * r_ + s_, &tilt);
-                }
-            }
+            at.put_tilt_rows(&mut self.qp, row0 + TILT_ROWS, p.tilt_rate_limit_rad_s);
         }
         self.qp.p.finish();
         self.qp.g.finish();

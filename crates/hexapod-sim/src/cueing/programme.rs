@@ -9,7 +9,7 @@
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::math::so3::euler_rate_matrix;
 use hexapod_core::{Data, Model, Pose};
-use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 
 use super::perception::G_M_S2;
 use super::qp::Qp;
@@ -175,6 +175,76 @@ impl BlockAt {
             self.start(&mut l, P + d, pose0[d], -1.0);
             self.start(&mut l, V + d, vel0[d], -tau / 2.0);
             put_row(qp, row + d, &l);
+        }
+    }
+}
+
+impl BlockAt {
+    /// One otolith's two equality rows from row `row`: its state at the
+    /// block's end (the unknowns at offset `xo` of the block) is the exact
+    /// discretization's (`ad`, `bd` over the block) from its state at the
+    /// start (`x_now` for the first block) under the block's force `force`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn put_otolith_rows(
+        &self,
+        qp: &mut Qp,
+        row: usize,
+        xo: usize,
+        x_now: &SVector<f64, 2>,
+        ad: &SMatrix<f64, 2, 2>,
+        bd: &SVector<f64, 2>,
+        force: &Lin,
+    ) {
+        for r in 0..2 {
+            let mut l = Lin::var(self.base + xo + r, 1.0);
+            for s in 0..2 {
+                self.start(&mut l, xo + s, x_now[s], -ad[(r, s)]);
+            }
+            l.add(-bd[r], force);
+            put_row(qp, row + r, &l);
+        }
+    }
+
+    /// The otolith's output at the block's end, `c·x` of its states at
+    /// offset `xo`.
+    pub fn otolith_output(&self, xo: usize, c: &SVector<f64, 2>) -> Lin {
+        let mut y = Lin::constant(0.0);
+        for s in 0..2 {
+            y.push(self.base + xo + s, c[s]);
+        }
+        y
+    }
+
+    /// The legs at the block's end and their speeds, linearised about the
+    /// nominal pose `pose_n` where they are `q_bar` with Jacobian `jac`
+    /// (`legs_linearised`): `q̄ + J·(P − P̄)` and `J·V`.
+    pub fn legs(
+        &self,
+        q_bar: &[f64; 6],
+        jac: &[[f64; 6]; 6],
+        pose_n: &Vector6<f64>,
+    ) -> ([Lin; 6], [Lin; 6]) {
+        let mut q: [Lin; 6] = std::array::from_fn(|i| Lin::constant(q_bar[i]));
+        let mut v = [Lin::constant(0.0); 6];
+        for i in 0..6 {
+            for d in 0..6 {
+                q[i].push(self.base + P + d, jac[i][d]);
+                q[i].c -= jac[i][d] * pose_n[d];
+                v[i].push(self.base + V + d, jac[i][d]);
+            }
+        }
+        (q, v)
+    }
+
+    /// The tilt's rate limit, four rows from `row`: the roll and pitch
+    /// rates at the block's end within `±limit_rad_s`.
+    pub fn put_tilt_rows(&self, qp: &mut Qp, row: usize, limit_rad_s: f64) {
+        for (r, d) in [3usize, 4].into_iter().enumerate() {
+            for (s, sign) in [1.0, -1.0].into_iter().enumerate() {
+                let mut tilt = Lin::var(self.base + V + d, sign);
+                tilt.c = -limit_rad_s;
+                put_row(qp, row + 2 * r + s, &tilt);
+            }
         }
     }
 }
