@@ -116,7 +116,7 @@ fn main() {
         ratios.push(r);
         peaks.push(pr);
         println!(
-            "{:<26} RMS {:.3}/{:.3} ({r:.3}) peak {:.3}/{:.3} ({pr:.3}) rate RMS {:.3}/{:.3} rad/s corr {:.3}/{:.3} false {:.2}/{:.2} s delay {:.2}/{:.2}",
+            "{:<26} RMS {:.3}/{:.3} ({r:.3}) peak {:.3}/{:.3} ({pr:.3}) rate RMS {:.3}/{:.3} rad/s corr {:.4}/{:.3} false {:.2}/{:.2} s delay {:.2}/{:.2}",
             case.name,
             m.perceived_force_rms_error_m_s2,
             w.perceived_force_rms_error_m_s2,
