@@ -21,8 +21,8 @@ use super::judge::perceive;
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::programme::{
-    add_slack, add_square, legs_linearised, put_false_cue_rows, put_row, BlockAt, BlockMotion, Lin,
-    P, V,
+    add_slack, add_square, legs_linearised, mid_attitude, put_false_cue_rows, put_row, BlockAt,
+    BlockMotion, Lin, P, V,
 };
 use super::qp::{solver, Qp, QpSolverKind};
 use super::signal::VehicleMotion;
@@ -197,7 +197,7 @@ pub fn plan(
     let felt_at = |k: usize| felt[(offset + k).min(felt.len() - 1)];
     let motion_at = |k: usize| vehicle[(offset + k).min(vehicle.len() - 1)];
     let oto = Lti::<2>::new(&otolith(), tau);
-    let (ad, bd, c, _) = oto.matrices();
+    let (_, _, c, _) = oto.matrices();
     let xo0: [SVector<f64, 2>; 3] = std::array::from_fn(|k| {
         let mut o = oto.clone();
         if k == 2 {
@@ -232,9 +232,7 @@ pub fn plan(
                 base,
                 per_block: PER_BLOCK,
             };
-            let theta_n = Vector3::from_fn(|k, _| {
-                pose_n[3 + k] + vel_n[3 + k] * tau / 2.0 + a_n[3 + k] * tau * tau / 8.0
-            });
+            let theta_n = mid_attitude(&pose_n, &vel_n, a_n, tau);
             let motion = BlockMotion::new(&at, tau, &pose0, &vel0);
             at.put_pose_rows(&mut qp, EQ_PER_BLOCK * j, tau, &pose0, &vel0);
             let (force, omega, f_bar) = motion.felt(&theta_n, a_n, head_m);
@@ -243,7 +241,7 @@ pub fn plan(
             let rate_v = motion_at(j * per + per / 2).rate_rad_s;
             let mut eq = EQ_PER_BLOCK * j + 6;
             for k in 0..3 {
-                at.put_otolith_rows(&mut qp, eq, XO + 2 * k, &xo0[k], ad, bd, &force[k]);
+                at.put_otolith_rows(&mut qp, eq, XO + 2 * k, &xo0[k], &oto, &force[k]);
                 eq += 2;
                 xo_n[k] = oto.propagate(&xo_n[k], f_bar[k]);
                 let y = at.otolith_output(XO + 2 * k, c);
@@ -264,9 +262,9 @@ pub fn plan(
                     rw * tau / (rate_th[k] * rate_th[k]),
                 );
             }
-            // near the pass before's
-            let pose_next = pose_n + vel_n * tau + a_n * (tau * tau / 2.0);
-            let vel_next = vel_n + a_n * tau;
+            // the nominal state at the block's end; the plan kept near it
+            pose_n += vel_n * tau + a_n * (tau * tau / 2.0);
+            vel_n += a_n * tau;
             let w = params.proximal_weight * tau;
             for d in 0..6 {
                 add_square(
@@ -275,8 +273,8 @@ pub fn plan(
                     0.0,
                     params.acceleration_weight * tau,
                 );
-                add_square(&mut qp, &Lin::var(base + P + d, 1.0), pose_next[d], w);
-                add_square(&mut qp, &Lin::var(base + V + d, 1.0), vel_next[d], w);
+                add_square(&mut qp, &Lin::var(base + P + d, 1.0), pose_n[d], w);
+                add_square(&mut qp, &Lin::var(base + V + d, 1.0), vel_n[d], w);
             }
             add_slack(&mut qp, base + SLACK, row0 + SLACK_ROW, params.slack_weight);
             add_slack(
@@ -286,8 +284,6 @@ pub fn plan(
                 params.false_cue_weight * tau,
             );
 
-            pose_n += vel_n * tau + a_n * (tau * tau / 2.0);
-            vel_n += a_n * tau;
             for d in 0..6 {
                 warm[base + P + d] = pose_n[d];
                 warm[base + V + d] = vel_n[d];
@@ -378,15 +374,7 @@ impl CueLaw for Replay {
         let a = &self.plan.accelerations;
         let block = (self.step / self.plan.steps_per_block).min(a.len() - 1);
         let accel = a[block];
-        let cue = Cue {
-            position_m: self.pose.fixed_rows::<3>(0).into(),
-            velocity_m_s: self.velocity.fixed_rows::<3>(0).into(),
-            acceleration_m_s2: accel.fixed_rows::<3>(0).into(),
-            rpy_rad: self.pose.fixed_rows::<3>(3).into(),
-            rpy_rate_rad_s: self.velocity.fixed_rows::<3>(3).into(),
-            rpy_accel_rad_s2: accel.fixed_rows::<3>(3).into(),
-            tilt_rate_rad_s: [self.velocity[3], self.velocity[4]],
-        };
+        let cue = Cue::from_motion(&self.pose, &self.velocity, &accel);
         let h = self.h_s;
         self.pose += self.velocity * h + accel * (h * h / 2.0);
         self.velocity += accel * h;

@@ -42,8 +42,8 @@ use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::prediction::{Prediction, PredictionParams};
 use super::programme::{
-    add_slack, add_square, legs_linearised, put_false_cue_rows, put_row, BlockAt, BlockMotion, Lin,
-    P, V,
+    add_slack, add_square, legs_linearised, mid_attitude, put_false_cue_rows, put_row, BlockAt,
+    BlockMotion, Lin, P, V,
 };
 use super::qp::{solver, Qp, QpSolver, QpSolverKind};
 use super::washout::{ClassicalWashout, Cue, WashoutParams};
@@ -457,15 +457,7 @@ impl MpcCueing {
             self.plan_solved = true;
             self.plan_age = 1;
         }
-        let cue = Cue {
-            position_m: self.pose.fixed_rows::<3>(0).into(),
-            velocity_m_s: self.velocity.fixed_rows::<3>(0).into(),
-            acceleration_m_s2: accel.fixed_rows::<3>(0).into(),
-            rpy_rad: self.pose.fixed_rows::<3>(3).into(),
-            rpy_rate_rad_s: self.velocity.fixed_rows::<3>(3).into(),
-            rpy_accel_rad_s2: accel.fixed_rows::<3>(3).into(),
-            tilt_rate_rad_s: [self.velocity[3], self.velocity[4]],
-        };
+        let cue = Cue::from_motion(&self.pose, &self.velocity, &accel);
         // the perceptions move on with what was felt over this step
         let felt = delivered_at(&cue, &self.head_m);
         for k in 0..3 {
@@ -534,9 +526,7 @@ impl MpcCueing {
                 base,
                 per_block: PER_BLOCK,
             };
-            let theta_n = Vector3::from_fn(|k, _| {
-                pose_n[3 + k] + vel_n[3 + k] * tau / 2.0 + a_n[3 + k] * tau * tau / 8.0
-            });
+            let theta_n = mid_attitude(&pose_n, &vel_n, &a_n, tau);
             // the block's acceleration, (V_end − V_start)/τ; its mid-block
             // rate and attitude; the pose at its end
             let motion = BlockMotion::new(&at, tau, &pose0, &vel0);
@@ -553,8 +543,8 @@ impl MpcCueing {
             let w_v = rate_rad_s * self.prediction.fade(tm);
             for k in 0..3 {
                 let o = &self.otolith_blocks[j];
-                let (ad, bd, c, _) = o.matrices();
-                at.put_otolith_rows(&mut self.qp, eq, XO + 2 * k, &xo0[k], ad, bd, &force[k]);
+                let (_, _, c, _) = o.matrices();
+                at.put_otolith_rows(&mut self.qp, eq, XO + 2 * k, &xo0[k], o, &force[k]);
                 eq += 2;
                 xo_v[k] = o.propagate(&xo_v[k], f_v[k]);
                 xo_n[k] = o.propagate(&xo_n[k], f_bar[k]);
@@ -621,16 +611,16 @@ impl MpcCueing {
             let slack = Lin::var(base + SLACK, -1.0);
             let (legs, speeds) = at.legs(&q_bar, &jac, &pose_n);
             for i in 0..6 {
-                let (q, v) = (legs[i], speeds[i]);
+                let (q, v) = (&legs[i], &speeds[i]);
                 let v_bar: f64 = (0..6).map(|d| jac[i][d] * vel_n[d]).sum();
                 let mid = 0.5 * (qmin[i] + qmax[i]);
                 // the nearer end of the stroke
                 let mut row = Lin::constant(0.0);
                 if q_bar[i] >= mid {
-                    row.add(1.0, &q);
+                    row.add(1.0, q);
                     row.c -= qmax[i];
                 } else {
-                    row.add(-1.0, &q);
+                    row.add(-1.0, q);
                     row.c += qmin[i];
                 }
                 row.add(1.0, &slack);
@@ -639,19 +629,19 @@ impl MpcCueing {
                 // the lower, v² linearised about the planned speed
                 let a = p.leg_brake_m_s2;
                 let mut stop = Lin::constant(-v_bar * v_bar);
-                stop.add(2.0 * v_bar, &v);
+                stop.add(2.0 * v_bar, v);
                 if v_bar >= 0.0 {
-                    stop.add(2.0 * a, &q);
+                    stop.add(2.0 * a, q);
                     stop.c -= 2.0 * a * qmax[i];
                 } else {
-                    stop.add(-2.0 * a, &q);
+                    stop.add(-2.0 * a, q);
                     stop.c += 2.0 * a * qmin[i];
                 }
                 stop.add(1.0, &slack);
                 put_row(&mut self.qp, row0 + STOP_ROWS + i, &stop);
                 // the speed toward the way the plan moves
                 let mut speed = Lin::constant(-p.leg_speed_max_m_s);
-                speed.add(if v_bar >= 0.0 { 1.0 } else { -1.0 }, &v);
+                speed.add(if v_bar >= 0.0 { 1.0 } else { -1.0 }, v);
                 put_row(&mut self.qp, row0 + SPEED_ROWS + i, &speed);
             }
             at.put_tilt_rows(&mut self.qp, row0 + TILT_ROWS, p.tilt_rate_limit_rad_s);

@@ -9,8 +9,9 @@
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::math::so3::euler_rate_matrix;
 use hexapod_core::{Data, Model, Pose};
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Rotation3, SVector, Vector3, Vector6};
 
+use super::lti::Lti;
 use super::perception::G_M_S2;
 use super::qp::Qp;
 
@@ -182,19 +183,18 @@ impl BlockAt {
 impl BlockAt {
     /// One otolith's two equality rows from row `row`: its state at the
     /// block's end (the unknowns at offset `xo` of the block) is the exact
-    /// discretization's (`ad`, `bd` over the block) from its state at the
+    /// discretization's (`otolith`, over the block) from its state at the
     /// start (`x_now` for the first block) under the block's force `force`.
-    #[allow(clippy::too_many_arguments)]
     pub fn put_otolith_rows(
         &self,
         qp: &mut Qp,
         row: usize,
         xo: usize,
         x_now: &SVector<f64, 2>,
-        ad: &SMatrix<f64, 2, 2>,
-        bd: &SVector<f64, 2>,
+        otolith: &Lti<2>,
         force: &Lin,
     ) {
+        let (ad, bd, _, _) = otolith.matrices();
         for r in 0..2 {
             let mut l = Lin::var(self.base + xo + r, 1.0);
             for s in 0..2 {
@@ -334,6 +334,18 @@ impl BlockMotion {
         }
         (force, omega, f_bar)
     }
+}
+
+/// The nominal attitude at the middle of a block `tau` long that starts
+/// at `pose_n`, `vel_n` and holds the accelerations `a_n`: where the
+/// block's force is linearised.
+pub(super) fn mid_attitude(
+    pose_n: &Vector6<f64>,
+    vel_n: &Vector6<f64>,
+    a_n: &Vector6<f64>,
+    tau: f64,
+) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| pose_n[3 + k] + vel_n[3 + k] * tau / 2.0 + a_n[3 + k] * tau * tau / 8.0)
 }
 
 /// Leg coordinates at `pose` (from `model`'s home); `None` where out of reach.

@@ -20,7 +20,7 @@
 //! discretized exactly for inputs held over a step (`lti`). Allocates
 //! nothing per step.
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::{Rotation3, Vector3, Vector6};
 
 use super::lti::{Lti, TransferFunction};
 use super::perception::G_M_S2;
@@ -120,6 +120,24 @@ pub struct Cue {
     pub rpy_accel_rad_s2: Vector3<f64>,
     /// The tilt coordination's roll and pitch rates [rad/s].
     pub tilt_rate_rad_s: [f64; 2],
+}
+
+impl Cue {
+    /// The cue of a platform at `pose` from home (x, y, z, roll, pitch,
+    /// yaw) moving at `velocity` with `accel` over the next step, its tilt
+    /// rates its roll and pitch rates (the MPC's and the clairvoyant
+    /// reference's plans are made of these).
+    pub fn from_motion(pose: &Vector6<f64>, velocity: &Vector6<f64>, accel: &Vector6<f64>) -> Self {
+        Self {
+            position_m: pose.fixed_rows::<3>(0).into(),
+            velocity_m_s: velocity.fixed_rows::<3>(0).into(),
+            acceleration_m_s2: accel.fixed_rows::<3>(0).into(),
+            rpy_rad: pose.fixed_rows::<3>(3).into(),
+            rpy_rate_rad_s: velocity.fixed_rows::<3>(3).into(),
+            rpy_accel_rad_s2: accel.fixed_rows::<3>(3).into(),
+            tilt_rate_rad_s: [velocity[3], velocity[4]],
+        }
+    }
 }
 
 /// The classical washout, stepped at a fixed rate.

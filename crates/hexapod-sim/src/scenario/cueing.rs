@@ -125,24 +125,20 @@ pub(crate) fn reference(
 ) -> Result<Trajectory, LawError> {
     let h = 1.0 / spec.rate_hz;
     let steps = (duration_s * spec.rate_hz).ceil() as usize;
-    let clock = std::time::Instant::now();
+    // the reference's planning of the whole run is its first step's time
+    let mut planned_s = 0.0;
     let mut law: Box<dyn CueLaw> = match (spec.mpc, spec.optimal) {
         (Some(p), _) => Box::new(MpcCueing::new(model, p, spec.washout, h)?.with_head(spec.head_m)),
         (None, Some(p)) => Box::new(OptimalWashout::new(p, h)?.with_head(spec.head_m)),
         (None, None) if spec.law == "clairvoyant" => {
-            // the whole run planned now: its time is the first step's
+            let clock = std::time::Instant::now();
             let vehicle: Vec<_> = (0..=steps).map(|k| spec.signal.at(k as f64 * h)).collect();
             let params = ClairvoyantParams::default();
-            Box::new(clairvoyant::plan(model, &vehicle, h, &spec.head_m, &params)?.replay(h))
+            let plan = clairvoyant::plan(model, &vehicle, h, &spec.head_m, &params)?;
+            planned_s = clock.elapsed().as_secs_f64();
+            Box::new(plan.replay(h))
         }
         (None, None) => Box::new(ClassicalWashout::new(spec.washout, h).with_head(spec.head_m)),
-    };
-    // a law set up at once steps from the first step; the reference's
-    // planning is its first step's time
-    let planned_s = if spec.law == "clairvoyant" {
-        clock.elapsed().as_secs_f64()
-    } else {
-        0.0
     };
     let mut knots = Vec::with_capacity(steps + 1);
     let mut step_times_s = Vec::with_capacity(steps + 1);
