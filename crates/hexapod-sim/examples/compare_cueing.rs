@@ -24,6 +24,11 @@ struct Outages {
     share: f64,
     steps: usize,
     left: usize,
+    /// The iterations of every solve the MPC made, all cases.
+    iterations: std::rc::Rc<std::cell::RefCell<Vec<u32>>>,
+    /// Every step's wall time and the time the thread ran in it [s]: a
+    /// step whose wall time is far above its run time was descheduled.
+    times: std::rc::Rc<std::cell::RefCell<Vec<(f64, f64)>>>,
 }
 
 impl CueLaw for Outages {
@@ -40,7 +45,12 @@ impl CueLaw for Outages {
             self.left -= 1;
             self.mpc.step_overrun(force, rate).cue
         } else {
-            self.mpc.step(force, rate).cue
+            let (wall, run) = (std::time::Instant::now(), cpu_time::ThreadTime::now());
+            let step = self.mpc.step(force, rate);
+            let times = (wall.elapsed().as_secs_f64(), run.elapsed().as_secs_f64());
+            self.times.borrow_mut().push(times);
+            self.iterations.borrow_mut().push(step.iterations);
+            step.cue
         }
     }
     fn fallbacks(&self) -> usize {
@@ -81,6 +91,8 @@ fn main() {
                 "jump_jerk_m_s3" => params.prediction.jump_jerk_m_s3 = v,
                 "steady_jerk_m_s3" => params.prediction.steady_jerk_m_s3 = v,
                 "steady_hold_s" => params.prediction.steady_hold_s = v,
+                "oscillation_memory_s" => params.prediction.oscillation_memory_s = v,
+                "oscillation_fit" => params.prediction.oscillation_fit = v,
                 "horizon_s" => params.horizon_s = v,
                 "blocks" => params.blocks = v as usize,
                 "force_scale" => params.force_scale = v,
@@ -98,6 +110,8 @@ fn main() {
         }
     }
     let washout = evaluate(model, &WashoutParams::default(), 100.0, &cases);
+    let iterations = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+    let times = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
     let mpc = evaluate_law(model, 100.0, &cases, || {
         let mpc = MpcCueing::new(model, params, WashoutParams::default(), 0.01).expect("an MPC");
         Box::new(Outages {
@@ -106,6 +120,8 @@ fn main() {
             share,
             steps: outage_steps,
             left: 0,
+            iterations: iterations.clone(),
+            times: times.clone(),
         }) as Box<dyn CueLaw>
     });
     let mut ratios = Vec::new();
@@ -161,5 +177,25 @@ fn main() {
         p99 * 1e3,
         t[t.len() - 1] * 1e3,
         params.solver,
+    );
+    let mut it = iterations.borrow().clone();
+    it.sort_unstable();
+    if !it.is_empty() {
+        println!(
+            "iterations per solve: median {}, p99 {}, max {}",
+            it[it.len() / 2],
+            it[(0.99 * (it.len() - 1) as f64).round() as usize],
+            it[it.len() - 1]
+        );
+    }
+    let times = times.borrow();
+    let most = |f: fn(&(f64, f64)) -> f64| times.iter().map(f).fold(0.0, f64::max);
+    let over = |f: fn(&(f64, f64)) -> f64| times.iter().filter(|t| f(t) > 5e-3).count();
+    println!(
+        "the thread's own time in a step: max {:.3} ms (wall {:.3} ms); steps over 5 ms: {} by the wall, {} by the thread's time",
+        most(|t| t.1) * 1e3,
+        most(|t| t.0) * 1e3,
+        over(|t| t.0),
+        over(|t| t.1)
     );
 }

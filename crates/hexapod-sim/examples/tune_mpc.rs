@@ -2,17 +2,22 @@
 //! hexapod-sim --example tune_mpc` searches it over the signals of every
 //! `scenarios/cueing-*.toml` (`cueing::tune::search_mpc`): the mean ratio
 //! of its perceived-force RMS error to the classical washout's, every leg
-//! kept 10 mm inside its stroke, the mean perceived-rate error no larger
+//! kept 15 mm inside its stroke (the safety layer's margin), the mean perceived-rate error no larger
 //! than the washout's, the tilt rate at most 3 °/s (a constraint of the
-//! law), from `MpcParams::default()`; prints each accepted move and the
-//! result (`docs/motion-cueing.md`). `factors=1.4,1.15` runs only those
-//! rounds (to resume a search from the present default).
+//! law), and the targets a law that cannot anticipate can reach
+//! (`Targets::reachable`: the 1 m/s² steps and the 0.1 Hz sine at most 0.7,
+//! the steps' correlation at least 0.9, …), from `MpcParams::default()`;
+//! prints each accepted move and the result (`docs/motion-cueing.md`).
+//! `factors=1.4,1.15` runs only those rounds (to resume a search from the
+//! present default); `knob=value` (any knob's name, `horizon_decay_s=4`)
+//! starts it elsewhere (and `blocks=n` with another number of blocks);
+//! `targets=none` keeps only the legs and the rate.
 
 use std::io::Write;
 
 use hexapod_sim::cueing::mpc::MpcParams;
 use hexapod_sim::cueing::tune::{
-    cueing_scenarios, evaluate, search_mpc_with, shipped_cases, MpcSearch,
+    cueing_scenarios, evaluate, search_mpc_with, shipped_cases, MpcSearch, Targets, MPC_KNOBS,
 };
 use hexapod_sim::cueing::washout::WashoutParams;
 
@@ -24,24 +29,51 @@ fn main() {
     let model = &scenarios[0].model;
     let washout = WashoutParams::default();
     let reference = evaluate(model, &washout, 100.0, &cases);
+    let mut factors = vec![2.0, 1.4, 1.15];
+    let mut start = MpcParams::default();
+    let mut targets = Targets::reachable();
+    for arg in std::env::args().skip(1) {
+        let Some((key, value)) = arg.split_once('=') else {
+            panic!("{arg}: expected key=value");
+        };
+        match key {
+            "factors" => {
+                factors = value
+                    .split(',')
+                    .map(|f| f.parse().expect("factors=a,b,… of numbers above 1"))
+                    .collect()
+            }
+            "blocks" => {
+                start.blocks = value
+                    .parse()
+                    .unwrap_or_else(|_| panic!("blocks={value}: expected a whole number"))
+            }
+            "targets" if value == "none" => targets = Targets::none(),
+            "targets" if value == "reachable" => {}
+            _ => {
+                let knob = MPC_KNOBS
+                    .iter()
+                    .find(|k| k.name == key)
+                    .unwrap_or_else(|| panic!("{key}: not a knob of MPC_KNOBS"));
+                *(knob.value)(&mut start) = value
+                    .parse()
+                    .unwrap_or_else(|_| panic!("{key}={value}: expected a number"));
+            }
+        }
+    }
     let set = MpcSearch {
         model,
         fallback: &washout,
         rate_hz: 100.0,
         cases: &cases,
-        margin_m: 0.010,
+        // the safety layer's margin, so that it never edits an MPC cue
+        // (the targets ask 10 mm of the actuators; the layer keeps 5 more
+        // for the controller's tracking)
+        margin_m: hexapod_sim::cueing::safety::SAFETY_MARGIN_M,
         reference: &reference,
+        targets: &targets,
     };
-    let mut factors = vec![2.0, 1.4, 1.15];
-    for arg in std::env::args().skip(1) {
-        if let Some(list) = arg.strip_prefix("factors=") {
-            factors = list
-                .split(',')
-                .map(|f| f.parse().expect("factors=a,b,… of numbers above 1"))
-                .collect();
-        }
-    }
-    let (best, eval) = search_mpc_with(&set, MpcParams::default(), &factors, &mut |line| {
+    let (best, eval) = search_mpc_with(&set, start, &factors, &mut |line| {
         println!("{line}");
         let _ = std::io::stdout().flush();
     });

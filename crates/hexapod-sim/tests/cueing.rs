@@ -412,6 +412,8 @@ fn a_bad_second_cueing_table_is_named() {
         ("steady_hold_s", "-1.0"),
         ("trend_horizon_s", "nan"),
         ("false_cue_weight", "-1.0"),
+        ("oscillation_memory_s", "-0.5"),
+        ("oscillation_fit", "0.0"),
     ] {
         let text = TWO_LAWS.replace("time_budget_s = 10.0", &format!("{key} = {value}"));
         let e =
@@ -422,7 +424,7 @@ fn a_bad_second_cueing_table_is_named() {
     }
     let text = TWO_LAWS.replace(
         "time_budget_s = 10.0",
-        "time_budget_s = 10.0\ntrend_horizon_s = 0.5\nstale_plan_s = 0.1\nfalse_cue_weight = 0",
+        "time_budget_s = 10.0\ntrend_horizon_s = 0.5\nstale_plan_s = 0.1\nfalse_cue_weight = 0\noscillation_memory_s = 2.5",
     );
     let s = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .expect("the prediction's and the fall-back's keys are read");
@@ -431,9 +433,10 @@ fn a_bad_second_cueing_table_is_named() {
         (
             mpc.prediction.trend_horizon_s,
             mpc.stale_plan_s,
-            mpc.false_cue_weight
+            mpc.false_cue_weight,
+            mpc.prediction.oscillation_memory_s
         ),
-        (0.5, 0.1, 0.0)
+        (0.5, 0.1, 0.0, 2.5)
     );
     let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"mpc\"\nhead_m = [9.0, 0.0, 0.0]");
     let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))

@@ -155,13 +155,50 @@ fn the_solver_meets_a_programme_whose_answer_is_known() {
                 assert!(!kind.available());
                 continue;
             };
-            let out = s.solve(&qp, &[0.0, 0.0], 4000);
+            let out = s.solve(&qp, &[0.0, 0.0], 4000, f64::INFINITY);
             assert!(out.solved, "{kind:?}");
             let x = s.solution();
             assert!(
                 (x[0] - 0.5).abs() < 1e-3 && (x[1] - 1.0).abs() < 1e-3,
                 "{kind:?}: {x:?}"
             );
+        }
+    }
+}
+
+/// A step's budget bounds the solve itself, not only what is done with
+/// it: a solver given no time stops at its first check and reports no
+/// solution, and the same solver given time solves the same programme.
+#[test]
+fn a_solve_stops_at_its_time_limit() {
+    let mut qp = Qp::new(2, 2, 1);
+    qp.p.begin();
+    qp.g.begin();
+    qp.p.add(0, 0, 1.0);
+    qp.p.add(1, 1, 1.0);
+    qp.q.copy_from_slice(&[-1.0, -3.0]);
+    qp.g.add(0, 1, 1.0);
+    qp.g.add(0, 0, -2.0);
+    qp.h[0] = 0.0;
+    qp.g.add(1, 0, 1.0);
+    qp.h[1] = 0.5;
+    qp.p.finish();
+    qp.g.finish();
+    for kind in [QpSolverKind::Clarabel, QpSolverKind::Osqp] {
+        let Some(mut s) = solver(kind, 2, 2) else {
+            continue;
+        };
+        for _ in 0..2 {
+            let out = s.solve(&qp, &[0.0, 0.0], 4000, 0.0);
+            assert!(!out.solved, "{kind:?} solved with no time");
+            assert!(
+                out.iterations <= 1,
+                "{kind:?}: {} iterations",
+                out.iterations
+            );
+            let out = s.solve(&qp, &[0.0, 0.0], 4000, f64::INFINITY);
+            assert!(out.solved, "{kind:?}");
+            assert!((s.solution()[0] - 0.5).abs() < 1e-3, "{kind:?}");
         }
     }
 }
@@ -189,9 +226,10 @@ fn a_braking_is_cued_without_a_yaw_the_vehicle_never_made() {
         yaw_rate_weight: params().rate_weight,
         ..params()
     });
-    // measured 0.017 rad: the false cue's price buys the legs a degree of
-    // yaw as the pitch comes back
-    assert!(priced < 0.03, "{priced} rad");
+    // measured 0.036 rad: the false cue's price buys the legs two degrees
+    // of yaw as the pitch comes back (0.017 with 30 mm of leg margin
+    // rather than 16); priced like roll and pitch, 0.42 rad
+    assert!(priced < 0.05, "{priced} rad");
     assert!(shared > 0.2, "{shared} rad");
 }
 
@@ -246,11 +284,11 @@ fn through_overruns_the_platform_goes_on_along_its_last_plan_without_a_jolt() {
         true,
     );
     assert_eq!((fallbacks, washout), (15, 15));
-    // measured: 0.17 m/s² uninterrupted, 0.37 along the plan (at the
+    // measured: 0.19 m/s² uninterrupted, 0.29 along the plan (at the
     // first fresh solve: the stale plan kept its perception inside the
-    // false-cue band at its old block ends only), 2.4 by the washout; 0.29
+    // false-cue band at its old block ends only), 3.0 by the washout; 0.37
     // from the uninterrupted accelerations (0.11 before false cues were
-    // priced), against 0.66 by the washout
+    // priced), against 0.77 by the washout
     assert!(
         jolt < 2.5 * jolt_ref,
         "{jolt} against {jolt_ref} uninterrupted"
@@ -263,7 +301,7 @@ fn through_overruns_the_platform_goes_on_along_its_last_plan_without_a_jolt() {
         .map(|k| (by_washout[k] - reference[k]).norm())
         .fold(0.0, f64::max);
     assert!(
-        departure < 0.4 && departure < 0.5 * departure_washout,
+        departure < 0.45 && departure < 0.6 * departure_washout,
         "{departure} m/s² from the uninterrupted accelerations, {departure_washout} by the washout"
     );
 }
@@ -333,4 +371,43 @@ fn osqp_is_refused_with_false_cues_priced() {
     } else {
         assert_eq!(made.unwrap_err(), MpcError::SolverMissing("osqp"));
     }
+}
+
+/// The shipped tuning keeps, on the shipped signals, every limit it was
+/// searched under (`tune_mpc`): its plan never comes inside the safety
+/// layer's margin (the layer would edit its cues), its perceived-rate
+/// error is no larger than the washout's, and the targets a law that
+/// cannot anticipate can reach are met (`Targets::reachable`).
+#[test]
+fn the_shipped_tuning_keeps_the_limits_it_was_found_under() {
+    use hexapod_sim::cueing::safety::SAFETY_MARGIN_M;
+    use hexapod_sim::cueing::tune::{
+        cueing_scenarios, evaluate, evaluate_mpc, shipped_cases, Targets,
+    };
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
+    let scenarios = cueing_scenarios(std::path::Path::new(dir)).unwrap();
+    let cases = shipped_cases(&scenarios);
+    assert_eq!(cases.len(), 11);
+    let m = &scenarios[0].model;
+    let washout = evaluate(m, &WashoutParams::default(), 100.0, &cases);
+    let mpc = evaluate_mpc(
+        m,
+        &MpcParams::default(),
+        &WashoutParams::default(),
+        100.0,
+        &cases,
+    );
+    assert!(
+        mpc.leg_margin_min_m >= SAFETY_MARGIN_M,
+        "{} mm",
+        mpc.leg_margin_min_m * 1e3
+    );
+    assert!(
+        mpc.mean_rate_rms_error_rad_s <= washout.mean_rate_rms_error_rad_s,
+        "{} rad/s against {}",
+        mpc.mean_rate_rms_error_rad_s,
+        washout.mean_rate_rms_error_rad_s
+    );
+    let short = Targets::reachable().shortfall(&mpc, &washout, &cases);
+    assert_eq!(short, 0.0, "outside the targets by {short}");
 }

@@ -209,10 +209,10 @@ fn the_mpc_step_allocates_only_what_the_solver_does() {
     };
     fill(&mut qp);
     let mut bare = solver(QpSolverKind::Clarabel, 2, 2).unwrap();
-    bare.solve(&qp, &[0.0, 0.0], 100);
+    bare.solve(&qp, &[0.0, 0.0], 100, f64::INFINITY);
     assert_eq!(count(|| fill(&mut qp)), 0);
     let per_solve = count(|| {
-        bare.solve(&qp, &[0.0, 0.0], 100);
+        bare.solve(&qp, &[0.0, 0.0], 100, f64::INFINITY);
     });
     assert!(per_solve <= 1, "{per_solve} per bare solve");
     // the MPC

@@ -1,9 +1,12 @@
 //! The coordinate search the cueing laws' tunings come from, on a problem
 //! whose answer is known: from a start that breaks the limit it first
 //! comes inside (even at a worse score), then finds the best tuning the
-//! limit allows to within its finest factor.
+//! limit allows to within its finest factor; and the targets a search
+//! keeps as limits, counted by signal.
 
-use hexapod_sim::cueing::tune::{coordinate_search, Evaluation, Judge, Knob};
+use hexapod_sim::cueing::judge::Judgement;
+use hexapod_sim::cueing::signal::Signal;
+use hexapod_sim::cueing::tune::{coordinate_search, Case, Evaluation, Judge, Knob, Targets};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Toy {
@@ -66,4 +69,64 @@ fn the_search_comes_inside_its_limit_then_finds_the_constrained_best() {
         log.len(),
         1 + log.iter().skip(1).filter(|l| l.contains(" → ")).count()
     );
+}
+
+/// A judgement with these figures (the others irrelevant to the targets).
+fn judged(rms: f64, peak: f64, correlation: f64, false_cue_s: f64) -> Judgement {
+    Judgement {
+        perceived_force_rms_error_m_s2: rms,
+        perceived_force_peak_error_m_s2: peak,
+        perceived_rate_rms_error_rad_s: 0.0,
+        correlation,
+        delay_s: 0.0,
+        false_cue_time_s: false_cue_s,
+    }
+}
+
+fn judged_set(cases: Vec<Judgement>) -> Evaluation {
+    Evaluation {
+        cases,
+        ..evaluation(&Toy { a: 0.0, b: 0.0 })
+    }
+}
+
+/// The targets a search keeps as limits: zero inside them, and outside,
+/// each excess counted once, in its own units, whichever signal it is on.
+#[test]
+fn the_targets_shortfall_sums_each_excess_by_signal_name() {
+    let cases: Vec<Case> = ["cueing-step-1", "cueing-lateral-step", "cueing-sine-1hz"]
+        .iter()
+        .map(|n| Case {
+            name: n.to_string(),
+            signal: Signal::Step {
+                axis: 0,
+                amplitude_m_s2: 1.0,
+                at_s: 0.0,
+            },
+            duration_s: 1.0,
+        })
+        .collect();
+    let washout = judged_set(vec![judged(1.0, 1.0, 0.5, 2.0); 3]);
+    let t = Targets::reachable();
+    // inside: ratios 0.6, 0.7 (at its limit), 1.0; correlations 0.95, 0.9
+    let inside = judged_set(vec![
+        judged(0.6, 0.8, 0.95, 0.0),
+        judged(0.7, 0.8, 0.9, 0.0),
+        judged(1.0, 0.8, 0.99, 3.0),
+    ]);
+    assert_eq!(t.shortfall(&inside, &washout, &cases), 0.0);
+    // the lateral step 0.05 over its ratio and 0.02 under its correlation;
+    // the sine (no target of its own) 0.1 over the 1.1 that every signal
+    // keeps; false cues 4 s of the washout's 6 (0.17 over half)
+    let outside = judged_set(vec![
+        judged(0.6, 0.8, 0.95, 0.0),
+        judged(0.75, 0.8, 0.88, 1.0),
+        judged(1.2, 0.8, 0.99, 3.0),
+    ]);
+    let expect = 0.05 + 0.02 + 0.1 + (4.0 / 6.0 - 0.5);
+    let got = t.shortfall(&outside, &washout, &cases);
+    assert!((got - expect).abs() < 1e-12, "{got} against {expect}");
+    // no targets: nothing counted; another number of cases: never inside
+    assert_eq!(Targets::none().shortfall(&outside, &washout, &cases), 0.0);
+    assert_eq!(t.shortfall(&inside, &washout, &cases[..2]), f64::INFINITY);
 }

@@ -315,7 +315,7 @@ pub fn plan(
         }
         qp.p.finish();
         qp.g.finish();
-        let outcome = solver.solve(&qp, &warm, params.max_iterations);
+        let outcome = solver.solve(&qp, &warm, params.max_iterations, f64::INFINITY);
         let z = solver.solution();
         if !outcome.solved || z.iter().any(|x| !x.is_finite()) {
             return Err(ClairvoyantError::Unsolved(pass));

@@ -126,8 +126,9 @@ pub struct MpcParams {
     pub slack_weight: f64,
     /// Most iterations of a solve.
     pub max_iterations: u32,
-    /// The longest a step may take before its solve is given up: the last
-    /// plan is followed, or past `stale_plan_s` the washout's step is used [s].
+    /// The longest a step may take before its solve is given up (the
+    /// solver is stopped at it): the last plan is followed, or past
+    /// `stale_plan_s` the washout's step is used [s].
     pub time_budget_s: f64,
     /// How long after its solve a plan may still be followed when the
     /// solves that came after it failed or overran [s] (0: straight to
@@ -146,23 +147,26 @@ impl Default for MpcParams {
             blocks: 6,
             force_scale: 1.0,
             force_weight: 1.0,
-            rate_weight: 0.00017857142857142857,
-            yaw_rate_weight: 6.0,
-            position_weight: 0.1,
-            angle_weight: 124.22360248447207,
-            velocity_weight: 34.78260869565218,
+            rate_weight: 0.0005,
+            yaw_rate_weight: 8.399999999999999,
+            position_weight: 0.16099999999999998,
+            angle_weight: 142.85714285714286,
+            velocity_weight: 15.431503414220137,
             acceleration_weight: 1e-3,
             jerk_weight: 0.003125,
             false_cue_weight: 100.0,
-            horizon_decay_s: 2.0,
+            horizon_decay_s: 2.857142857142857,
             prediction: PredictionParams::default(),
             tilt_rate_limit_rad_s: 3f64.to_radians(),
-            leg_margin_m: 0.03,
+            leg_margin_m: 0.016,
             leg_speed_max_m_s: 0.5,
             leg_brake_m_s2: 2.0,
             slack_weight: 1e4,
             max_iterations: 200,
-            time_budget_s: 5e-3,
+            // inside the 5 ms a step may take: the iteration running when the
+            // budget is spent (about 0.1 ms) and the work after the solve
+            // fit in the rest
+            time_budget_s: 4.5e-3,
             stale_plan_s: 0.25,
             solver: QpSolverKind::Clarabel,
         }
@@ -402,7 +406,7 @@ impl MpcCueing {
         let shadow = self.washout.step(force_m_s2, rate_rad_s);
         self.prediction.observe(force_m_s2);
         let solved = if try_solve {
-            self.solve(force_m_s2, rate_rad_s)
+            self.solve(force_m_s2, rate_rad_s, clock)
         } else {
             None
         };
@@ -477,12 +481,14 @@ impl MpcCueing {
     }
 
     /// The programme of this step, solved: the first block's accelerations
-    /// and the iterations; `None` when the solver gives no solution or the
-    /// planned trajectory leaves the legs' reach.
+    /// and the iterations; `None` when the solver gives no solution, the
+    /// step's time budget (from `started`) runs out inside the solver, or
+    /// the planned trajectory leaves the legs' reach.
     fn solve(
         &mut self,
         force_m_s2: &Vector3<f64>,
         rate_rad_s: &Vector3<f64>,
+        started: Instant,
     ) -> Option<(Vector6<f64>, u32)> {
         let p = self.params;
         let m = self.blocks;
@@ -648,7 +654,10 @@ impl MpcCueing {
         }
         self.qp.p.finish();
         self.qp.g.finish();
-        let outcome = self.solver.solve(&self.qp, &self.warm, p.max_iterations);
+        let left_s = p.time_budget_s - started.elapsed().as_secs_f64();
+        let outcome = self
+            .solver
+            .solve(&self.qp, &self.warm, p.max_iterations, left_s);
         if !outcome.solved {
             return None;
         }

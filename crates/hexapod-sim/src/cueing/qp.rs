@@ -197,8 +197,11 @@ pub struct QpOutcome {
 /// A solver set up for programmes of one size.
 pub trait QpSolver: Send {
     /// Solve `qp`, starting from `warm` where the method can, within
-    /// `max_iterations`; the solution is then [`QpSolver::solution`].
-    fn solve(&mut self, qp: &Qp, warm: &[f64], max_iterations: u32) -> QpOutcome;
+    /// `max_iterations` and `time_limit_s` seconds from now (infinite:
+    /// none; a solve that reaches it stops at its next iteration and is
+    /// not solved); the solution is then [`QpSolver::solution`].
+    fn solve(&mut self, qp: &Qp, warm: &[f64], max_iterations: u32, time_limit_s: f64)
+        -> QpOutcome;
     /// The last solution (n).
     fn solution(&self) -> &[f64];
 }
@@ -220,6 +223,12 @@ struct ClarabelQp {
     x: Vec<f64>,
     solver: Option<clarabel::solver::DefaultSolver<f64>>,
     max_iterations: u32,
+    /// When the solve must stop, in nanoseconds from `epoch` (`u64::MAX`:
+    /// never): read by the solver's termination callback at every
+    /// iteration, so that a limit can change from solve to solve without
+    /// new settings (which would allocate).
+    deadline_ns: std::sync::Arc<std::sync::atomic::AtomicU64>,
+    epoch: std::time::Instant,
 }
 
 impl ClarabelQp {
@@ -228,17 +237,37 @@ impl ClarabelQp {
             x: vec![0.0; n],
             solver: None,
             max_iterations: 0,
+            deadline_ns: std::sync::Arc::new(std::sync::atomic::AtomicU64::new(u64::MAX)),
+            epoch: std::time::Instant::now(),
         }
     }
 }
 
+/// `limit_s` seconds after `now_ns`, in nanoseconds (`u64::MAX` when
+/// infinite or past the representable).
+fn deadline_after(now_ns: u64, limit_s: f64) -> u64 {
+    if limit_s.is_finite() {
+        let ns = (limit_s.max(0.0) * 1e9).min(u64::MAX as f64 / 2.0) as u64;
+        now_ns.saturating_add(ns)
+    } else {
+        u64::MAX
+    }
+}
+
 impl QpSolver for ClarabelQp {
-    fn solve(&mut self, qp: &Qp, _warm: &[f64], max_iterations: u32) -> QpOutcome {
+    fn solve(
+        &mut self,
+        qp: &Qp,
+        _warm: &[f64],
+        max_iterations: u32,
+        time_limit_s: f64,
+    ) -> QpOutcome {
         use clarabel::algebra::CscMatrix;
         use clarabel::solver::{
             DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
             ZeroConeT,
         };
+        use std::sync::atomic::Ordering;
         let fresh = self.solver.is_none() || self.max_iterations != max_iterations;
         let (pc, pr, pv) = qp.p.csc();
         let (gc, gr, gv) = qp.g.csc();
@@ -265,7 +294,13 @@ impl QpSolver for ClarabelQp {
                 NonnegativeConeT(m - qp.equalities),
             ];
             match DefaultSolver::new(&p, &qp.q, &g, &qp.h, &cones, settings) {
-                Ok(s) => self.solver = Some(s),
+                Ok(mut s) => {
+                    let (deadline, epoch) = (self.deadline_ns.clone(), self.epoch);
+                    s.set_termination_callback(move |_info| {
+                        epoch.elapsed().as_nanos() as u64 > deadline.load(Ordering::Relaxed)
+                    });
+                    self.solver = Some(s)
+                }
                 Err(_) => {
                     return QpOutcome {
                         solved: false,
@@ -288,6 +323,9 @@ impl QpSolver for ClarabelQp {
                 };
             }
         }
+        let now_ns = self.epoch.elapsed().as_nanos() as u64;
+        self.deadline_ns
+            .store(deadline_after(now_ns, time_limit_s), Ordering::Relaxed);
         solver.solve();
         let s = &solver.solution;
         let solved = matches!(s.status, SolverStatus::Solved | SolverStatus::AlmostSolved);
@@ -353,7 +391,13 @@ mod osqp_backend {
     }
 
     impl QpSolver for OsqpQp {
-        fn solve(&mut self, qp: &Qp, warm: &[f64], max_iterations: u32) -> QpOutcome {
+        fn solve(
+            &mut self,
+            qp: &Qp,
+            warm: &[f64],
+            max_iterations: u32,
+            time_limit_s: f64,
+        ) -> QpOutcome {
             // equalities: both bounds the same
             self.lower[..qp.equalities].copy_from_slice(&qp.h[..qp.equalities]);
             let (p, g) = (csc(&qp.p), csc(&qp.g));
@@ -382,6 +426,13 @@ mod osqp_backend {
                 self.max_iterations = max_iterations;
             }
             let problem = self.problem.as_mut().expect("set up");
+            // OSQP takes no limit as "none"; a limit already past is one
+            // nanosecond (it stops after its first iteration)
+            problem.update_time_limit(
+                time_limit_s
+                    .is_finite()
+                    .then(|| std::time::Duration::from_secs_f64(time_limit_s.clamp(1e-9, 1e6))),
+            );
             problem.warm_start(warm, &self.y);
             let status = problem.solve();
             let iterations = status.iter();

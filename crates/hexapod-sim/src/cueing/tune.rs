@@ -241,10 +241,11 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
     let mut eval = (judge.evaluate)(&best);
     let mut score = (judge.score)(&eval);
     progress(&format!(
-        "start: score {score:.4}, mean perceived-force RMS error {:.4} m/s², rate {:.4} rad/s, closest leg {:.1} mm",
+        "start: score {score:.4}, mean perceived-force RMS error {:.4} m/s², rate {:.4} rad/s, closest leg {:.1} mm, outside the limits by {:.5}",
         eval.mean_force_rms_error_m_s2,
         eval.mean_rate_rms_error_rad_s,
-        eval.leg_margin_min_m * 1e3
+        eval.leg_margin_min_m * 1e3,
+        (judge.shortfall)(&eval)
     ));
     for &factor in factors {
         loop {
@@ -292,12 +293,13 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
                     });
                 if let Some((r, mut t, e)) = pick {
                     progress(&format!(
-                        "{} → {}: score {r:.4}, {:.4} m/s², {:.4} rad/s, closest leg {:.1} mm",
+                        "{} → {}: score {r:.4}, {:.4} m/s², {:.4} rad/s, closest leg {:.1} mm, outside by {:.5}",
                         knob.name,
                         *(knob.value)(&mut t),
                         e.mean_force_rms_error_m_s2,
                         e.mean_rate_rms_error_rad_s,
-                        e.leg_margin_min_m * 1e3
+                        e.leg_margin_min_m * 1e3,
+                        (judge.shortfall)(&e)
                     ));
                     (best, eval, score) = (t, e, r);
                     moved = true;
@@ -403,7 +405,7 @@ pub fn shipped_cases(scenarios: &[crate::Scenario]) -> Vec<Case> {
 /// The MPC's knobs. The jerk weight is not one: the perceived-force
 /// objective cannot see the chattering that a small one lets through (the
 /// otoliths filter it), so the search would drive it down.
-pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 11] = [
+pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 14] = [
     knob("force_scale", 0.3, 1.0, |p| &mut p.force_scale),
     knob("position_weight", 0.1, 1e5, |p| &mut p.position_weight),
     knob("angle_weight", 0.01, 1e4, |p| &mut p.angle_weight),
@@ -422,6 +424,17 @@ pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 11] = [
     }),
     knob("steady_hold_s", 0.01, 5.0, |p| {
         &mut p.prediction.steady_hold_s
+    }),
+    // never nearer than the safety layer's margin: a plan inside it would
+    // have its cues edited by the layer
+    knob("leg_margin_m", super::safety::SAFETY_MARGIN_M, 0.05, |p| {
+        &mut p.leg_margin_m
+    }),
+    knob("oscillation_memory_s", 0.1, 10.0, |p| {
+        &mut p.prediction.oscillation_memory_s
+    }),
+    knob("oscillation_fit", 1e-4, 0.5, |p| {
+        &mut p.prediction.oscillation_fit
     }),
 ];
 
@@ -477,6 +490,98 @@ pub struct MpcSearch<'a> {
     pub margin_m: f64,
     /// The washout's evaluation on the same cases.
     pub reference: &'a Evaluation,
+    /// The per-signal and aggregate targets the tuning must also keep
+    /// (none: only the legs and the rate error).
+    pub targets: &'a Targets,
+}
+
+/// What a signal's figures must be (by its case name), beside the whole
+/// set's: the targets of `docs/motion-cueing.md` that a search keeps as
+/// limits rather than merely reports.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Targets {
+    /// Per case name: the largest ratio of its perceived-force RMS error
+    /// to the washout's [-].
+    pub max_ratio: Vec<(&'static str, f64)>,
+    /// Per case name: the smallest correlation of perceived forces [-].
+    pub min_correlation: Vec<(&'static str, f64)>,
+    /// The largest ratio on any signal [-] (infinite: none).
+    pub max_ratio_any: f64,
+    /// The largest mean ratio of peak errors [-] (infinite: none).
+    pub max_mean_peak_ratio: f64,
+    /// The largest ratio of the summed false-cue time to the washout's [-]
+    /// (infinite: none).
+    pub max_false_cue_ratio: f64,
+}
+
+impl Targets {
+    /// No targets beyond the legs and the rate error.
+    pub fn none() -> Self {
+        Self {
+            max_ratio_any: f64::INFINITY,
+            max_mean_peak_ratio: f64::INFINITY,
+            max_false_cue_ratio: f64::INFINITY,
+            ..Self::default()
+        }
+    }
+
+    /// The issue-level targets of `docs/motion-cueing.md` that the
+    /// clairvoyant reference shows a causal law can reach at the MPC's
+    /// prices: the 1 m/s² longitudinal and lateral steps and the 0.1 Hz
+    /// sine at most 0.7 of the washout's error, the two steps' correlation
+    /// at least 0.9, no signal above 1.1, the mean peak ratio at most 0.9,
+    /// false cues at most half the washout's. (The 2 m/s² step's 0.7 and
+    /// its correlation are left out: no law that cannot anticipate gets
+    /// below 0.875 there.)
+    pub fn reachable() -> Self {
+        Self {
+            max_ratio: vec![
+                ("cueing-step-1", 0.7),
+                ("cueing-lateral-step", 0.7),
+                ("cueing-sine-0.1hz", 0.7),
+            ],
+            min_correlation: vec![("cueing-step-1", 0.9), ("cueing-lateral-step", 0.9)],
+            max_ratio_any: 1.1,
+            max_mean_peak_ratio: 0.9,
+            max_false_cue_ratio: 0.5,
+        }
+    }
+
+    /// How far `e` is outside these targets, against the washout's
+    /// `reference` on the same `cases`: the ratios' and correlations'
+    /// excesses summed [-] (0 inside them; infinite when the evaluation
+    /// judged other cases than the reference).
+    pub fn shortfall(&self, e: &Evaluation, reference: &Evaluation, cases: &[Case]) -> f64 {
+        if e.cases.len() != reference.cases.len() || e.cases.len() != cases.len() {
+            return f64::INFINITY;
+        }
+        let mut short = 0.0;
+        let mut peak = 0.0;
+        let (mut false_cue, mut false_cue_ref) = (0.0, 0.0);
+        for ((case, j), w) in cases.iter().zip(&e.cases).zip(&reference.cases) {
+            let ratio = j.perceived_force_rms_error_m_s2 / w.perceived_force_rms_error_m_s2;
+            short += (ratio - self.max_ratio_any).max(0.0);
+            for (name, max) in &self.max_ratio {
+                if case.name == *name {
+                    short += (ratio - max).max(0.0);
+                }
+            }
+            for (name, min) in &self.min_correlation {
+                if case.name == *name {
+                    short += (min - j.correlation).max(0.0);
+                }
+            }
+            peak += j.perceived_force_peak_error_m_s2 / w.perceived_force_peak_error_m_s2;
+            false_cue += j.false_cue_time_s;
+            false_cue_ref += w.false_cue_time_s;
+        }
+        let n = cases.len().max(1) as f64;
+        short += (peak / n - self.max_mean_peak_ratio).max(0.0);
+        if false_cue_ref > 0.0 {
+            short += (false_cue / false_cue_ref - self.max_false_cue_ratio).max(0.0);
+        }
+        short
+    }
 }
 
 /// The MPC's search from `start` ([`coordinate_search`]) on the mean
@@ -513,6 +618,7 @@ pub fn search_mpc_with(
         shortfall: &|e: &Evaluation| {
             leg_shortfall(e, set.margin_m)
                 + (e.mean_rate_rms_error_rad_s - set.reference.mean_rate_rms_error_rad_s).max(0.0)
+                + set.targets.shortfall(e, set.reference, set.cases)
         },
         tolerance: 1e-4,
     };

@@ -237,6 +237,12 @@ fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, Sc
     q.jump_jerk_m_s3 = pos("jump_jerk_m_s3", f.jump_jerk_m_s3, q.jump_jerk_m_s3)?;
     q.steady_jerk_m_s3 = non_neg("steady_jerk_m_s3", f.steady_jerk_m_s3, q.steady_jerk_m_s3)?;
     q.steady_hold_s = pos("steady_hold_s", f.steady_hold_s, q.steady_hold_s)?;
+    q.oscillation_memory_s = non_neg(
+        "oscillation_memory_s",
+        f.oscillation_memory_s,
+        q.oscillation_memory_s,
+    )?;
+    q.oscillation_fit = pos("oscillation_fit", f.oscillation_fit, q.oscillation_fit)?;
     p.tilt_rate_limit_rad_s = pos(
         "tilt_rate_limit_deg_s",
         f.tilt_rate_limit_deg_s,

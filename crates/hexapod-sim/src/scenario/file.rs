@@ -232,6 +232,10 @@ pub struct MpcFile {
     pub steady_jerk_m_s3: Option<f64>,
     /// After being steady this long the force is predicted held [s].
     pub steady_hold_s: Option<f64>,
+    /// Memory of the oscillation fit [s] (0: none).
+    pub oscillation_memory_s: Option<f64>,
+    /// Largest unexplained share for the oscillation fit to be used [-].
+    pub oscillation_fit: Option<f64>,
     /// Largest roll and pitch rate [deg/s].
     pub tilt_rate_limit_deg_s: Option<f64>,
     /// Actuators kept this far inside their strokes [m].
