@@ -6,7 +6,10 @@
 //! no plan at all the step is the washout's and the platform ends on the
 //! washout's motion — with the cause removed there is no fall-back. A
 //! braking's onset is never felt the wrong way once false cues are priced
-//! (and is, unpriced).
+//! (and is, unpriced). A solve stops at its time limit; the shipped tuning
+//! keeps, on the shipped signals, every limit it was searched under.
+
+mod common;
 
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Model, Pose};
@@ -134,22 +137,11 @@ fn an_overrun_or_a_failed_solve_takes_the_washouts_step_and_the_cause_removed_no
 
 #[test]
 fn the_solver_meets_a_programme_whose_answer_is_known() {
-    // min ½(x − 1)² + ½(y − 3)² with y = 2x and x ≤ 0.5: x = 0.5, y = 1
+    // min ½(x − 1)² + ½(y − 3)² with y = 2x and x ≤ 0.5: x = 0.5, y = 1,
+    // written three times over the same pattern
     let mut qp = Qp::new(2, 2, 1);
     for _ in 0..3 {
-        qp.p.begin();
-        qp.g.begin();
-        qp.p.add(0, 0, 0.5);
-        qp.p.add(0, 0, 0.5); // duplicates add up
-        qp.p.add(1, 1, 1.0);
-        qp.q.copy_from_slice(&[-1.0, -3.0]);
-        qp.g.add(0, 1, 1.0);
-        qp.g.add(0, 0, -2.0);
-        qp.h[0] = 0.0;
-        qp.g.add(1, 0, 1.0);
-        qp.h[1] = 0.5;
-        qp.p.finish();
-        qp.g.finish();
+        common::write_known_programme(&mut qp);
         for kind in [QpSolverKind::Clarabel, QpSolverKind::Osqp] {
             let Some(mut s) = solver(kind, 2, 2) else {
                 assert!(!kind.available());
@@ -172,18 +164,7 @@ fn the_solver_meets_a_programme_whose_answer_is_known() {
 #[test]
 fn a_solve_stops_at_its_time_limit() {
     let mut qp = Qp::new(2, 2, 1);
-    qp.p.begin();
-    qp.g.begin();
-    qp.p.add(0, 0, 1.0);
-    qp.p.add(1, 1, 1.0);
-    qp.q.copy_from_slice(&[-1.0, -3.0]);
-    qp.g.add(0, 1, 1.0);
-    qp.g.add(0, 0, -2.0);
-    qp.h[0] = 0.0;
-    qp.g.add(1, 0, 1.0);
-    qp.h[1] = 0.5;
-    qp.p.finish();
-    qp.g.finish();
+    common::write_known_programme(&mut qp);
     for kind in [QpSolverKind::Clarabel, QpSolverKind::Osqp] {
         let Some(mut s) = solver(kind, 2, 2) else {
             continue;

@@ -194,19 +194,7 @@ fn the_mpc_step_allocates_only_what_the_solver_does() {
     let _serial = SERIAL.lock().unwrap();
     // the bare solver
     let mut qp = Qp::new(2, 2, 1);
-    let fill = |qp: &mut Qp| {
-        qp.p.begin();
-        qp.g.begin();
-        qp.p.add(0, 0, 1.0);
-        qp.p.add(1, 1, 1.0);
-        qp.q.copy_from_slice(&[-1.0, -3.0]);
-        qp.g.add(0, 1, 1.0);
-        qp.g.add(0, 0, -2.0);
-        qp.g.add(1, 0, 1.0);
-        qp.h[1] = 0.5;
-        qp.p.finish();
-        qp.g.finish();
-    };
+    let fill = common::write_known_programme;
     fill(&mut qp);
     let mut bare = solver(QpSolverKind::Clarabel, 2, 2).unwrap();
     bare.solve(&qp, &[0.0, 0.0], 100, f64::INFINITY);

@@ -88,3 +88,23 @@ pub fn run_labelled(s: &Scenario, label: &str) -> Run {
     summary.add_extras(s, c.as_ref(), &sink);
     Run { out, sink, summary }
 }
+
+/// Write into `qp` (2 unknowns, 2 rows, 1 equality) the programme whose
+/// answer is known: min ½(x − 1)² + ½(y − 3)² with y = 2x and x ≤ 0.5,
+/// solved by x = 0.5, y = 1. P's diagonal entry is written in two halves
+/// (duplicates add up); the pattern is the same at every call.
+pub fn write_known_programme(qp: &mut hexapod_sim::cueing::qp::Qp) {
+    qp.p.begin();
+    qp.g.begin();
+    qp.p.add(0, 0, 0.5);
+    qp.p.add(0, 0, 0.5);
+    qp.p.add(1, 1, 1.0);
+    qp.q.copy_from_slice(&[-1.0, -3.0]);
+    qp.g.add(0, 1, 1.0);
+    qp.g.add(0, 0, -2.0);
+    qp.h[0] = 0.0;
+    qp.g.add(1, 0, 1.0);
+    qp.h[1] = 0.5;
+    qp.p.finish();
+    qp.g.finish();
+}
