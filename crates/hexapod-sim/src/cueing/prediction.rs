@@ -142,6 +142,9 @@ pub struct Prediction {
     trend_m_s3: Vector3<f64>,
     steady_s: f64,
     oscillation: [OscillationFit; 3],
+    /// Each axis's fitted `cos ωh` where the fit is in use, judged once
+    /// per observation (the horizon's queries read it).
+    cosine: [Option<f64>; 3],
 }
 
 impl Prediction {
@@ -154,6 +157,7 @@ impl Prediction {
             trend_m_s3: Vector3::zeros(),
             steady_s: 0.0,
             oscillation: [OscillationFit::default(); 3],
+            cosine: [None; 3],
         }
     }
 
@@ -185,6 +189,12 @@ impl Prediction {
         } else {
             self.steady_s += h;
         }
+        if p.oscillation_memory_s > 0.0 {
+            let keep = (-h / p.oscillation_memory_s).exp();
+            let least = (p.steady_jerk_m_s3 * h).powi(2);
+            self.cosine =
+                std::array::from_fn(|k| self.oscillation[k].cosine(p.oscillation_fit, least, keep));
+        }
     }
 
     /// The filtered rate of change of the force [m/s³].
@@ -201,18 +211,12 @@ impl Prediction {
 
     /// On each axis, the fitted oscillation's `cos ωh` when it is in use.
     fn cosine(&self, k: usize) -> Option<f64> {
-        let p = &self.params;
-        if p.oscillation_memory_s <= 0.0 {
-            return None;
-        }
-        let keep = (-self.h_s / p.oscillation_memory_s).exp();
-        let least = (p.steady_jerk_m_s3 * self.h_s).powi(2);
-        self.oscillation[k].cosine(p.oscillation_fit, least, keep)
+        self.cosine[k]
     }
 
     /// Whether the oscillation fit is in use on each axis.
     pub fn oscillating(&self) -> [bool; 3] {
-        std::array::from_fn(|k| self.cosine(k).is_some())
+        self.cosine.map(|c| c.is_some())
     }
 
     /// The factor on the present departure from rest `t` seconds ahead
