@@ -344,8 +344,8 @@ fn home_coordinates_match_the_design() {
     assert!((1.27 + k.sqrt() - 1.906789).abs() < 5e-7);
 }
 
-/// The model of the HexaSlide (polar rails) puts its rails where the issue
-/// of its design says: starts on r = 0.8 m, directions inward and up at 20°.
+/// The model of the HexaSlide (polar rails) puts its rails where its
+/// design says: starts on r = 0.8 m, directions inward and up at 20°.
 #[test]
 fn hexaslide_rails_are_inclined_inward_at_20_degrees() {
     let model = shipped("hexaslide.toml");

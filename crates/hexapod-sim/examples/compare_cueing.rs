@@ -12,7 +12,9 @@
 
 use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
 use hexapod_sim::cueing::qp::QpSolverKind;
-use hexapod_sim::cueing::tune::{evaluate, evaluate_law, shipped_cases, CueLaw};
+use hexapod_sim::cueing::tune::{
+    evaluate, evaluate_law, shipped_cases, CueLaw, Targets, SEARCH_ROOM,
+};
 use hexapod_sim::cueing::washout::{Cue, WashoutParams};
 use nalgebra::Vector3;
 
@@ -177,6 +179,15 @@ fn main() {
         p99 * 1e3,
         t[t.len() - 1] * 1e3,
         params.solver,
+    );
+    // how far outside the targets the search keeps (its room included)
+    let targets = Targets::reachable();
+    println!(
+        "outside the targets by {:.2e}, outside them with the search's room ({SEARCH_ROOM}) by {:.2e}",
+        targets.shortfall(&mpc, &washout, &cases),
+        targets
+            .with_room(SEARCH_ROOM)
+            .shortfall(&mpc, &washout, &cases),
     );
     let mut it = iterations.borrow().clone();
     it.sort_unstable();

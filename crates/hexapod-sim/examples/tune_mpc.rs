@@ -2,22 +2,25 @@
 //! hexapod-sim --example tune_mpc` searches it over the signals of every
 //! `scenarios/cueing-*.toml` (`cueing::tune::search_mpc`): the mean ratio
 //! of its perceived-force RMS error to the classical washout's, every leg
-//! kept 15 mm inside its stroke (the safety layer's margin), the mean perceived-rate error no larger
+//! kept 15.5 mm inside its stroke (the safety layer's margin and
+//! `SEARCH_LEG_ROOM_M`), the mean perceived-rate error no larger
 //! than the washout's, the tilt rate at most 3 °/s (a constraint of the
 //! law), and the targets a law that cannot anticipate can reach
 //! (`Targets::reachable`: the 1 m/s² steps and the 0.1 Hz sine at most 0.7,
-//! the steps' correlation at least 0.9, …), from `MpcParams::default()`;
+//! the steps' correlation at least 0.9, …, each with `SEARCH_ROOM` to
+//! spare), from `MpcParams::default()`;
 //! prints each accepted move and the result (`docs/motion-cueing.md`).
 //! `factors=1.4,1.15` runs only those rounds (to resume a search from the
 //! present default); `knob=value` (any knob's name, `horizon_decay_s=4`)
 //! starts it elsewhere (and `blocks=n` with another number of blocks);
-//! `targets=none` keeps only the legs and the rate.
+//! `targets=none` keeps only the legs and the rate, `room=r` another room.
 
 use std::io::Write;
 
 use hexapod_sim::cueing::mpc::MpcParams;
 use hexapod_sim::cueing::tune::{
     cueing_scenarios, evaluate, search_mpc_with, shipped_cases, MpcSearch, Targets, MPC_KNOBS,
+    SEARCH_LEG_ROOM_M, SEARCH_ROOM,
 };
 use hexapod_sim::cueing::washout::WashoutParams;
 
@@ -31,7 +34,7 @@ fn main() {
     let reference = evaluate(model, &washout, 100.0, &cases);
     let mut factors = vec![2.0, 1.4, 1.15];
     let mut start = MpcParams::default();
-    let mut targets = Targets::reachable();
+    let mut targets = Targets::reachable().with_room(SEARCH_ROOM);
     for arg in std::env::args().skip(1) {
         let Some((key, value)) = arg.split_once('=') else {
             panic!("{arg}: expected key=value");
@@ -50,6 +53,12 @@ fn main() {
             }
             "targets" if value == "none" => targets = Targets::none(),
             "targets" if value == "reachable" => {}
+            "room" => {
+                let room: f64 = value
+                    .parse()
+                    .unwrap_or_else(|_| panic!("room={value}: expected a number"));
+                targets = Targets::reachable().with_room(room);
+            }
             _ => {
                 let knob = MPC_KNOBS
                     .iter()
@@ -66,10 +75,10 @@ fn main() {
         fallback: &washout,
         rate_hz: 100.0,
         cases: &cases,
-        // the safety layer's margin, so that it never edits an MPC cue
-        // (the targets ask 10 mm of the actuators; the layer keeps 5 more
-        // for the controller's tracking)
-        margin_m: hexapod_sim::cueing::safety::SAFETY_MARGIN_M,
+        // the safety layer's margin and half a millimetre, so that it never
+        // edits an MPC cue (the targets ask 10 mm of the actuators; the
+        // layer keeps 5 more for the controller's tracking)
+        margin_m: hexapod_sim::cueing::safety::SAFETY_MARGIN_M + SEARCH_LEG_ROOM_M,
         reference: &reference,
         targets: &targets,
     };

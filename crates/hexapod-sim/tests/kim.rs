@@ -81,7 +81,7 @@ fn protected_law_meets_the_targets_and_feed_forward_cuts_the_reversal_peaks() {
     }
 }
 
-/// The loop is designed as the issue of the scenario file says: both
+/// The loop is designed as the scenario file's header says: both
 /// factors have their double roots, the sampled loop is stable with margin,
 /// and the joint PD has the protected loop's own P and D gains.
 #[test]

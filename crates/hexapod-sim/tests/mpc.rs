@@ -355,15 +355,17 @@ fn osqp_is_refused_with_false_cues_priced() {
 }
 
 /// The shipped tuning keeps, on the shipped signals, every limit it was
-/// searched under (`tune_mpc`): its plan never comes inside the safety
-/// layer's margin (the layer would edit its cues), its perceived-rate
+/// searched under (`tune_mpc`): its plan keeps half a millimetre outside the
+/// safety layer's margin (inside it the layer would edit its cues), its perceived-rate
 /// error is no larger than the washout's, and the targets a law that
-/// cannot anticipate can reach are met (`Targets::reachable`).
+/// cannot anticipate can reach are met with the search's room to spare
+/// (`Targets::reachable`, `SEARCH_ROOM`).
 #[test]
 fn the_shipped_tuning_keeps_the_limits_it_was_found_under() {
     use hexapod_sim::cueing::safety::SAFETY_MARGIN_M;
     use hexapod_sim::cueing::tune::{
-        cueing_scenarios, evaluate, evaluate_mpc, shipped_cases, Targets,
+        cueing_scenarios, evaluate, evaluate_mpc, shipped_cases, Targets, SEARCH_LEG_ROOM_M,
+        SEARCH_ROOM,
     };
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
     let scenarios = cueing_scenarios(std::path::Path::new(dir)).unwrap();
@@ -379,7 +381,7 @@ fn the_shipped_tuning_keeps_the_limits_it_was_found_under() {
         &cases,
     );
     assert!(
-        mpc.leg_margin_min_m >= SAFETY_MARGIN_M,
+        mpc.leg_margin_min_m >= SAFETY_MARGIN_M + SEARCH_LEG_ROOM_M,
         "{} mm",
         mpc.leg_margin_min_m * 1e3
     );
@@ -389,6 +391,8 @@ fn the_shipped_tuning_keeps_the_limits_it_was_found_under() {
         mpc.mean_rate_rms_error_rad_s,
         washout.mean_rate_rms_error_rad_s
     );
-    let short = Targets::reachable().shortfall(&mpc, &washout, &cases);
+    let short = Targets::reachable()
+        .with_room(SEARCH_ROOM)
+        .shortfall(&mpc, &washout, &cases);
     assert_eq!(short, 0.0, "outside the targets by {short}");
 }

@@ -51,6 +51,7 @@ fn the_search_comes_inside_its_limit_then_finds_the_constrained_best() {
         score: &|e: &Evaluation| e.mean_force_rms_error_m_s2,
         shortfall: &|e: &Evaluation| (-e.leg_margin_min_m).max(0.0),
         tolerance: 1e-12,
+        outside_price: f64::INFINITY,
     };
     let mut log = Vec::new();
     // a = 4 is the unconstrained best, outside the limit
@@ -69,6 +70,40 @@ fn the_search_comes_inside_its_limit_then_finds_the_constrained_best() {
         log.len(),
         1 + log.iter().skip(1).filter(|l| l.contains(" → ")).count()
     );
+}
+
+/// From outside its limits, at a finite price, the search keeps a move
+/// only when it is worth its cost: a limit whose shortfall is cheap
+/// against the score's rise is left broken, a dear one is kept — and at
+/// an infinite price any move that comes nearer is kept.
+#[test]
+fn from_outside_a_move_is_kept_only_when_worth_its_price() {
+    let knobs = [Knob {
+        name: "a",
+        lo: 0.1,
+        hi: 100.0,
+        value: |p: &mut Toy| &mut p.a,
+    }];
+    // the score (a − 4)², the shortfall a − 2 above 2 in thousandths
+    let evaluate = |p: &Toy| Evaluation {
+        leg_margin_min_m: 1e-3 * (2.0 - p.a),
+        ..evaluation(p)
+    };
+    let search = |price: f64| {
+        let judge = Judge {
+            evaluate: &evaluate,
+            score: &|e: &Evaluation| e.mean_force_rms_error_m_s2,
+            shortfall: &|e: &Evaluation| (-e.leg_margin_min_m).max(0.0),
+            tolerance: 1e-12,
+            outside_price: price,
+        };
+        coordinate_search(Toy { a: 4.0, b: 0.5 }, &knobs, &[2.0], &judge, &mut |_| {}).0
+    };
+    // a → 2 costs 4 of score for 0.002 of shortfall: refused at 10 (worth
+    // 0.02), kept at 10⁴ (worth 20) and at any price
+    assert_eq!(search(10.0).a, 4.0);
+    assert_eq!(search(1e4).a, 2.0);
+    assert_eq!(search(f64::INFINITY).a, 2.0);
 }
 
 /// A judgement with these figures (the others irrelevant to the targets).
@@ -129,4 +164,11 @@ fn the_targets_shortfall_sums_each_excess_by_signal_name() {
     // no targets: nothing counted; another number of cases: never inside
     assert_eq!(Targets::none().shortfall(&outside, &washout, &cases), 0.0);
     assert_eq!(t.shortfall(&inside, &washout, &cases[..2]), f64::INFINITY);
+    // with room: the lateral step, at its limits (ratio 0.7, correlation
+    // 0.9), is 0.01 short on each, and the false cues (half the
+    // washout's) 0.01 too; the others keep more than the room
+    let roomy = t.with_room(0.01);
+    let got = roomy.shortfall(&inside, &washout, &cases);
+    assert!((got - 0.03).abs() < 1e-12, "{got} against 0.03");
+    assert_eq!(t.with_room(0.0), t);
 }

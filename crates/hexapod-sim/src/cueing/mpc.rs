@@ -150,8 +150,8 @@ impl Default for MpcParams {
             rate_weight: 0.0005,
             yaw_rate_weight: 8.399999999999999,
             position_weight: 0.16099999999999998,
-            angle_weight: 142.85714285714286,
-            velocity_weight: 15.431503414220137,
+            angle_weight: 200.0,
+            velocity_weight: 21.60410477990819,
             acceleration_weight: 1e-3,
             jerk_weight: 0.003125,
             false_cue_weight: 100.0,
@@ -163,10 +163,13 @@ impl Default for MpcParams {
             leg_brake_m_s2: 2.0,
             slack_weight: 1e4,
             max_iterations: 200,
-            // inside the 5 ms a step may take: the iteration running when the
-            // budget is spent (about 0.1 ms) and the work after the solve
-            // fit in the rest
-            time_budget_s: 4.5e-3,
+            // 2 ms inside the 5 ms a step may take: the iteration running
+            // when the budget is spent (about 0.1 ms), the work after the
+            // solve, and the core taken away after the solver's last look
+            // at the clock (up to 1.2 ms seen on this 2-core virtual
+            // machine) fit in the rest; a step's own work has come to
+            // 2.9 ms at most (`docs/motion-cueing.md`)
+            time_budget_s: 3e-3,
             stale_plan_s: 0.25,
             solver: QpSolverKind::Clarabel,
         }

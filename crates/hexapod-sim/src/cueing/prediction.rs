@@ -49,12 +49,12 @@ impl Default for PredictionParams {
     /// -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`).
     fn default() -> Self {
         Self {
-            decay_s: 1.6531249999999995,
-            trend_horizon_s: 0.22999999999999998,
+            decay_s: 1.4374999999999998,
+            trend_horizon_s: 0.26449999999999996,
             trend_filter_s: 0.05,
             jump_jerk_m_s3: 10.0,
             steady_jerk_m_s3: 0.21428571428571427,
-            steady_hold_s: 0.025510204081632657,
+            steady_hold_s: 0.03571428571428572,
             oscillation_memory_s: 0.3644314868804665,
             oscillation_fit: 0.01,
         }

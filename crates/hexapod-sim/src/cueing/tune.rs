@@ -214,6 +214,12 @@ pub struct Judge<'a, P> {
     pub shortfall: &'a (dyn Fn(&Evaluation) -> f64 + Sync),
     /// How much a move must lower the score to be kept.
     pub tolerance: f64,
+    /// What a unit of shortfall is worth in score while the tuning is
+    /// outside its limits: a move is kept when it lowers `score +
+    /// outside_price·shortfall` (an exact penalty: above the limits' own
+    /// prices its least is inside them); infinite: any move that comes
+    /// nearer, whatever it costs.
+    pub outside_price: f64,
 }
 
 /// The shortfall of a tuning that must keep every leg `margin_m` inside
@@ -227,7 +233,9 @@ pub fn leg_shortfall(e: &Evaluation, margin_m: f64) -> f64 {
 /// on two threads), the better move kept when it lowers the score inside
 /// the search's limits — or, from a tuning outside them, when it comes
 /// nearer (a smaller `judge.shortfall`) — while any knob moves; then the
-/// next, smaller factor. `progress` gets a line for the start and one per
+/// next, smaller factor. At a finite `judge.outside_price`, from outside
+/// the move kept is the one that lowers the score and the priced
+/// shortfall together. `progress` gets a line for the start and one per
 /// accepted move.
 pub fn coordinate_search<P: Copy + Send + Sync>(
     start: P,
@@ -237,6 +245,8 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
     progress: &mut dyn FnMut(&str),
 ) -> (P, Evaluation) {
     let feasible = |e: &Evaluation| (judge.shortfall)(e) <= 0.0;
+    // what a tuning outside its limits is worth (finite prices only)
+    let merit = |r: f64, e: &Evaluation| r + judge.outside_price * (judge.shortfall)(e);
     let mut best = start;
     let mut eval = (judge.evaluate)(&best);
     let mut score = (judge.score)(&eval);
@@ -283,13 +293,21 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
                         if feasible(&eval) {
                             feasible(e) && *r < score - judge.tolerance
                         } else {
-                            (judge.shortfall)(e) < (judge.shortfall)(&eval)
+                            if judge.outside_price.is_infinite() {
+                                (judge.shortfall)(e) < (judge.shortfall)(&eval)
+                            } else {
+                                merit(*r, e) < merit(score, &eval) - judge.tolerance
+                            }
                         }
                     })
                     .min_by(|a, b| {
-                        (judge.shortfall)(&a.2)
-                            .total_cmp(&(judge.shortfall)(&b.2))
-                            .then(a.0.total_cmp(&b.0))
+                        if judge.outside_price.is_infinite() {
+                            (judge.shortfall)(&a.2)
+                                .total_cmp(&(judge.shortfall)(&b.2))
+                                .then(a.0.total_cmp(&b.0))
+                        } else {
+                            merit(a.0, &a.2).total_cmp(&merit(b.0, &b.2))
+                        }
                     });
                 if let Some((r, mut t, e)) = pick {
                     progress(&format!(
@@ -352,6 +370,7 @@ pub fn search(
         score: &|e: &Evaluation| e.mean_force_rms_error_m_s2,
         shortfall: &|e: &Evaluation| leg_shortfall(e, margin_m),
         tolerance: 1e-9,
+        outside_price: f64::INFINITY,
     };
     let mut log = Vec::new();
     let (mut best, eval) = coordinate_search(
@@ -495,6 +514,29 @@ pub struct MpcSearch<'a> {
     pub targets: &'a Targets,
 }
 
+/// What a unit of the MPC search's shortfall (a ratio or correlation,
+/// a metre, a rad/s) is worth in mean ratio while its tuning is outside
+/// the limits [-]: at any price a search from outside once paid 0.04 of
+/// mean ratio for 0.0013 rad/s of rate error, and another stalled a
+/// millionth outside, where only moves that came nearer were taken; at
+/// 10, a millimetre of leg or a thousandth of correlation is worth a
+/// hundredth of mean ratio, above what the limits have cost (a
+/// thousandth of lateral correlation 0.0015 of mean ratio).
+pub const MPC_OUTSIDE_PRICE: f64 = 10.0;
+
+/// The room the MPC's search keeps inside [`Targets::reachable`]
+/// ([`Targets::with_room`]) [-]: through the plant the lateral step's
+/// correlation came out 0.0004 below its offline figure; five times that.
+pub const SEARCH_ROOM: f64 = 0.002;
+
+/// The room the MPC's search keeps outside the safety layer's margin
+/// [m]: a plan followed through a fall-back comes a little nearer the
+/// ends than the solves that made it (0.3 mm through outages of 0.1 s).
+/// Less than the 1 mm between the safety layer's margin and the shipped
+/// plan's own (`leg_margin_m`, 16 mm), which its soft, linearised
+/// constraint keeps only to about 10⁻⁸ m.
+pub const SEARCH_LEG_ROOM_M: f64 = 0.0005;
+
 /// What a signal's figures must be (by its case name), beside the whole
 /// set's: the targets of `docs/motion-cueing.md` that a search keeps as
 /// limits rather than merely reports.
@@ -525,7 +567,7 @@ impl Targets {
         }
     }
 
-    /// The issue-level targets of `docs/motion-cueing.md` that the
+    /// The targets of `docs/motion-cueing.md` that the
     /// clairvoyant reference shows a causal law can reach at the MPC's
     /// prices: the 1 m/s² longitudinal and lateral steps and the 0.1 Hz
     /// sine at most 0.7 of the washout's error, the two steps' correlation
@@ -544,6 +586,25 @@ impl Targets {
             max_ratio_any: 1.1,
             max_mean_peak_ratio: 0.9,
             max_false_cue_ratio: 0.5,
+        }
+    }
+
+    /// These targets with `room` to spare: every ratio's limit `room`
+    /// lower, every correlation's `room` higher. A tuning searched at a
+    /// limit sits on it, and the plant's motion (judged in `hexapod
+    /// reproduce`) or a fall-back on a loaded machine moves a figure by a
+    /// few thousandths: [`SEARCH_ROOM`] is what the search keeps.
+    pub fn with_room(&self, room: f64) -> Self {
+        Self {
+            max_ratio: self.max_ratio.iter().map(|&(n, r)| (n, r - room)).collect(),
+            min_correlation: self
+                .min_correlation
+                .iter()
+                .map(|&(n, c)| (n, c + room))
+                .collect(),
+            max_ratio_any: self.max_ratio_any - room,
+            max_mean_peak_ratio: self.max_mean_peak_ratio - room,
+            max_false_cue_ratio: self.max_false_cue_ratio - room,
         }
     }
 
@@ -621,6 +682,7 @@ pub fn search_mpc_with(
                 + set.targets.shortfall(e, set.reference, set.cases)
         },
         tolerance: 1e-4,
+        outside_price: MPC_OUTSIDE_PRICE,
     };
     coordinate_search(start, &MPC_KNOBS, factors, &judge, progress)
 }
@@ -691,6 +753,7 @@ pub fn search_optimal(
         score: &|e: &Evaluation| mean_ratio(e, reference),
         shortfall: &|e: &Evaluation| leg_shortfall(e, margin_m),
         tolerance: 1e-4,
+        outside_price: f64::INFINITY,
     };
     coordinate_search(
         start,
