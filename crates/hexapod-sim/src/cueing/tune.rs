@@ -245,8 +245,23 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
     progress: &mut dyn FnMut(&str),
 ) -> (P, Evaluation) {
     let feasible = |e: &Evaluation| (judge.shortfall)(e) <= 0.0;
-    // what a tuning outside its limits is worth (finite prices only)
-    let merit = |r: f64, e: &Evaluation| r + judge.outside_price * (judge.shortfall)(e);
+    // how tunings outside the limits compare (lexicographically): at an
+    // infinite price by the shortfall, then the score; at a finite one by
+    // the score and the priced shortfall together
+    let rank = |r: f64, e: &Evaluation| {
+        let short = (judge.shortfall)(e);
+        if judge.outside_price.is_infinite() {
+            (short, r)
+        } else {
+            (r + judge.outside_price * short, 0.0)
+        }
+    };
+    // any move that comes nearer, or one worth more than the tolerance
+    let outside_tolerance = if judge.outside_price.is_infinite() {
+        0.0
+    } else {
+        judge.tolerance
+    };
     let mut best = start;
     let mut eval = (judge.evaluate)(&best);
     let mut score = (judge.score)(&eval);
@@ -293,21 +308,12 @@ pub fn coordinate_search<P: Copy + Send + Sync>(
                         if feasible(&eval) {
                             feasible(e) && *r < score - judge.tolerance
                         } else {
-                            if judge.outside_price.is_infinite() {
-                                (judge.shortfall)(e) < (judge.shortfall)(&eval)
-                            } else {
-                                merit(*r, e) < merit(score, &eval) - judge.tolerance
-                            }
+                            rank(*r, e).0 < rank(score, &eval).0 - outside_tolerance
                         }
                     })
                     .min_by(|a, b| {
-                        if judge.outside_price.is_infinite() {
-                            (judge.shortfall)(&a.2)
-                                .total_cmp(&(judge.shortfall)(&b.2))
-                                .then(a.0.total_cmp(&b.0))
-                        } else {
-                            merit(a.0, &a.2).total_cmp(&merit(b.0, &b.2))
-                        }
+                        let (ra, rb) = (rank(a.0, &a.2), rank(b.0, &b.2));
+                        ra.0.total_cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
                     });
                 if let Some((r, mut t, e)) = pick {
                     progress(&format!(
@@ -516,9 +522,9 @@ pub struct MpcSearch<'a> {
 
 /// What a unit of the MPC search's shortfall (a ratio or correlation,
 /// a metre, a rad/s) is worth in mean ratio while its tuning is outside
-/// the limits [-]: at any price a search from outside once paid 0.04 of
-/// mean ratio for 0.0013 rad/s of rate error, and another stalled a
-/// millionth outside, where only moves that came nearer were taken; at
+/// the limits [-]: taking any move that came nearer (an infinite price),
+/// a search from outside once paid 0.04 of mean ratio for 0.0013 rad/s
+/// of rate error, and another stalled a millionth outside; at
 /// 10, a millimetre of leg or a thousandth of correlation is worth a
 /// hundredth of mean ratio, above what the limits have cost (a
 /// thousandth of lateral correlation 0.0015 of mean ratio).
