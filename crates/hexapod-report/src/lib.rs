@@ -9,6 +9,7 @@ pub mod html;
 pub mod markdown;
 pub mod plot;
 pub mod replay;
+mod style;
 pub mod sweep;
 pub mod table;
 pub mod timeseries;

@@ -824,10 +824,10 @@ pub fn cueing(_sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
     let Some(c) = &summary.cueing_series else {
         return Ok(false);
     };
-    let force = |i: usize, p: &[hexapod_sim::cueing::perception::Perceived]| {
+    let force = |i: usize, p: &[hexapod_cueing::perception::Perceived]| {
         p.iter().map(|x| x.force_m_s2[i]).collect::<Vec<f64>>()
     };
-    let rate = |i: usize, p: &[hexapod_sim::cueing::perception::Perceived]| {
+    let rate = |i: usize, p: &[hexapod_cueing::perception::Perceived]| {
         p.iter().map(|x| x.rate_rad_s[i]).collect::<Vec<f64>>()
     };
     let mut panels: Vec<Panel> = Vec::new();

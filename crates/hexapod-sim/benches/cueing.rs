@@ -7,10 +7,10 @@
 #![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
-use hexapod_sim::cueing::optimal::{OptimalParams, OptimalWashout};
-use hexapod_sim::cueing::tune::CueLaw;
-use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+use hexapod_cueing::law::CueLaw;
+use hexapod_cueing::mpc::{MpcCueing, MpcParams};
+use hexapod_cueing::optimal::{OptimalParams, OptimalWashout};
+use hexapod_cueing::washout::{ClassicalWashout, WashoutParams};
 use hexapod_sim::Scenario;
 use std::hint::black_box;
 

@@ -6,10 +6,11 @@
 //! (`docs/motion-cueing.md`). `block_s=…` and `passes=…` set its blocks
 //! and its passes.
 
-use hexapod_sim::cueing::clairvoyant::{evaluate_clairvoyant, ClairvoyantParams};
-use hexapod_sim::cueing::mpc::MpcParams;
-use hexapod_sim::cueing::tune::{cueing_scenarios, evaluate, evaluate_mpc, shipped_cases};
-use hexapod_sim::cueing::washout::WashoutParams;
+use hexapod_cueing::clairvoyant::{evaluate_clairvoyant, ClairvoyantParams};
+use hexapod_cueing::evaluate::{evaluate, evaluate_mpc};
+use hexapod_cueing::mpc::MpcParams;
+use hexapod_cueing::washout::WashoutParams;
+use hexapod_sim::scenario::{cueing_scenarios, shipped_cases};
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");

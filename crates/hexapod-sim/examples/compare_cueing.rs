@@ -10,12 +10,14 @@
 //! seed) with probability `s/n` per step — about a share `s` of the steps —
 //! to measure the fall-back apart from the machine's speed.
 
-use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
-use hexapod_sim::cueing::qp::QpSolverKind;
-use hexapod_sim::cueing::tune::{
-    evaluate, evaluate_law, shipped_cases, CueLaw, Targets, SEARCH_ROOM,
-};
-use hexapod_sim::cueing::washout::{Cue, WashoutParams};
+use hexapod_cueing::cue::Cue;
+use hexapod_cueing::evaluate::{evaluate, evaluate_law};
+use hexapod_cueing::law::CueLaw;
+use hexapod_cueing::mpc::{MpcCueing, MpcParams};
+use hexapod_cueing::qp::QpSolverKind;
+use hexapod_cueing::tune::{Targets, SEARCH_ROOM};
+use hexapod_cueing::washout::WashoutParams;
+use hexapod_sim::scenario::shipped_cases;
 use nalgebra::Vector3;
 
 /// The MPC with outages of its solver injected.
@@ -65,7 +67,7 @@ impl CueLaw for Outages {
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
-    let scenarios = hexapod_sim::cueing::tune::cueing_scenarios(std::path::Path::new(dir))
+    let scenarios = hexapod_sim::scenario::cueing_scenarios(std::path::Path::new(dir))
         .expect("the shipped cueing scenarios load");
     let cases = shipped_cases(&scenarios);
     let model = &scenarios[0].model;
@@ -151,7 +153,7 @@ fn main() {
         );
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let false_cues = |e: &hexapod_sim::cueing::tune::Evaluation| {
+    let false_cues = |e: &hexapod_cueing::evaluate::Evaluation| {
         e.cases.iter().map(|j| j.false_cue_time_s).sum::<f64>()
     };
     println!(

@@ -17,12 +17,13 @@
 
 use std::io::Write;
 
-use hexapod_sim::cueing::mpc::MpcParams;
-use hexapod_sim::cueing::tune::{
-    cueing_scenarios, evaluate, search_mpc_with, shipped_cases, MpcSearch, Targets, MPC_KNOBS,
-    SEARCH_LEG_ROOM_M, SEARCH_ROOM,
+use hexapod_cueing::evaluate::evaluate;
+use hexapod_cueing::mpc::MpcParams;
+use hexapod_cueing::tune::{
+    search_mpc_with, MpcSearch, Targets, MPC_KNOBS, SEARCH_LEG_ROOM_M, SEARCH_ROOM,
 };
-use hexapod_sim::cueing::washout::WashoutParams;
+use hexapod_cueing::washout::WashoutParams;
+use hexapod_sim::scenario::{cueing_scenarios, shipped_cases};
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
@@ -78,7 +79,7 @@ fn main() {
         // the safety layer's margin and half a millimetre, so that it never
         // edits an MPC cue (the targets ask 10 mm of the actuators; the
         // layer keeps 5 more for the controller's tracking)
-        margin_m: hexapod_sim::cueing::safety::SAFETY_MARGIN_M + SEARCH_LEG_ROOM_M,
+        margin_m: hexapod_cueing::safety::SAFETY_MARGIN_M + SEARCH_LEG_ROOM_M,
         reference: &reference,
         targets: &targets,
     };

@@ -9,9 +9,11 @@
 
 use std::io::Write;
 
-use hexapod_sim::cueing::optimal::START;
-use hexapod_sim::cueing::tune::{cueing_scenarios, evaluate, search_optimal, shipped_cases};
-use hexapod_sim::cueing::washout::WashoutParams;
+use hexapod_cueing::evaluate::evaluate;
+use hexapod_cueing::optimal::START;
+use hexapod_cueing::tune::search_optimal;
+use hexapod_cueing::washout::WashoutParams;
+use hexapod_sim::scenario::{cueing_scenarios, shipped_cases};
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");

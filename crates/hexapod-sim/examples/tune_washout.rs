@@ -7,12 +7,12 @@
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
-    let scenarios = hexapod_sim::cueing::tune::cueing_scenarios(std::path::Path::new(dir))
+    let scenarios = hexapod_sim::scenario::cueing_scenarios(std::path::Path::new(dir))
         .expect("the shipped cueing scenarios load");
-    let cases = hexapod_sim::cueing::tune::shipped_cases(&scenarios);
+    let cases = hexapod_sim::scenario::shipped_cases(&scenarios);
     let model = &scenarios[0].model;
-    let start = hexapod_sim::cueing::washout::TEXTBOOK;
-    let (best, eval, log) = hexapod_sim::cueing::tune::search(model, start, 100.0, &cases, 0.010);
+    let start = hexapod_cueing::washout::TEXTBOOK;
+    let (best, eval, log) = hexapod_cueing::tune::search(model, start, 100.0, &cases, 0.010);
     for line in log {
         println!("{line}");
     }

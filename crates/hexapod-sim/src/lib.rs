@@ -8,7 +8,6 @@
 
 pub mod actuator;
 pub mod columns;
-pub mod cueing;
 pub mod fault;
 pub mod friction;
 pub mod integrator;

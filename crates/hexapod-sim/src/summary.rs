@@ -117,9 +117,9 @@ pub struct CueingSeries {
     /// Times [s].
     pub time_s: Vec<f64>,
     /// In the vehicle.
-    pub vehicle: Vec<crate::cueing::perception::Perceived>,
+    pub vehicle: Vec<hexapod_cueing::perception::Perceived>,
     /// On the platform.
-    pub platform: Vec<crate::cueing::perception::Perceived>,
+    pub platform: Vec<hexapod_cueing::perception::Perceived>,
     /// How long the law's step at each of those times took [s].
     pub law_step_time_s: Vec<f64>,
 }
@@ -548,11 +548,11 @@ impl Summary {
 /// step times.
 fn cueing_figures(
     scenario: &Scenario,
-    c: &crate::cueing::CueingSpec,
+    c: &crate::scenario::CueingSpec,
     sink: &MemorySink,
 ) -> (serde_json::Value, CueingSeries) {
-    use crate::cueing::judge::{delivered, judge_perceived, perceive};
-    use crate::cueing::washout::Cue;
+    use hexapod_cueing::cue::Cue;
+    use hexapod_cueing::judge::{delivered, judge_perceived, perceive};
     let col = |name: &str| sink.column(name).unwrap_or_default();
     let t = col("time_s");
     let axes: Vec<Vec<f64>> = crate::columns::AXES.iter().map(|a| col(a)).collect();

@@ -3,10 +3,10 @@
 //! platform delivers at the head, and the judgement's figures on cases
 //! whose answers are known (a perfect cue, a delayed one, a reversed one).
 
-use hexapod_sim::cueing::judge::{delivered, judge};
-use hexapod_sim::cueing::perception::G_M_S2;
-use hexapod_sim::cueing::signal::{Signal, SignalError, VehicleMotion};
-use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+use hexapod_cueing::judge::{delivered, judge};
+use hexapod_cueing::perception::G_M_S2;
+use hexapod_cueing::signal::{Signal, SignalError, VehicleMotion};
+use hexapod_cueing::washout::{ClassicalWashout, WashoutParams};
 use nalgebra::Vector3;
 
 mod common;
@@ -130,7 +130,7 @@ fn a_delayed_cue_is_judged_late_and_a_reversed_one_false() {
 /// pitch nose up (negative about y) gives a forward specific force.
 #[test]
 fn a_tilt_delivers_gravity_along_the_platform() {
-    let mut cue = hexapod_sim::cueing::washout::Cue::default();
+    let mut cue = hexapod_cueing::cue::Cue::default();
     cue.rpy_rad.y = -0.1;
     let m = delivered(&cue);
     assert!((m.force_m_s2.x - G_M_S2 * 0.1f64.sin()).abs() < 1e-12);
@@ -278,7 +278,8 @@ fn the_named_signals_obey_their_physics() {
 /// every leg 10 mm inside its stroke.
 #[test]
 fn the_default_washout_is_the_searched_tuning() {
-    use hexapod_sim::cueing::tune::{evaluate, shipped_cases};
+    use hexapod_cueing::evaluate::evaluate;
+    use hexapod_sim::scenario::shipped_cases;
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     let mut scenarios = Vec::new();
     for e in std::fs::read_dir(&dir).unwrap() {
@@ -292,12 +293,7 @@ fn the_default_washout_is_the_searched_tuning() {
     let cases = shipped_cases(&scenarios);
     let model = &scenarios[0].model;
     let tuned = evaluate(model, &WashoutParams::default(), 100.0, &cases);
-    let start = evaluate(
-        model,
-        &hexapod_sim::cueing::washout::TEXTBOOK,
-        100.0,
-        &cases,
-    );
+    let start = evaluate(model, &hexapod_cueing::washout::TEXTBOOK, 100.0, &cases);
     assert!(
         tuned.objective < start.objective,
         "{} vs {}",

@@ -13,12 +13,12 @@ mod common;
 
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Model, Pose};
-use hexapod_sim::cueing::judge::{delivered, judge};
-use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
-use hexapod_sim::cueing::perception::G_M_S2;
-use hexapod_sim::cueing::qp::{solver, Qp, QpSolverKind};
-use hexapod_sim::cueing::signal::VehicleMotion;
-use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+use hexapod_cueing::judge::{delivered, judge};
+use hexapod_cueing::mpc::{MpcCueing, MpcParams};
+use hexapod_cueing::perception::G_M_S2;
+use hexapod_cueing::qp::{solver, Qp, QpSolverKind};
+use hexapod_cueing::signal::VehicleMotion;
+use hexapod_cueing::washout::{ClassicalWashout, WashoutParams};
 use nalgebra::Vector3;
 
 const H: f64 = 0.01;
@@ -192,7 +192,7 @@ fn a_solve_stops_at_its_time_limit() {
 #[test]
 fn a_braking_is_cued_without_a_yaw_the_vehicle_never_made() {
     let m = model();
-    let signal = hexapod_sim::cueing::signal::Signal::Braking { at_s: 1.0 };
+    let signal = hexapod_cueing::signal::Signal::Braking { at_s: 1.0 };
     let largest_yaw = |p: MpcParams| {
         let mut mpc = MpcCueing::new(&m, p, WashoutParams::default(), H).unwrap();
         (0..700)
@@ -295,10 +295,10 @@ fn through_overruns_the_platform_goes_on_along_its_last_plan_without_a_jolt() {
 /// it can point the vehicle's way.
 #[test]
 fn a_braking_onset_is_never_felt_the_wrong_way_once_false_cues_are_priced() {
-    use hexapod_sim::cueing::judge::perceive;
-    use hexapod_sim::cueing::perception::FORCE_THRESHOLD_M_S2;
+    use hexapod_cueing::judge::perceive;
+    use hexapod_cueing::perception::FORCE_THRESHOLD_M_S2;
     let m = model();
-    let signal = hexapod_sim::cueing::signal::Signal::Braking { at_s: 1.0 };
+    let signal = hexapod_cueing::signal::Signal::Braking { at_s: 1.0 };
     let vehicle: Vec<VehicleMotion> = (0..300).map(|k| signal.at(k as f64 * H)).collect();
     let felt_vehicle = perceive(H, &vehicle);
     // the largest perceived surge while the vehicle's perception points
@@ -334,7 +334,7 @@ fn a_braking_onset_is_never_felt_the_wrong_way_once_false_cues_are_priced() {
 /// takes OSQP with the price off.
 #[test]
 fn osqp_is_refused_with_false_cues_priced() {
-    use hexapod_sim::cueing::mpc::MpcError;
+    use hexapod_cueing::mpc::MpcError;
     let m = model();
     let osqp = MpcParams {
         solver: QpSolverKind::Osqp,
@@ -362,11 +362,10 @@ fn osqp_is_refused_with_false_cues_priced() {
 /// (`Targets::reachable`, `SEARCH_ROOM`).
 #[test]
 fn the_shipped_tuning_keeps_the_limits_it_was_found_under() {
-    use hexapod_sim::cueing::safety::SAFETY_MARGIN_M;
-    use hexapod_sim::cueing::tune::{
-        cueing_scenarios, evaluate, evaluate_mpc, shipped_cases, Targets, SEARCH_LEG_ROOM_M,
-        SEARCH_ROOM,
-    };
+    use hexapod_cueing::evaluate::{evaluate, evaluate_mpc};
+    use hexapod_cueing::safety::SAFETY_MARGIN_M;
+    use hexapod_cueing::tune::{Targets, SEARCH_LEG_ROOM_M, SEARCH_ROOM};
+    use hexapod_sim::scenario::{cueing_scenarios, shipped_cases};
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
     let scenarios = cueing_scenarios(std::path::Path::new(dir)).unwrap();
     let cases = shipped_cases(&scenarios);

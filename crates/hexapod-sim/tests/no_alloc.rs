@@ -157,9 +157,9 @@ fn every_controller_steps_without_allocating() {
 /// evaluation allocate nothing either.
 #[test]
 fn cueing_steps_allocate_nothing() {
-    use hexapod_sim::cueing::optimal::{OptimalParams, OptimalWashout};
-    use hexapod_sim::cueing::perception::Vestibular;
-    use hexapod_sim::cueing::washout::{ClassicalWashout, WashoutParams};
+    use hexapod_cueing::optimal::{OptimalParams, OptimalWashout};
+    use hexapod_cueing::perception::Vestibular;
+    use hexapod_cueing::washout::{ClassicalWashout, WashoutParams};
     let _serial = SERIAL.lock().unwrap();
     let s = common::shipped("cueing-takeoff");
     let mut law = ClassicalWashout::new(WashoutParams::default(), 0.01);
@@ -188,9 +188,9 @@ fn cueing_steps_allocate_nothing() {
 /// programme shows (one block per solve, inside the crate).
 #[test]
 fn the_mpc_step_allocates_only_what_the_solver_does() {
-    use hexapod_sim::cueing::mpc::{MpcCueing, MpcParams};
-    use hexapod_sim::cueing::qp::{solver, Qp, QpSolverKind};
-    use hexapod_sim::cueing::washout::WashoutParams;
+    use hexapod_cueing::mpc::{MpcCueing, MpcParams};
+    use hexapod_cueing::qp::{solver, Qp, QpSolverKind};
+    use hexapod_cueing::washout::WashoutParams;
     let _serial = SERIAL.lock().unwrap();
     // the bare solver
     let mut qp = Qp::new(2, 2, 1);

@@ -4,12 +4,12 @@
 //! platform back home, a cue consistent with its own rates); the limited
 //! tilt settling where the unlimited one does; and the law in a scenario.
 
-use hexapod_sim::cueing::judge::{delivered, judge};
-use hexapod_sim::cueing::optimal::{OptimalParams, OptimalWashout};
-use hexapod_sim::cueing::perception::G_M_S2;
-use hexapod_sim::cueing::riccati::{lqr, spectral_radius, RiccatiError};
-use hexapod_sim::cueing::signal::VehicleMotion;
-use hexapod_sim::cueing::washout::Cue;
+use hexapod_cueing::cue::Cue;
+use hexapod_cueing::judge::{delivered, judge};
+use hexapod_cueing::optimal::{OptimalParams, OptimalWashout};
+use hexapod_cueing::perception::G_M_S2;
+use hexapod_cueing::riccati::{lqr, spectral_radius, RiccatiError};
+use hexapod_cueing::signal::VehicleMotion;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 mod common;
@@ -335,10 +335,9 @@ fn the_optimal_washout_runs_in_a_scenario_and_its_keys_are_checked() {
 /// start's and below 1, with every leg 10 mm inside its stroke.
 #[test]
 fn the_default_optimal_washout_is_the_searched_tuning() {
-    use hexapod_sim::cueing::optimal::START;
-    use hexapod_sim::cueing::tune::{
-        cueing_scenarios, evaluate, evaluate_optimal, mean_ratio, shipped_cases,
-    };
+    use hexapod_cueing::evaluate::{evaluate, evaluate_optimal, mean_ratio};
+    use hexapod_cueing::optimal::START;
+    use hexapod_sim::scenario::{cueing_scenarios, shipped_cases};
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     let scenarios = cueing_scenarios(&dir).unwrap();
     assert_eq!(scenarios.len(), 11);

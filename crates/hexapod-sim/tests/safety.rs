@@ -6,8 +6,8 @@ mod common;
 
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Model, Pose};
-use hexapod_sim::cueing::safety::{factor, SafetyLayer, SAFETY_MARGIN_M};
-use hexapod_sim::cueing::washout::Cue;
+use hexapod_cueing::cue::Cue;
+use hexapod_cueing::safety::{factor, SafetyLayer, SAFETY_MARGIN_M};
 use nalgebra::Vector3;
 
 fn model() -> Model {

@@ -10,8 +10,8 @@ use hexapod_sim::sweep::{Draw, Row, FIGURES};
 use plotters::prelude::*;
 
 use super::SweepInfo;
-use crate::html::{escape, STYLE};
 use crate::plot::COLORS;
+use crate::style::{escape, STYLE};
 use crate::{write_file, ReportError};
 
 /// The rows of each controller, in the info's order.

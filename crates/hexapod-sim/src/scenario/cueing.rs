@@ -8,19 +8,20 @@ use std::path::Path;
 use hexapod_core::Model;
 use nalgebra::Vector6;
 
+use super::error::Ck;
 use super::file::CueingFile;
-use super::validate::Ck;
 use super::ScenarioError;
-use crate::cueing::clairvoyant::{self, ClairvoyantParams};
-use crate::cueing::mpc::{MpcCueing, MpcParams, MAX_BLOCKS};
-use crate::cueing::optimal::{OptimalParams, OptimalWashout};
-use crate::cueing::qp::QpSolverKind;
-use crate::cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
-use crate::cueing::signal::Signal;
-use crate::cueing::tune::CueLaw;
-use crate::cueing::washout::{ClassicalWashout, SecondOrder, WashoutParams};
-use crate::cueing::{CueingSpec, LawError};
 use crate::trajectory::{Component, Trajectory};
+use hexapod_cueing::clairvoyant::{self, ClairvoyantParams};
+use hexapod_cueing::evaluate::Case;
+use hexapod_cueing::law::CueLaw;
+use hexapod_cueing::mpc::{MpcCueing, MpcParams, MAX_BLOCKS};
+use hexapod_cueing::optimal::{OptimalParams, OptimalWashout};
+use hexapod_cueing::qp::QpSolverKind;
+use hexapod_cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
+use hexapod_cueing::signal::Signal;
+use hexapod_cueing::washout::{ClassicalWashout, SecondOrder, WashoutParams};
+use hexapod_cueing::LawError;
 
 /// The laws there are, by the name a scenario gives (`"clairvoyant"` the
 /// reference that knows the vehicle's whole motion, planned before the run).
@@ -489,4 +490,73 @@ fn washout(ck: &Ck, key: &str, c: &CueingFile) -> Result<WashoutParams, Scenario
         p.rotation[0],
     )?; 3];
     Ok(p)
+}
+
+/// A scenario's cueing: the vehicle's motion, the law and what it did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CueingSpec {
+    /// The run's name (the `label` key, else the law's).
+    pub label: String,
+    /// The law's name, as the scenario gives it (`"classical washout"`,
+    /// `"optimal washout"`, `"mpc"`, `"clairvoyant"`).
+    pub law: String,
+    /// Its rate [Hz].
+    pub rate_hz: f64,
+    /// The vehicle's motion at the head.
+    pub signal: Signal,
+    /// The pilot's head in {P} [m] (where the motion is felt).
+    pub head_m: nalgebra::Vector3<f64>,
+    /// The washout's tuning (the MPC's fall-back too).
+    pub washout: WashoutParams,
+    /// The MPC's tuning, for the law `"mpc"`.
+    pub mpc: Option<MpcParams>,
+    /// The optimal washout's tuning, for the law `"optimal washout"`.
+    pub optimal: Option<OptimalParams>,
+    /// The largest tilt-coordination rate the law asked for [rad/s].
+    pub tilt_rate_max_rad_s: f64,
+    /// How long each of the law's steps took [s].
+    pub step_times_s: Vec<f64>,
+    /// Steps that gave up their own solve (failed or overran): the last
+    /// plan followed, or the washout's step taken.
+    pub fallbacks: usize,
+    /// Of those, the steps the washout took (no plan fresh enough).
+    pub washout_steps: usize,
+    /// Steps whose cue the safety layer drew toward home to keep every
+    /// actuator inside its stroke by the margin.
+    pub safety_limited_steps: usize,
+}
+
+/// Every `cueing-*.toml` of folder `dir`, read, in the order of their names.
+pub fn cueing_scenarios(
+    dir: &std::path::Path,
+) -> Result<Vec<super::Scenario>, super::ScenarioError> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|source| super::ScenarioError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("cueing-") && n.ends_with(".toml"))
+        })
+        .collect();
+    files.sort();
+    files.iter().map(super::Scenario::load).collect()
+}
+
+/// The eleven signals of the shipped cueing scenarios, as the scenarios
+/// give them (for the search; the scenarios are the reference).
+pub fn shipped_cases(scenarios: &[super::Scenario]) -> Vec<Case> {
+    scenarios
+        .iter()
+        .filter_map(|s| {
+            s.cueing.as_ref().map(|c| Case {
+                name: s.name.clone(),
+                signal: c.signal.clone(),
+                duration_s: s.duration_s,
+            })
+        })
+        .collect()
 }

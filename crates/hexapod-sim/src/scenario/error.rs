@@ -1,7 +1,8 @@
 //! Errors from reading and validating a scenario file.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use hexapod_core::input::{Checker, InvalidInput};
 use hexapod_core::ModelError;
 
 /// Why a scenario file could not be turned into a [`crate::Scenario`].
@@ -47,4 +48,28 @@ pub enum ScenarioError {
         /// The model's own error.
         source: ModelError,
     },
+}
+
+/// The checker every section's reader uses: it names the file, the key,
+/// the value and what was expected in a [`ScenarioError`].
+pub(crate) type Ck<'a> = Checker<'a, ScenarioError>;
+
+impl InvalidInput for ScenarioError {
+    fn invalid(path: &Path, key: &str, value: String, expected: &str) -> Self {
+        ScenarioError::Invalid {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            line: None,
+            value,
+            expected: expected.to_string(),
+        }
+    }
+
+    fn parse(path: &Path, key: String, message: String) -> Self {
+        ScenarioError::Parse {
+            path: path.to_path_buf(),
+            key,
+            message,
+        }
+    }
 }

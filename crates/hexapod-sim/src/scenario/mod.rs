@@ -16,6 +16,7 @@ use hexapod_control::{Controller, ControllerConfig};
 use hexapod_core::{Belief, Model};
 use nalgebra::Vector6;
 
+pub use cueing::{cueing_scenarios, shipped_cases, CueingSpec};
 pub use error::ScenarioError;
 
 use crate::actuator::ActuatorModel;
@@ -118,9 +119,9 @@ pub struct Scenario {
     pub trajectory: Trajectory,
     /// The cueing law that made the reference, for `[cueing]` scenarios
     /// (the first law, or the run's after [`Scenario::for_run`]).
-    pub cueing: Option<crate::cueing::CueingSpec>,
+    pub cueing: Option<crate::scenario::CueingSpec>,
     /// Every cueing law the scenario lists, not yet run (a run each).
-    pub cueings: Vec<crate::cueing::CueingSpec>,
+    pub cueings: Vec<crate::scenario::CueingSpec>,
     /// The controllers to run, each on its own copy of the plant.
     pub controllers: Vec<ControllerEntry>,
     /// Whether the report compares this scenario's runs side by side.
@@ -217,7 +218,7 @@ impl Scenario {
         match entry.cueing {
             Some(i) if i > 0 && i < self.cueings.len() => {
                 let mut spec = self.cueings[i].clone();
-                let ck = validate::Ck::new(&self.path);
+                let ck = error::Ck::new(&self.path);
                 let key = format!("cueing[{i}]");
                 let trajectory = cueing::reference(&mut spec, &self.model, self.duration_s)
                     .map_err(|e| ck.invalid(&key, e.to_string(), "a law that can run"))?;

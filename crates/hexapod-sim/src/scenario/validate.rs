@@ -8,12 +8,13 @@ use std::sync::Arc;
 
 use hexapod_control::{registry, ConfigError};
 use hexapod_core::dynamics;
-use hexapod_core::input::{parse_toml, Checker, InvalidInput};
+use hexapod_core::input::parse_toml;
 use hexapod_core::kinematics::{inverse_position, out_of_range};
 use hexapod_core::model::{JointFriction, RigidInertia};
 use hexapod_core::Model;
 use nalgebra::{Matrix3, Vector3, Vector6};
 
+use super::error::Ck;
 use super::file::{BeliefFile, ScenarioFile, TrajectoryFile};
 use super::{ControllerEntry, Limits, Scenario, ScenarioError};
 use crate::actuator::ActuatorModel;
@@ -42,28 +43,6 @@ const SIGNAL_COLUMNS_ESTIMATE: usize = 64;
 
 pub(super) fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioError> {
     parse_toml(text, path)
-}
-
-pub(crate) type Ck<'a> = Checker<'a, ScenarioError>;
-
-impl InvalidInput for ScenarioError {
-    fn invalid(path: &Path, key: &str, value: String, expected: &str) -> Self {
-        ScenarioError::Invalid {
-            path: path.to_path_buf(),
-            key: key.to_string(),
-            line: None,
-            value,
-            expected: expected.to_string(),
-        }
-    }
-
-    fn parse(path: &Path, key: String, message: String) -> Self {
-        ScenarioError::Parse {
-            path: path.to_path_buf(),
-            key,
-            message,
-        }
-    }
 }
 
 pub(super) fn validate(
@@ -135,7 +114,7 @@ pub(super) fn validate(
             let mut plans = Vec::new();
             for (key, table) in super::cueing::tables(&ck, c)? {
                 let plan = super::cueing::plan(&ck, &key, &table, path)?;
-                if let Some(other) = plans.iter().find(|p: &&crate::cueing::CueingSpec| {
+                if let Some(other) = plans.iter().find(|p: &&crate::scenario::CueingSpec| {
                     p.label == plan.label || super::slug(&p.label) == super::slug(&plan.label)
                 }) {
                     return Err(ck.invalid(

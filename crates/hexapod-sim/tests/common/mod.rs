@@ -93,7 +93,7 @@ pub fn run_labelled(s: &Scenario, label: &str) -> Run {
 /// answer is known: min ½(x − 1)² + ½(y − 3)² with y = 2x and x ≤ 0.5,
 /// solved by x = 0.5, y = 1. P's diagonal entry is written in two halves
 /// (duplicates add up); the pattern is the same at every call.
-pub fn write_known_programme(qp: &mut hexapod_sim::cueing::qp::Qp) {
+pub fn write_known_programme(qp: &mut hexapod_cueing::qp::Qp) {
     qp.p.begin();
     qp.g.begin();
     qp.p.add(0, 0, 0.5);

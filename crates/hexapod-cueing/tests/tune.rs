@@ -4,9 +4,10 @@
 //! limit allows to within its finest factor; and the targets a search
 //! keeps as limits, counted by signal.
 
-use hexapod_sim::cueing::judge::Judgement;
-use hexapod_sim::cueing::signal::Signal;
-use hexapod_sim::cueing::tune::{coordinate_search, Case, Evaluation, Judge, Knob, Targets};
+use hexapod_cueing::evaluate::{Case, Evaluation};
+use hexapod_cueing::judge::Judgement;
+use hexapod_cueing::signal::Signal;
+use hexapod_cueing::tune::{coordinate_search, Judge, Knob, Targets};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Toy {

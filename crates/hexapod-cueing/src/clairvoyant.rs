@@ -17,7 +17,10 @@
 use hexapod_core::Model;
 use nalgebra::{SVector, Vector3, Vector6};
 
+use super::cue::Cue;
+use super::evaluate::{evaluate_law, Case, Evaluation};
 use super::judge::perceive;
+use super::law::CueLaw;
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::programme::{
@@ -26,8 +29,6 @@ use super::programme::{
 };
 use super::qp::{solver, Qp, QpSolverKind};
 use super::signal::VehicleMotion;
-use super::tune::{evaluate_law, Case, CueLaw, Evaluation};
-use super::washout::Cue;
 
 /// Unknowns per block: pose and velocity at its end, the otoliths' states
 /// there (3 × 2), the legs' slack, the false cues' slack.

@@ -8,172 +8,9 @@
 //! that lowers the objective and keeps every limit, the factors narrowing
 //! when none does.
 
-use super::judge::{delivered, judge, Judgement};
-use super::signal::Signal;
-use super::washout::{ClassicalWashout, Cue, WashoutParams};
-use hexapod_core::kinematics::inverse_position;
-use hexapod_core::{Model, Pose};
-use nalgebra::Vector3;
-
-/// A cueing law as the judging sees it: the vehicle's specific force and
-/// angular velocity at the head in, the platform's cue out, a step at a time.
-pub trait CueLaw {
-    /// The cue for the next step.
-    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue;
-    /// Steps that gave up their own solve so far.
-    fn fallbacks(&self) -> usize {
-        0
-    }
-    /// Of those, the steps given to a fall-back law.
-    fn washout_steps(&self) -> usize {
-        0
-    }
-}
-
-impl CueLaw for ClassicalWashout {
-    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
-        self.step(force_m_s2, rate_rad_s)
-    }
-}
-
-impl CueLaw for super::optimal::OptimalWashout {
-    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
-        self.step(force_m_s2, rate_rad_s)
-    }
-}
-
-impl CueLaw for super::mpc::MpcCueing {
-    fn cue(&mut self, force_m_s2: &Vector3<f64>, rate_rad_s: &Vector3<f64>) -> Cue {
-        self.step(force_m_s2, rate_rad_s).cue
-    }
-    fn fallbacks(&self) -> usize {
-        super::mpc::MpcCueing::fallbacks(self)
-    }
-    fn washout_steps(&self) -> usize {
-        super::mpc::MpcCueing::washout_steps(self)
-    }
-}
-
-/// One signal of the set and how long to run it [s].
-#[derive(Debug, Clone, PartialEq)]
-pub struct Case {
-    /// Its name.
-    pub name: String,
-    /// The vehicle's motion.
-    pub signal: Signal,
-    /// How long [s].
-    pub duration_s: f64,
-}
-
-/// A tuning judged on the whole set.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Evaluation {
-    /// The objective: the mean over the cases of the perceived-force and
-    /// perceived-rate RMS errors, each in units of its threshold of
-    /// perception (0.063 m/s², 2.07 °/s), summed [-].
-    pub objective: f64,
-    /// The mean over the cases of the perceived-force RMS error [m/s²].
-    pub mean_force_rms_error_m_s2: f64,
-    /// The mean of the perceived-rate RMS error [rad/s].
-    pub mean_rate_rms_error_rad_s: f64,
-    /// Each case's judgement.
-    pub cases: Vec<Judgement>,
-    /// The closest any leg comes to an end of its stroke over every cue
-    /// (negative: out of range or unreachable) [m].
-    pub leg_margin_min_m: f64,
-    /// The largest roll or pitch rate of the tilt the law asked for [rad/s].
-    pub tilt_rate_max_rad_s: f64,
-    /// How long each step of the law took, every case one after the other [s].
-    pub step_times_s: Vec<f64>,
-    /// Steps that gave up their own solve.
-    pub fallbacks: usize,
-    /// Of those, the steps the washout took.
-    pub washout_steps: usize,
-}
-
-/// The washout `params` at `rate_hz` on every case, with `model`'s legs.
-pub fn evaluate(model: &Model, params: &WashoutParams, rate_hz: f64, cases: &[Case]) -> Evaluation {
-    let h = 1.0 / rate_hz;
-    evaluate_law(model, rate_hz, cases, || {
-        Box::new(ClassicalWashout::new(*params, h)) as Box<dyn CueLaw>
-    })
-}
-
-/// A law made fresh by `make` for each case at `rate_hz`, on every case,
-/// with `model`'s legs (the times of its steps in the judgement's
-/// `step_times_s`).
-pub fn evaluate_law(
-    model: &Model,
-    rate_hz: f64,
-    cases: &[Case],
-    mut make: impl FnMut() -> Box<dyn CueLaw>,
-) -> Evaluation {
-    let h = 1.0 / rate_hz;
-    let mut data = model.make_data();
-    let home = *model.home();
-    let mut margin = f64::INFINITY;
-    let mut judged = Vec::with_capacity(cases.len());
-    let mut tilt_rate_max: f64 = 0.0;
-    let mut step_times_s = Vec::new();
-    let (mut fallbacks, mut washout_steps) = (0, 0);
-    for case in cases {
-        let mut law = make();
-        let steps = (case.duration_s * rate_hz).ceil() as usize;
-        let (mut vehicle, mut platform) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
-        for k in 0..steps {
-            let m = case.signal.at(k as f64 * h);
-            let clock = std::time::Instant::now();
-            let cue = law.cue(&m.force_m_s2, &m.rate_rad_s);
-            step_times_s.push(clock.elapsed().as_secs_f64());
-            tilt_rate_max = tilt_rate_max
-                .max(cue.tilt_rate_rad_s[0].abs())
-                .max(cue.tilt_rate_rad_s[1].abs());
-            let pose = Pose::from_rpy(
-                home.position_m + cue.position_m,
-                home.rpy_rad() + cue.rpy_rad,
-            );
-            match inverse_position(model, &mut data, &pose) {
-                Ok(_) => {
-                    for (i, leg) in model.legs().iter().enumerate() {
-                        margin = margin.min(leg.range.margin_m(data.q_m[i]));
-                    }
-                }
-                Err(_) => margin = margin.min(-1.0),
-            }
-            vehicle.push(m);
-            platform.push(delivered(&cue));
-        }
-        fallbacks += law.fallbacks();
-        washout_steps += law.washout_steps();
-        judged.push(judge(h, &vehicle, &platform));
-    }
-    let n = judged.len().max(1) as f64;
-    let mean = judged
-        .iter()
-        .map(|j| j.perceived_force_rms_error_m_s2)
-        .sum::<f64>()
-        / n;
-    let rate = judged
-        .iter()
-        .map(|j| j.perceived_rate_rms_error_rad_s)
-        .sum::<f64>()
-        / n;
-    let (f_th, w_th) = (
-        super::perception::FORCE_THRESHOLD_M_S2[0],
-        super::perception::RATE_THRESHOLD_DEG_S[1].to_radians(),
-    );
-    Evaluation {
-        objective: mean / f_th + rate / w_th,
-        mean_force_rms_error_m_s2: mean,
-        mean_rate_rms_error_rad_s: rate,
-        cases: judged,
-        leg_margin_min_m: margin,
-        tilt_rate_max_rad_s: tilt_rate_max,
-        step_times_s,
-        fallbacks,
-        washout_steps,
-    }
-}
+use crate::evaluate::{evaluate, evaluate_mpc, evaluate_optimal, mean_ratio, Case, Evaluation};
+use crate::washout::WashoutParams;
+use hexapod_core::Model;
 
 /// A parameter the search moves: its name, bounds and place in the tuning.
 #[derive(Debug, Clone, Copy)]
@@ -392,41 +229,6 @@ pub fn search(
     (best, eval, log)
 }
 
-/// Every `cueing-*.toml` of folder `dir`, read, in the order of their names.
-pub fn cueing_scenarios(
-    dir: &std::path::Path,
-) -> Result<Vec<crate::Scenario>, crate::ScenarioError> {
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .map_err(|source| crate::ScenarioError::Io {
-            path: dir.to_path_buf(),
-            source,
-        })?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("cueing-") && n.ends_with(".toml"))
-        })
-        .collect();
-    files.sort();
-    files.iter().map(crate::Scenario::load).collect()
-}
-
-/// The eleven signals of the shipped cueing scenarios, as the scenarios
-/// give them (for the search; the scenarios are the reference).
-pub fn shipped_cases(scenarios: &[crate::Scenario]) -> Vec<Case> {
-    scenarios
-        .iter()
-        .filter_map(|s| {
-            s.cueing.as_ref().map(|c| Case {
-                name: s.name.clone(),
-                signal: c.signal.clone(),
-                duration_s: s.duration_s,
-            })
-        })
-        .collect()
-}
-
 /// The MPC's knobs. The jerk weight is not one: the perceived-force
 /// objective cannot see the chattering that a small one lets through (the
 /// otoliths filter it), so the search would drive it down.
@@ -462,43 +264,6 @@ pub const MPC_KNOBS: [Knob<super::mpc::MpcParams>; 14] = [
         &mut p.prediction.oscillation_fit
     }),
 ];
-
-/// The MPC `params` on every case, its solves given all the time they
-/// need (a tuning must not depend on the machine's load).
-pub fn evaluate_mpc(
-    model: &Model,
-    params: &super::mpc::MpcParams,
-    fallback: &WashoutParams,
-    rate_hz: f64,
-    cases: &[Case],
-) -> Evaluation {
-    let p = super::mpc::MpcParams {
-        time_budget_s: f64::INFINITY,
-        ..*params
-    };
-    evaluate_law(model, rate_hz, cases, || {
-        Box::new(
-            super::mpc::MpcCueing::new(model, p, *fallback, 1.0 / rate_hz)
-                .expect("a valid MPC tuning"),
-        ) as Box<dyn CueLaw>
-    })
-}
-
-/// The mean over the cases of `e`'s perceived-force RMS error as a ratio
-/// to `reference`'s (infinite when the two did not judge the same number of cases: a
-/// tuning that could not run).
-pub fn mean_ratio(e: &Evaluation, reference: &Evaluation) -> f64 {
-    if e.cases.len() != reference.cases.len() || e.cases.is_empty() {
-        return f64::INFINITY;
-    }
-    let n = e.cases.len() as f64;
-    e.cases
-        .iter()
-        .zip(&reference.cases)
-        .map(|(a, b)| a.perceived_force_rms_error_m_s2 / b.perceived_force_rms_error_m_s2)
-        .sum::<f64>()
-        / n
-}
 
 /// What the MPC's search runs on and against.
 #[derive(Debug, Clone, Copy)]
@@ -711,34 +476,6 @@ pub const OPTIMAL_KNOBS: [Knob<super::optimal::OptimalParams>; 9] = [
         &mut p.input_bandwidth_rad_s
     }),
 ];
-
-/// The optimal washout `params` at `rate_hz` on every case, with
-/// `model`'s legs; a tuning whose filters cannot be computed judges no
-/// case (its [`mean_ratio`] is infinite) and breaks every margin.
-pub fn evaluate_optimal(
-    model: &Model,
-    params: &super::optimal::OptimalParams,
-    rate_hz: f64,
-    cases: &[Case],
-) -> Evaluation {
-    let h = 1.0 / rate_hz;
-    match super::optimal::OptimalWashout::new(*params, h) {
-        Ok(law) => evaluate_law(model, rate_hz, cases, || {
-            Box::new(law.clone()) as Box<dyn CueLaw>
-        }),
-        Err(_) => Evaluation {
-            objective: f64::INFINITY,
-            mean_force_rms_error_m_s2: f64::INFINITY,
-            mean_rate_rms_error_rad_s: f64::INFINITY,
-            cases: Vec::new(),
-            leg_margin_min_m: f64::NEG_INFINITY,
-            tilt_rate_max_rad_s: 0.0,
-            step_times_s: Vec::new(),
-            fallbacks: 0,
-            washout_steps: 0,
-        },
-    }
-}
 
 /// The optimal washout's search from `start` ([`coordinate_search`]) on
 /// the mean ratio of its perceived-force RMS error to `reference`'s (the

@@ -6,13 +6,13 @@
 //! a false cue that the MPC's price removes; bad settings are refused.
 
 use hexapod_core::Model;
-use hexapod_sim::cueing::clairvoyant::{
+use hexapod_cueing::clairvoyant::{
     evaluate_clairvoyant, plan, ClairvoyantError, ClairvoyantParams,
 };
-use hexapod_sim::cueing::mpc::MpcParams;
-use hexapod_sim::cueing::signal::{Signal, VehicleMotion};
-use hexapod_sim::cueing::tune::{evaluate_mpc, Case};
-use hexapod_sim::cueing::washout::WashoutParams;
+use hexapod_cueing::evaluate::{evaluate_mpc, Case};
+use hexapod_cueing::mpc::MpcParams;
+use hexapod_cueing::signal::{Signal, VehicleMotion};
+use hexapod_cueing::washout::WashoutParams;
 use nalgebra::Vector3;
 
 const RATE_HZ: f64 = 100.0;

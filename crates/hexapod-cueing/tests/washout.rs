@@ -3,13 +3,13 @@
 //! force the platform then gives at the head is the scaled vehicle force,
 //! and a pilot at rest gets a platform at rest.
 
-use hexapod_sim::cueing::perception::G_M_S2;
-use hexapod_sim::cueing::washout::{ClassicalWashout, TEXTBOOK};
+use hexapod_cueing::perception::G_M_S2;
+use hexapod_cueing::washout::{ClassicalWashout, TEXTBOOK};
 use nalgebra::{Rotation3, Vector3};
 
 /// The specific force the platform gives at the {P} origin for its cue:
 /// `Rᵀ(a − g)` in the platform's frame.
-fn platform_force(c: &hexapod_sim::cueing::washout::Cue) -> Vector3<f64> {
+fn platform_force(c: &hexapod_cueing::cue::Cue) -> Vector3<f64> {
     let r = Rotation3::from_euler_angles(c.rpy_rad.x, c.rpy_rad.y, c.rpy_rad.z);
     r.transpose() * (c.acceleration_m_s2 - Vector3::new(0.0, 0.0, -G_M_S2))
 }
@@ -109,8 +109,8 @@ fn the_cue_rates_are_the_derivatives_of_the_cue() {
 /// tangential `α×r`.
 #[test]
 fn the_head_moves_as_the_filters_say() {
-    use hexapod_sim::cueing::judge::delivered_at;
-    use hexapod_sim::cueing::washout::Cue;
+    use hexapod_cueing::cue::Cue;
+    use hexapod_cueing::judge::delivered_at;
     let head = Vector3::new(0.5, 0.0, 1.0);
     let h = 0.01;
     let mut plain = ClassicalWashout::new(TEXTBOOK, h);

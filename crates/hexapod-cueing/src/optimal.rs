@@ -34,10 +34,10 @@
 
 use nalgebra::{DMatrix, SMatrix, SVector, Vector3};
 
+use super::cue::Cue;
 use super::lti::companion;
 use super::perception::{canal, otolith, G_M_S2};
 use super::riccati::{lqr, spectral_radius, RiccatiError};
-use super::washout::Cue;
 
 /// The optimal washout's tuning: the scales on the vehicle's motion and
 /// the weights of the cost (one set for every axis).
@@ -433,7 +433,7 @@ impl OptimalWashout {
         cue.rpy_rad.z = self.yaw.z[3];
         cue.rpy_rate_rad_s.z = u[0];
         self.yaw.advance(&u, &a);
-        super::washout::to_origin(&mut cue, &self.head_m);
+        crate::cue::to_origin(&mut cue, &self.head_m);
         cue
     }
 }

@@ -2,8 +2,8 @@
 //! responses of the otolith and canal transfer functions (partial
 //! fractions), their frequency responses, gravity and rest.
 
-use hexapod_sim::cueing::lti::Lti;
-use hexapod_sim::cueing::perception::*;
+use hexapod_cueing::lti::Lti;
+use hexapod_cueing::perception::*;
 use nalgebra::Vector3;
 
 /// The otolith's unit step response, by partial fractions:

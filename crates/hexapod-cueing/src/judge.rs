@@ -5,7 +5,7 @@ use nalgebra::{Rotation3, Vector3};
 
 use super::perception::{Perceived, Vestibular, FORCE_THRESHOLD_M_S2, G_M_S2};
 use super::signal::VehicleMotion;
-use super::washout::Cue;
+use crate::cue::{head_offset, Cue};
 
 /// What the platform gives at the head (at the {P} origin) for `cue`:
 /// specific force `Rᵀ(a − g)` and angular velocity `Rᵀ·E(rpy)·rpẏ`, in the
@@ -20,24 +20,6 @@ pub fn delivered(cue: &Cue) -> VehicleMotion {
         force_m_s2: r.transpose() * (cue.acceleration_m_s2 - gravity),
         rate_rad_s: r.transpose() * omega,
     }
-}
-
-/// The head's position relative to the {P} origin rotated into {B}, and
-/// its velocity and acceleration relative to the origin's, for `cue`'s
-/// attitude and rates (`ω = E·θ̇`, `α = E·θ̈ + Ė·θ̇`).
-pub fn head_offset(cue: &Cue, head_m: &Vector3<f64>) -> [Vector3<f64>; 3] {
-    use hexapod_core::math::so3::{euler_rate_matrix, euler_rate_matrix_derivative};
-    let (roll, pitch, yaw) = (cue.rpy_rad.x, cue.rpy_rad.y, cue.rpy_rad.z);
-    let r = Rotation3::from_euler_angles(roll, pitch, yaw) * head_m;
-    let e = euler_rate_matrix(&cue.rpy_rad);
-    let omega = e * cue.rpy_rate_rad_s;
-    let alpha = e * cue.rpy_accel_rad_s2
-        + euler_rate_matrix_derivative(&cue.rpy_rad, &cue.rpy_rate_rad_s) * cue.rpy_rate_rad_s;
-    [
-        r,
-        omega.cross(&r),
-        alpha.cross(&r) + omega.cross(&omega.cross(&r)),
-    ]
 }
 
 /// What the platform gives at a head `head_m` from the {P} origin (in {P}):

@@ -10,7 +10,7 @@
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Data, Model, Pose};
 
-use super::washout::Cue;
+use super::cue::Cue;
 
 /// How far inside its stroke every actuator's reference is kept [m]: 10 mm
 /// for the actuator itself, and 5 mm for the controller's tracking when a

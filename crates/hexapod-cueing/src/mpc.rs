@@ -37,6 +37,7 @@ use std::time::Instant;
 use hexapod_core::{Data, Model};
 use nalgebra::{SVector, Vector3, Vector6};
 
+use super::cue::Cue;
 use super::judge::delivered_at;
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
@@ -46,7 +47,7 @@ use super::programme::{
     BlockMotion, Lin, P, V,
 };
 use super::qp::{solver, Qp, QpSolver, QpSolverKind};
-use super::washout::{ClassicalWashout, Cue, WashoutParams};
+use super::washout::{ClassicalWashout, WashoutParams};
 
 /// The most blocks a horizon may have.
 pub const MAX_BLOCKS: usize = 12;

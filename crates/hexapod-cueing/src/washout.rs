@@ -20,7 +20,9 @@
 //! discretized exactly for inputs held over a step (`lti`). Allocates
 //! nothing per step.
 
-use nalgebra::{Rotation3, Vector3, Vector6};
+use nalgebra::{Rotation3, Vector3};
+
+use crate::cue::Cue;
 
 use super::lti::{Lti, TransferFunction};
 use super::perception::G_M_S2;
@@ -98,44 +100,6 @@ impl Default for WashoutParams {
                 omega_rad_s: 20.0,
                 zeta: 1.0,
             }; 3],
-        }
-    }
-}
-
-/// The platform's motion the washout asks for at one instant: the {P}
-/// origin's displacement from home and the attitude, with their rates.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Cue {
-    /// Displacement from home in {B} [m].
-    pub position_m: Vector3<f64>,
-    /// Its velocity [m/s].
-    pub velocity_m_s: Vector3<f64>,
-    /// Its acceleration [m/s²].
-    pub acceleration_m_s2: Vector3<f64>,
-    /// Roll, pitch, yaw [rad] (Z-Y-X), relative to home.
-    pub rpy_rad: Vector3<f64>,
-    /// Their rates [rad/s].
-    pub rpy_rate_rad_s: Vector3<f64>,
-    /// Their accelerations [rad/s²] (the rate-limited tilt's taken as 0).
-    pub rpy_accel_rad_s2: Vector3<f64>,
-    /// The tilt coordination's roll and pitch rates [rad/s].
-    pub tilt_rate_rad_s: [f64; 2],
-}
-
-impl Cue {
-    /// The cue of a platform at `pose` from home (x, y, z, roll, pitch,
-    /// yaw) moving at `velocity` with `accel` over the next step, its tilt
-    /// rates its roll and pitch rates (the MPC's and the clairvoyant
-    /// reference's plans are made of these).
-    pub fn from_motion(pose: &Vector6<f64>, velocity: &Vector6<f64>, accel: &Vector6<f64>) -> Self {
-        Self {
-            position_m: pose.fixed_rows::<3>(0).into(),
-            velocity_m_s: velocity.fixed_rows::<3>(0).into(),
-            acceleration_m_s2: accel.fixed_rows::<3>(0).into(),
-            rpy_rad: pose.fixed_rows::<3>(3).into(),
-            rpy_rate_rad_s: velocity.fixed_rows::<3>(3).into(),
-            rpy_accel_rad_s2: accel.fixed_rows::<3>(3).into(),
-            tilt_rate_rad_s: [velocity[3], velocity[4]],
         }
     }
 }
@@ -263,17 +227,8 @@ impl ClassicalWashout {
             cue.rpy_rate_rad_s[k] = rate + tilt_rate;
             cue.rpy_accel_rad_s2[k] = accel;
         }
-        to_origin(&mut cue, &self.head_m);
+        crate::cue::to_origin(&mut cue, &self.head_m);
         self.last = cue;
         cue
     }
-}
-
-/// The pilot-eye-point transform: `cue` made for the head at `head_m` (in
-/// {P}) becomes the {P} origin's motion that moves the head so.
-pub(crate) fn to_origin(cue: &mut Cue, head_m: &Vector3<f64>) {
-    let [r, v, a] = super::judge::head_offset(cue, head_m);
-    cue.position_m -= r - head_m;
-    cue.velocity_m_s -= v;
-    cue.acceleration_m_s2 -= a;
 }
