@@ -11,20 +11,17 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use hexapod_control::{ControlInput, Controller, Measurement, Reference};
-use hexapod_core::dynamics::{self, DynamicsError, FrictionMode};
-use hexapod_core::kinematics::first_out_of_range;
 use hexapod_core::math::wrap_angle;
-use hexapod_core::{Data, TaskVector};
+use hexapod_core::{Data, Model, TaskVector};
 use nalgebra::{Vector3, Vector6};
 
 use crate::columns::{Columns, Tick};
-use crate::fault::Faults;
-use crate::integrator::rk4_step;
-use crate::plant::{Plant, PlantState};
+use crate::machine::{Machine, SimulatedMachine};
+use crate::plant::PlantState;
 use crate::record::Sink;
-use crate::scenario::Scenario;
-use crate::sensor::Sensors;
-use crate::supervisor::Supervisor;
+use crate::reference::{ReferenceSource, TrajectorySource};
+use crate::scenario::{Limits, Scenario};
+use crate::supervisor::{Supervisor, SupervisorSpec};
 
 pub use crate::stop::StopReason;
 
@@ -123,13 +120,6 @@ fn lap(clock: &mut Instant) -> f64 {
     dt
 }
 
-fn finite_state(s: &PlantState) -> bool {
-    s.pose.position_m.iter().all(|x| x.is_finite())
-        && s.pose.rotation.coords.iter().all(|x| x.is_finite())
-        && s.twist.iter().all(|x| x.is_finite())
-        && s.drive_n.iter().all(|x| x.is_finite())
-}
-
 /// Run `scenario` with `controller`, handing every tick's row to `sink`.
 /// `progress(done, total)` is called about a hundred times.
 pub fn run(
@@ -156,10 +146,79 @@ pub fn run_until(
     progress: &mut dyn FnMut(usize, usize),
     stop_flag: &AtomicBool,
 ) -> Outcome {
+    let mut reference = TrajectorySource::new(&scenario.trajectory);
+    let start = {
+        let model = &scenario.model;
+        let (x0, v0, a0) = reference.sample(0.0);
+        Reference::from_coordinates(
+            model,
+            &mut model.make_data(),
+            0.0,
+            &(x0 + scenario.initial_offset),
+            &v0,
+            &a0,
+        )
+        .expect("validated scenarios start where every leg reaches")
+    };
+    let mut machine = SimulatedMachine::new(scenario, &start);
+    run_loop(
+        &LoopSettings::of(scenario),
+        &mut reference,
+        &mut machine,
+        controller,
+        sink,
+        progress,
+        stop_flag,
+    )
+}
+
+/// What the loop needs to know beyond its two ends and the controller.
+#[derive(Debug, Clone, Copy)]
+pub struct LoopSettings<'a> {
+    /// The model the reference is mapped to joint space with (the nominal one).
+    pub model: &'a Model,
+    /// The control period [s].
+    pub period_s: f64,
+    /// How many ticks to run.
+    pub ticks: usize,
+    /// Limits that stop the run.
+    pub limits: Limits,
+    /// The supervisor, if any.
+    pub supervisor: Option<SupervisorSpec>,
+}
+
+impl<'a> LoopSettings<'a> {
+    /// A scenario's.
+    pub fn of(scenario: &'a Scenario) -> Self {
+        Self {
+            model: &scenario.model,
+            period_s: scenario.period_s(),
+            ticks: scenario.ticks(),
+            limits: scenario.limits,
+            supervisor: scenario.supervisor,
+        }
+    }
+}
+
+/// The loop between any reference source and any machine: at every tick,
+/// measure, reference, control (through the supervisor), record, limits,
+/// advance. `progress(done, total)` is called about a hundred times; `stop`
+/// ends the run at the next tick with [`StopReason::Interrupted`].
+pub fn run_loop(
+    settings: &LoopSettings<'_>,
+    reference: &mut dyn ReferenceSource,
+    machine: &mut dyn Machine,
+    controller: &mut dyn Controller,
+    sink: &mut dyn Sink,
+    progress: &mut dyn FnMut(usize, usize),
+    stop_flag: &AtomicBool,
+) -> Outcome {
     controller.reset();
-    let ticks = scenario.ticks();
+    let ticks = settings.ticks;
     let mut run = Loop::start(
-        scenario,
+        settings,
+        machine,
+        reference,
         &controller.signal_names(),
         controller.lookahead_s(),
     );
@@ -176,7 +235,7 @@ pub fn run_until(
         for k in 0..ticks {
             if stop_flag.load(std::sync::atomic::Ordering::Relaxed) {
                 stop = Some(StopReason::Interrupted {
-                    time_s: k as f64 * scenario.period_s(),
+                    time_s: k as f64 * settings.period_s,
                 });
                 break;
             }
@@ -190,7 +249,7 @@ pub fn run_until(
         }
     }
     let total = loop_start.elapsed().as_secs_f64();
-    let period = scenario.period_s();
+    let period = settings.period_s;
     if let Err(e) = sink.finish() {
         stop.get_or_insert(StopReason::RecordingFailed {
             message: e.to_string(),
@@ -201,18 +260,14 @@ pub fn run_until(
     run.outcome(stop, controller.name(), total)
 }
 
-/// The loop's state between ticks: the plant, the sensors, the reference's
-/// scratch, the row being recorded and the running statistics.
-struct Loop<'s> {
-    scenario: &'s Scenario,
-    plant: Plant,
-    sensors: Sensors,
+/// The loop's state between ticks: its two ends, the reference's scratch,
+/// the row being recorded and the running statistics.
+struct Loop<'s, 'm> {
+    settings: &'s LoopSettings<'s>,
+    machine: &'m mut dyn Machine,
+    reference: &'m mut dyn ReferenceSource,
     ref_data: Data,
-    state: PlantState,
     initial_state: PlantState,
-    /// True `q` and `q̇` of `state` [m, m/s], kept from the range check.
-    q: Vector6<f64>,
-    qd: Vector6<f64>,
     columns: Columns,
     row: Vec<f64>,
     signals: Vec<f64>,
@@ -226,75 +281,27 @@ struct Loop<'s> {
     recorded: usize,
     /// How far ahead the controller wants the reference [s].
     lookahead_s: f64,
-    /// The scenario's drive faults and command delay (the encoder faults
-    /// live in the sensors).
-    faults: Faults,
-    /// The supervisor, if the scenario has one.
+    /// The supervisor, if the run has one.
     supervisor: Option<Supervisor>,
 }
 
-impl<'s> Loop<'s> {
-    /// The initial state: on the reference (plus the offset), the drives
-    /// holding it. Scenario validation checked that this start is reachable.
-    fn start(scenario: &'s Scenario, signal_names: &[String], lookahead_s: f64) -> Self {
-        let model = &scenario.model;
-        let plant = scenario.plant();
-        let mut ref_data = model.make_data();
-        let (x0, v0, a0) = scenario.trajectory.evaluate(0.0);
-        let start = Reference::from_coordinates(
-            model,
-            &mut ref_data,
-            0.0,
-            &(x0 + scenario.initial_offset),
-            &v0,
-            &a0,
-        )
-        .expect("validated scenarios start where every leg reaches");
-        let (twist, accel) = if scenario.initial_at_rest {
-            (TaskVector::zeros(), TaskVector::zeros())
-        } else {
-            (start.twist, start.accel)
-        };
-        let drive_n = {
-            let true_model = plant.model();
-            let mut d = true_model.make_data();
-            *dynamics::inverse(
-                true_model,
-                &mut d,
-                &start.pose,
-                &twist,
-                &accel,
-                &TaskVector::zeros(),
-                FrictionMode::Excluded,
-            )
-            .expect("validated scenarios start at a state with forces")
-        };
-        let state = PlantState {
-            pose: start.pose,
-            twist,
-            drive_n,
-        };
-        let mut plant = plant;
-        let (q, qd) = plant
-            .joints(&state)
-            .expect("validated scenarios start where every leg reaches");
+impl<'s, 'm> Loop<'s, 'm> {
+    fn start(
+        settings: &'s LoopSettings<'s>,
+        machine: &'m mut dyn Machine,
+        reference: &'m mut dyn ReferenceSource,
+        signal_names: &[String],
+        lookahead_s: f64,
+    ) -> Self {
+        let model = settings.model;
         let columns = Columns::new(signal_names);
         Self {
-            scenario,
-            sensors: Sensors::with_faults(
-                scenario.sensors,
-                model,
-                scenario.seed,
-                Faults::new(&scenario.faults, scenario.period_s(), scenario.seed),
-            ),
-            faults: Faults::new(&scenario.faults, scenario.period_s(), scenario.seed),
-            supervisor: scenario.supervisor.map(|spec| Supervisor::new(spec, model)),
-            plant,
-            ref_data,
-            state,
-            initial_state: state,
-            q,
-            qd,
+            settings,
+            initial_state: machine.state(),
+            machine,
+            reference,
+            supervisor: settings.supervisor.map(|spec| Supervisor::new(spec, model)),
+            ref_data: model.make_data(),
             row: vec![0.0; columns.names().len()],
             signals: vec![0.0; signal_names.len()],
             columns,
@@ -310,7 +317,7 @@ impl<'s> Loop<'s> {
     }
 
     /// One control tick `k`: sensors, reference, controller, recording,
-    /// limits, then the plant's substeps with the command held. Each phase is
+    /// limits, then the machine's tick with the command held. Each phase is
     /// timed from the previous phase's end.
     fn tick(
         &mut self,
@@ -318,52 +325,37 @@ impl<'s> Loop<'s> {
         controller: &mut dyn Controller,
         sink: &mut dyn Sink,
     ) -> Result<(), StopReason> {
-        let t = k as f64 * self.scenario.period_s();
-        self.payload_phase(t)?;
+        let t = k as f64 * self.settings.period_s;
         let mut clock = Instant::now();
         let measured = self.measure(t)?;
         self.timing.sensors_s += lap(&mut clock);
-        let (reference, reference_mid, reference_ahead) = self.references(t)?;
+        let references = self.references(t)?;
         self.timing.reference_s += lap(&mut clock);
-        let references = [reference, reference_mid, reference_ahead];
-        let (command, target) = self.control(controller, t, &measured, &references)?;
+        let command = self.control(controller, t, &measured, &references)?;
         self.timing.controller_s += lap(&mut clock);
-        let errors = self.record(t, &references[0], &measured, &command, &target, sink);
+        let errors = self.record(t, &references[0], &measured, &command, sink);
         self.timing.recording_s += lap(&mut clock);
         let (position_error, rotation_error) = errors?;
         self.check_limits(t, position_error, rotation_error, &command)?;
-        let integrated = self.integrate(t, &target);
+        let advanced = self.machine.advance(t);
         self.timing.dynamics_s += lap(&mut clock);
-        integrated
+        advanced
     }
 
-    /// Move the plant to the payload phase of `t_s` [s], with fresh kinematics on a change.
-    fn payload_phase(&mut self, t_s: f64) -> Result<(), StopReason> {
-        if self.plant.advance_to(t_s) {
-            (self.q, self.qd) = self
-                .plant
-                .joints(&self.state)
-                .map_err(|error| StopReason::LegUnreachable { error, time_s: t_s })?;
-        }
-        Ok(())
-    }
-
-    /// What the sensors give of the true state. With a supervisor it watches
-    /// the readings first, and a failure of forward kinematics is its
-    /// watchdog's to answer (the measurement then holds the last good pose).
+    /// What the sensors give. With a supervisor it watches the readings
+    /// first, and a failure of forward kinematics is its watchdog's to
+    /// answer (the measurement then holds the last good pose).
     fn measure(&mut self, t_s: f64) -> Result<Measurement, StopReason> {
-        let s = &self.state;
-        let period = self.scenario.period_s();
-        let result = self
-            .sensors
-            .measure_at(t_s, &s.pose, &s.twist, &self.q, &self.qd, period);
+        let period = self.settings.period_s;
+        let sensed = self.machine.measure(t_s)?;
         let Some(sup) = self.supervisor.as_mut() else {
-            return result
+            return sensed
+                .measurement
                 .map_err(|error| StopReason::ForwardKinematicsFailed { error, time_s: t_s });
         };
-        let (q_m, rates) = *self.sensors.readings();
-        sup.watch(t_s, period, &q_m, &rates, result.as_ref().ok());
-        match result {
+        let (q_m, rates) = sensed.readings;
+        sup.watch(t_s, period, &q_m, &rates, sensed.measurement.as_ref().ok());
+        match sensed.measurement {
             Ok(m) => Ok(m),
             Err(error) if sup.trip().is_none() => {
                 Err(StopReason::ForwardKinematicsFailed { error, time_s: t_s })
@@ -371,7 +363,7 @@ impl<'s> Loop<'s> {
             Err(_) => Ok(Measurement {
                 q_m,
                 qd_m_s: rates,
-                pose: *self.sensors.last_pose(),
+                pose: sensed.last_pose,
                 twist: TaskVector::zeros(),
             }),
         }
@@ -379,43 +371,43 @@ impl<'s> Loop<'s> {
 
     /// The reference now, at the middle of the hold and as far ahead as the
     /// controller asks (now again when it asks for nothing).
-    fn references(&mut self, t_s: f64) -> Result<(Reference, Reference, Reference), StopReason> {
-        let model = &self.scenario.model;
-        let trajectory = &self.scenario.trajectory;
-        let lookahead = self.lookahead_s;
+    fn references(&mut self, t_s: f64) -> Result<[Reference; 3], StopReason> {
+        let model = self.settings.model;
+        let source = &mut *self.reference;
+        let data = &mut self.ref_data;
         let mut at = |time_s: f64| {
-            let (x, xd, xdd) = trajectory.evaluate(time_s);
-            Reference::from_coordinates(model, &mut self.ref_data, time_s, &x, &xd, &xdd)
+            let (x, xd, xdd) = source.sample(time_s);
+            Reference::from_coordinates(model, data, time_s, &x, &xd, &xdd)
                 .map_err(|error| StopReason::ReferenceUnreachable { error, time_s })
         };
         let now = at(t_s)?;
-        let mid = at(t_s + 0.5 * self.scenario.period_s())?;
-        let ahead = if lookahead > 0.0 {
-            at(t_s + lookahead)?
+        let mid = at(t_s + 0.5 * self.settings.period_s)?;
+        let ahead = if self.lookahead_s > 0.0 {
+            at(t_s + self.lookahead_s)?
         } else {
             now
         };
-        Ok((now, mid, ahead))
+        Ok([now, mid, ahead])
     }
 
-    /// The controller's command (chokepoint 1: it must be finite) and the
-    /// drive target it gives after the force limits.
+    /// The controller's command (chokepoint 1: it must be finite), through
+    /// the supervisor, sent to the machine's drives.
     fn control(
         &mut self,
         controller: &mut dyn Controller,
         t_s: f64,
         measured: &Measurement,
         [reference, reference_mid, reference_ahead]: &[Reference; 3],
-    ) -> Result<(Vector6<f64>, Vector6<f64>), StopReason> {
+    ) -> Result<Vector6<f64>, StopReason> {
+        let period = self.settings.period_s;
         let input = ControlInput {
             time_s: t_s,
-            period_s: self.scenario.period_s(),
+            period_s: period,
             measured,
             reference,
             reference_mid,
             reference_ahead,
         };
-        let period = self.scenario.period_s();
         if let Some(sup) = self.supervisor.as_mut() {
             sup.follow(t_s, &measured.q_m, &reference.q_m);
         }
@@ -447,62 +439,52 @@ impl<'s> Loop<'s> {
                 time_s: t_s,
             });
         }
-        // what reaches the drives: late if commands are delayed, clamped to
-        // the drives' limits, cut by a failing drive
-        let arriving = self.faults.delayed(t_s, &command);
-        let (mut target, clamped) = self.plant.actuator.saturate(&arriving);
-        self.faults.drives(t_s, &mut target);
+        let clamped = self.machine.drive(t_s, &command);
         self.saturated_ticks += clamped as usize;
         self.peak_n = self.peak_n.max(command.amax());
         if let Some(previous) = self.previous_command {
             self.variation_n += (command - previous).abs().sum();
         }
         self.previous_command = Some(command);
-        Ok((command, target))
+        Ok(command)
     }
 
-    /// The tracking statistics of the true state and the tick's row; returns
-    /// the position and rotation errors [m, rad].
+    /// The tracking statistics of the machine's state and the tick's row;
+    /// returns the position and rotation errors [m, rad].
     fn record(
         &mut self,
         t_s: f64,
         reference: &Reference,
         measured: &Measurement,
         command: &Vector6<f64>,
-        target: &Vector6<f64>,
         sink: &mut dyn Sink,
     ) -> Result<(f64, f64), StopReason> {
-        let actual = self.state.pose.coordinates();
+        let view = self.machine.view();
+        let actual = view.pose.coordinates();
         let measured = measured.pose.coordinates();
         let mut error = reference.coordinates - actual;
         for e in error.iter_mut().skip(3) {
             *e = wrap_angle(*e);
         }
         let position_error = Vector3::new(error[0], error[1], error[2]).norm();
-        let rotation_error = reference.pose.rotation.angle_to(&self.state.pose.rotation);
+        let rotation_error = reference.pose.rotation.angle_to(&view.pose.rotation);
         self.tracking.position_m.add(position_error);
         self.tracking.orientation_rad.add(rotation_error);
         for (i, s) in self.tracking.per_axis.iter_mut().enumerate() {
             s.add(error[i]);
         }
-        let applied = if self.plant.actuator.lag_s > 0.0 {
-            self.state.drive_n
-        } else {
-            *target
-        };
-        // the plant's kinematics are those of `state` (from `joints` before)
-        let wrench = self.plant.jacobian().transpose() * command;
+        let wrench = view.jacobian.transpose() * command;
         let tick = Tick {
             time_s: t_s,
             reference: &reference.coordinates,
             actual: &actual,
             error: &error,
-            q_m: &self.q,
+            q_m: view.q_m,
             q_ref_m: &reference.q_m,
             qd_ref_m_s: &reference.qd_m_s,
             measured: &measured,
             command_n: command,
-            applied_n: &applied,
+            applied_n: view.applied_n,
             wrench: &wrench,
             signals: &self.signals,
         };
@@ -516,7 +498,7 @@ impl<'s> Loop<'s> {
         Ok((position_error, rotation_error))
     }
 
-    /// The scenario's `[limits]`.
+    /// The run's limits.
     fn check_limits(
         &self,
         t_s: f64,
@@ -524,7 +506,7 @@ impl<'s> Loop<'s> {
         rotation_error: f64,
         command: &Vector6<f64>,
     ) -> Result<(), StopReason> {
-        let limits = &self.scenario.limits;
+        let limits = &self.settings.limits;
         let checks = [
             (
                 "max_position_error_m",
@@ -553,51 +535,10 @@ impl<'s> Loop<'s> {
         Ok(())
     }
 
-    /// The plant's RK4 substeps with `target` held (chokepoint 2 after each:
-    /// a finite state, every leg reaching, every joint in its range).
-    fn integrate(&mut self, t_s: f64, target: &Vector6<f64>) -> Result<(), StopReason> {
-        let substeps = self.scenario.substeps;
-        let h = self.scenario.period_s() / substeps as f64;
-        let lag = self.plant.actuator.lag_s > 0.0;
-        for s in 0..substeps {
-            let ts = t_s + s as f64 * h;
-            self.state =
-                rk4_step(&mut self.plant, &self.state, ts, h, target).map_err(|e| match e {
-                    DynamicsError::Kinematics(error) => {
-                        StopReason::LegUnreachable { error, time_s: ts }
-                    }
-                    error => StopReason::PlantFailed { error, time_s: ts },
-                })?;
-            if !lag {
-                self.state.drive_n = *target;
-            }
-            let time_s = ts + h;
-            if !finite_state(&self.state) {
-                return Err(StopReason::NonFinite {
-                    quantity: "plant state",
-                    time_s,
-                });
-            }
-            (self.q, self.qd) = self
-                .plant
-                .joints(&self.state)
-                .map_err(|error| StopReason::LegUnreachable { error, time_s })?;
-            if let Some((leg, q_m)) = first_out_of_range(self.plant.model(), &self.q) {
-                let range = self.plant.model().legs()[leg].range;
-                return Err(StopReason::JointOutOfRange {
-                    leg,
-                    q_m,
-                    range_m: [range.min_m, range.max_m],
-                    time_s,
-                });
-            }
-        }
-        Ok(())
-    }
-
     /// What the run gives back.
     fn outcome(self, stop: Option<StopReason>, controller: &str, total_s: f64) -> Outcome {
-        let simulated_s = self.recorded as f64 * self.scenario.period_s();
+        let period = self.settings.period_s;
+        let simulated_s = self.recorded as f64 * period;
         Outcome {
             stop,
             controller: controller.to_string(),
@@ -607,14 +548,14 @@ impl<'s> Loop<'s> {
             timing: self.timing,
             tracking: self.tracking,
             peak_force_n: self.peak_n,
-            saturation_time_s: self.saturated_ticks as f64 * self.scenario.period_s(),
+            saturation_time_s: self.saturated_ticks as f64 * period,
             chattering_per_s: if simulated_s > 0.0 {
                 self.variation_n / simulated_s
             } else {
                 0.0
             },
             initial_state: self.initial_state,
-            final_state: self.state,
+            final_state: self.machine.state(),
             columns: self.columns.names().to_vec(),
             trip: self.supervisor.as_ref().and_then(|s| s.trip().cloned()),
         }
