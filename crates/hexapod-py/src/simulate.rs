@@ -3,7 +3,9 @@
 
 use std::path::PathBuf;
 
-use hexapod_sim::{run, MemorySink, Scenario, Summary};
+use std::sync::atomic::AtomicBool;
+
+use hexapod_sim::{run_entry, Detail, Scenario};
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyTypeError;
@@ -82,14 +84,17 @@ pub fn simulate_runs<'py>(
             .controllers
             .iter()
             .map(|entry| {
-                let for_run = scenario.for_run(entry).map_err(|e| e.to_string())?;
-                let scenario = &*for_run;
-                let mut controller = entry.build(&scenario.model);
-                let mut sink = MemorySink::with_capacity(scenario.ticks());
-                let outcome = run(scenario, controller.as_mut(), &mut sink, &mut |_, _| {});
-                let mut summary = Summary::new(scenario, entry, &outcome);
-                summary.add_extras(scenario, controller.as_ref(), &sink);
-                let text = serde_json::to_string(&summary).expect("a summary serialises");
+                let run = run_entry(
+                    &scenario,
+                    entry,
+                    Detail::Full,
+                    &mut |_, _| {},
+                    &AtomicBool::new(false),
+                )
+                .map_err(|e| e.to_string())?;
+                let summary = &run.summary;
+                let sink = run.records;
+                let text = serde_json::to_string(summary).expect("a summary serialises");
                 let rows = sink.rows();
                 let (names, values) = sink.into_parts();
                 Ok((entry.label.clone(), text, names, rows, values))

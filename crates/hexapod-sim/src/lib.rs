@@ -13,6 +13,7 @@ pub mod friction;
 pub mod integrator;
 pub mod joint_figures;
 pub mod machine;
+pub mod pipeline;
 pub mod plant;
 pub mod record;
 pub mod reference;
@@ -27,6 +28,7 @@ pub mod sweep;
 pub mod trajectory;
 
 pub use machine::{Machine, SimulatedMachine};
+pub use pipeline::{run_entry, Detail, Run};
 pub use record::{CsvSink, MemorySink, Sink, Tee};
 pub use reference::{ReferenceSource, TrajectorySource};
 pub use run::{run, run_loop, run_until, LoopSettings, Outcome, StopReason};

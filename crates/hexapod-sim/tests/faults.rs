@@ -34,7 +34,7 @@ fn faults(run: &Run, key: &str) -> serde_json::Value {
 /// The true joint positions at the last recorded tick [m].
 fn last_q(run: &Run) -> Vector6<f64> {
     Vector6::from_fn(|i, _| {
-        *run.sink
+        *run.records
             .column(&format!("q_leg{}_m", i + 1))
             .unwrap()
             .last()
@@ -46,7 +46,7 @@ fn last_q(run: &Run) -> Vector6<f64> {
 fn encoder_dropout_stops_the_run_unsupervised_and_is_held_supervised() {
     // unsupervised: forward kinematics of a reading of 0 m fails at once
     let bare = only(&scenario("faults-encoder-dropout", unsupervised));
-    match bare.out.stop {
+    match bare.outcome.stop {
         Some(StopReason::ForwardKinematicsFailed { time_s, .. }) => {
             assert!((time_s - 2.0).abs() < 1e-9)
         }
@@ -54,8 +54,8 @@ fn encoder_dropout_stops_the_run_unsupervised_and_is_held_supervised() {
     }
 
     let held = only(&scenario("faults-encoder-dropout", str::to_string));
-    assert!(held.out.stop.is_none(), "{:?}", held.out.stop);
-    let trip = held.out.trip.as_ref().expect("the supervisor trips");
+    assert!(held.outcome.stop.is_none(), "{:?}", held.outcome.stop);
+    let trip = held.outcome.trip.as_ref().expect("the supervisor trips");
     assert!(
         (trip.time_s - 2.0).abs() < 1e-9,
         "tripped at {}",
@@ -80,7 +80,7 @@ fn encoder_dropout_stops_the_run_unsupervised_and_is_held_supervised() {
     let brief = only(&scenario("faults-encoder-dropout", |t| {
         t.replace("at_s = 2.0", "at_s = 2.0\nduration_s = 1.0e-3")
     }));
-    assert!(brief.out.stop.is_none());
+    assert!(brief.outcome.stop.is_none());
     assert!(faults(&brief, "travel_after_trip_m").as_f64().unwrap() < 0.03);
 }
 
@@ -88,11 +88,11 @@ fn encoder_dropout_stops_the_run_unsupervised_and_is_held_supervised() {
 fn failing_drive_trips_on_following_error_and_goes_home() {
     // unsupervised, computed torque carries on centimetres off its path
     let bare = only(&scenario("faults-drive-failure", unsupervised));
-    assert!(bare.out.stop.is_none());
+    assert!(bare.outcome.stop.is_none());
     assert!(
-        bare.out.tracking.position_m.max > 0.02,
+        bare.outcome.tracking.position_m.max > 0.02,
         "{}",
-        bare.out.tracking.position_m.max
+        bare.outcome.tracking.position_m.max
     );
 
     let s = scenario("faults-drive-failure", str::to_string);
@@ -101,8 +101,8 @@ fn failing_drive_trips_on_following_error_and_goes_home() {
         *inverse_position(&s.model, &mut d, s.model.home()).unwrap()
     };
     let run = only(&s);
-    assert!(run.out.stop.is_none(), "{:?}", run.out.stop);
-    let trip = run.out.trip.as_ref().expect("the supervisor trips");
+    assert!(run.outcome.stop.is_none(), "{:?}", run.outcome.stop);
+    let trip = run.outcome.trip.as_ref().expect("the supervisor trips");
     assert!(
         trip.reason.contains("leg 2") && trip.reason.contains("reference"),
         "{}",
@@ -132,8 +132,8 @@ fn failing_drive_trips_on_following_error_and_goes_home() {
     let dead = only(&scenario("faults-drive-failure", |t| {
         t.replace("fraction = 0.05", "fraction = 0.0")
     }));
-    assert!(dead.out.trip.is_some());
-    match dead.out.stop {
+    assert!(dead.outcome.trip.is_some());
+    match dead.outcome.stop {
         Some(StopReason::JointOutOfRange { leg, .. }) => assert_eq!(leg, 1, "the failed leg"),
         ref other => panic!("expected leg 2 to leave its range, got {other:?}"),
     }
@@ -142,7 +142,7 @@ fn failing_drive_trips_on_following_error_and_goes_home() {
 #[test]
 fn payload_shift_does_not_trip_and_reports_no_trip_figures() {
     let run = only(&scenario("faults-payload-shift", str::to_string));
-    assert!(run.out.stop.is_none() && run.out.trip.is_none());
+    assert!(run.outcome.stop.is_none() && run.outcome.trip.is_none());
     assert_eq!(faults(&run, "tripped"), serde_json::Value::Bool(false));
     assert!(run.summary.extra["faults"]
         .get("travel_after_trip_m")
@@ -154,7 +154,11 @@ fn payload_shift_does_not_trip_and_reports_no_trip_figures() {
             "max_following_error_m = 2.0e-4",
         )
     }));
-    let trip = tight.out.trip.as_ref().expect("the tighter limit trips");
+    let trip = tight
+        .outcome
+        .trip
+        .as_ref()
+        .expect("the tighter limit trips");
     assert!(trip.time_s >= 2.0, "only after the shift: {}", trip.time_s);
 }
 
@@ -171,13 +175,13 @@ fn a_frozen_encoder_is_named_but_its_leg_cannot_be_stopped_blind() {
         )
     };
     let run = only(&scenario("faults-encoder-dropout", frozen));
-    let trip = run.out.trip.as_ref().expect("the supervisor trips");
+    let trip = run.outcome.trip.as_ref().expect("the supervisor trips");
     assert!(trip.time_s - 2.0 < 0.01, "tripped at {}", trip.time_s);
     assert!(
         trip.reason.contains("frozen") && trip.leg == Some(0),
         "{trip:?}"
     );
-    match run.out.stop {
+    match run.outcome.stop {
         Some(StopReason::JointOutOfRange { leg, .. }) => assert_eq!(leg, 0),
         ref other => panic!("expected leg 1 to leave its range, got {other:?}"),
     }
@@ -185,8 +189,8 @@ fn a_frozen_encoder_is_named_but_its_leg_cannot_be_stopped_blind() {
     let healthy = only(&scenario("faults-encoder-dropout", |t| {
         frozen(t).replace("at_s = 2.0", "at_s = 5.999")
     }));
-    assert!(healthy.out.stop.is_none());
-    assert!(healthy.out.trip.is_none_or(|t| t.time_s > 5.99));
+    assert!(healthy.outcome.stop.is_none());
+    assert!(healthy.outcome.trip.is_none_or(|t| t.time_s > 5.99));
 }
 
 #[test]
@@ -196,8 +200,8 @@ fn cutting_the_drives_lets_the_platform_fall_where_holding_keeps_it() {
         let t = t.replace("stiffness_n_m = 1.0e5\n", "");
         t.replace("damping_n_s_m = 2500.0\n", "")
     }));
-    let trip = cut.out.trip.as_ref().expect("the supervisor trips");
-    match cut.out.stop {
+    let trip = cut.outcome.trip.as_ref().expect("the supervisor trips");
+    match cut.outcome.stop {
         // with no force, the platform falls: every leg shortens
         Some(StopReason::JointOutOfRange {
             q_m,

@@ -47,7 +47,7 @@ fn step_wise_learning_reaches_the_truth_with_the_parameters_the_machine_needs() 
         (&rigid, "14 parameters", "13 parameters", "m7_ry"),
     ] {
         for (label, r) in runs.iter() {
-            assert!(r.out.stop.is_none(), "{label}: {:?}", r.out.stop);
+            assert!(r.outcome.stop.is_none(), "{label}: {:?}", r.outcome.stop);
         }
         let g = find(runs, good);
         assert!(worst(g) < 0.005, "{good}: {:?}", errors(g));

@@ -37,7 +37,9 @@ fn estimate(run: &Run, p: &str, i: usize) -> Vec<f64> {
         "k" => "n_m",
         _ => "n",
     };
-    run.sink.column(&format!("{p}_hat_leg{i}_{unit}")).unwrap()
+    run.records
+        .column(&format!("{p}_hat_leg{i}_{unit}"))
+        .unwrap()
 }
 
 /// Every run covers the two turns without stopping, sees the 24 reversals
@@ -48,7 +50,11 @@ fn estimate(run: &Run, p: &str, i: usize) -> Vec<f64> {
 #[test]
 fn protected_law_meets_the_targets_and_feed_forward_cuts_the_reversal_peaks() {
     for (label, run) in runs() {
-        assert!(run.out.stop.is_none(), "{label}: {:?}", run.out.stop);
+        assert!(
+            run.outcome.stop.is_none(),
+            "{label}: {:?}",
+            run.outcome.stop
+        );
         assert_eq!(joint(run, "reversals"), 24.0, "{label}");
     }
     let protected = find(runs(), "protected");
@@ -137,7 +143,7 @@ fn joint_pd_misses_by_the_force_it_needs_over_its_stiffness() {
     let s = shipped(SCENARIO);
     let model = &s.model;
     let kp = 6.5692e6;
-    let t = pd.sink.column("time_s").unwrap();
+    let t = pd.records.column("time_s").unwrap();
     let mut data = model.make_data();
     let (mut residual, mut total) = (0.0, 0.0);
     for k in (0..t.len())
@@ -159,7 +165,7 @@ fn joint_pd_misses_by_the_force_it_needs_over_its_stiffness() {
         )
         .unwrap();
         for i in 1..=6 {
-            let q = pd.sink.column(&format!("q_leg{i}_m")).unwrap()[k];
+            let q = pd.records.column(&format!("q_leg{i}_m")).unwrap()[k];
             let e = q - r.q_m[i - 1];
             let predicted = -need[i - 1] / kp;
             residual += (e - predicted).powi(2);
@@ -242,8 +248,8 @@ fn printed_law_drifts_by_its_a1_edot_term_and_the_desired_regressor_removes_it()
 fn protected_estimates_stay_bounded_and_do_not_drift_over_60_s() {
     let long = variant(SCENARIO, "duration_s = 25.0", "duration_s = 60.0");
     let run = run_labelled(&long, "protected");
-    assert!(run.out.stop.is_none());
-    let t = run.sink.column("time_s").unwrap();
+    assert!(run.outcome.stop.is_none());
+    let t = run.records.column("time_s").unwrap();
     for i in 1..=6 {
         for (p, lo, hi) in [
             ("m", 40.0, 160.0),
@@ -264,6 +270,6 @@ fn protected_estimates_stay_bounded_and_do_not_drift_over_60_s() {
             .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
         assert!(hi - lo < 10.0, "m̂ leg {i} moved {} kg after 20 s", hi - lo);
     }
-    let end = joint_tracking(&run.sink, (40.0, 60.0)).unwrap();
+    let end = joint_tracking(&run.records, (40.0, 60.0)).unwrap();
     assert!(end.rms_m <= 3e-6 && end.reversal_peak_m <= 25e-6, "{end:?}");
 }

@@ -74,22 +74,22 @@ fn boundary_layer_holds_the_sliding_variable_without_chattering() {
     let sign = find(&runs, "sign");
     let sat = find(&runs, "sat");
     let fast = find(&runs, "sat, K_d = 30 (K_d T / delta = 3)");
-    assert!(sign.out.stop.is_none() && sat.out.stop.is_none());
+    assert!(sign.outcome.stop.is_none() && sat.outcome.stop.is_none());
     println!(
         "smooth {smooth:.3e}, sat {:.3e}, sign {:.3e}, K_d = 30 {:.3e} N/s",
-        sat.out.chattering_per_s, sign.out.chattering_per_s, fast.out.chattering_per_s
+        sat.outcome.chattering_per_s, sign.outcome.chattering_per_s, fast.outcome.chattering_per_s
     );
-    assert!(sat.out.chattering_per_s < 3.0 * smooth);
-    assert!(sign.out.chattering_per_s > 100.0 * smooth);
-    assert!(fast.out.chattering_per_s > 100.0 * smooth);
+    assert!(sat.outcome.chattering_per_s < 3.0 * smooth);
+    assert!(sign.outcome.chattering_per_s > 100.0 * smooth);
+    assert!(fast.outcome.chattering_per_s > 100.0 * smooth);
     assert!((figure(sat, "sampled_layer", "effective_product") - 1.5).abs() < 1e-9);
     assert!((figure(fast, "sampled_layer", "effective_product") - 3.0).abs() < 1e-9);
     // after 2 s the layer holds s, and s holds e
     let (delta, lambda) = (0.01, 5.0);
-    let t = sat.sink.column("time_s").unwrap();
+    let t = sat.records.column("time_s").unwrap();
     let s_cols: Vec<Vec<f64>> = hexapod_control::direct_sliding_mode::SLIDING_SIGNALS
         .iter()
-        .map(|c| sat.sink.column(c).unwrap())
+        .map(|c| sat.records.column(c).unwrap())
         .collect();
     let later: Vec<usize> = (0..t.len()).filter(|&k| t[k] >= 2.0).collect();
     let inside = later
@@ -102,7 +102,7 @@ fn boundary_layer_holds_the_sliding_variable_without_chattering() {
         later.len()
     );
     for axis in ["err_x_m", "err_y_m", "err_z_m"] {
-        let (_, max) = window(&sat.sink, axis, 2.0);
+        let (_, max) = window(&sat.records, axis, 2.0);
         assert!(max < delta / lambda, "{axis}: {max}");
     }
 }
@@ -123,12 +123,12 @@ fn regulator_returns_home() {
             "err_yaw_rad",
         ];
         cols.iter()
-            .map(|c| r.sink.column(c).unwrap().last().unwrap().abs())
+            .map(|c| r.records.column(c).unwrap().last().unwrap().abs())
             .fold(0.0, f64::max)
     };
     for label in ["sign", "sat"] {
         let r = find(&runs, label);
-        assert!(r.out.stop.is_none(), "{label}: {:?}", r.out.stop);
+        assert!(r.outcome.stop.is_none(), "{label}: {:?}", r.outcome.stop);
         assert!(last_error(r) < 5e-3, "{label}: {}", last_error(r));
     }
     assert!(last_error(find(&runs, "sat")) < 1e-9);
@@ -143,12 +143,12 @@ fn sliding_term_rejects_the_disturbance_as_its_gain_predicts() {
     let runs = run_all(&shipped("wu-gu-disturbance"));
     let robust = find(&runs, "paper: F_a + F_s");
     let plain = find(&runs, "paper: F_a");
-    assert!(robust.out.stop.is_none() && plain.out.stop.is_none());
+    assert!(robust.outcome.stop.is_none() && plain.outcome.stop.is_none());
     let g = AdaptiveSlidingGains::paper();
     let d = 500.0;
     // the last second, once each has settled against the push
-    let (_, max_r) = window(&robust.sink, "err_x_m", 9.0);
-    let (rms_p, _) = window(&plain.sink, "err_x_m", 9.0);
+    let (_, max_r) = window(&robust.records, "err_x_m", 9.0);
+    let (rms_p, _) = window(&plain.records, "err_x_m", 9.0);
     let predicted_plain = d / (g.damping * g.lambda);
     assert!(
         (rms_p - predicted_plain).abs() < 0.15 * predicted_plain,
@@ -196,7 +196,7 @@ fn wu_gu_payload_vector_is_not_identifiable() {
 fn wu_gu_dead_zone_stops_the_learning_and_removing_it_restores_it() {
     let runs = run_all(&shipped("wu-gu-identification"));
     let paper = find(&runs, "paper: F_a + F_s");
-    assert!(paper.out.stop.is_none(), "{:?}", paper.out.stop);
+    assert!(paper.outcome.stop.is_none(), "{:?}", paper.outcome.stop);
     let obstacles = &paper.summary.extra["identification_obstacles"];
     let axes = |k: &str| -> Vec<f64> {
         obstacles[k]
@@ -218,15 +218,15 @@ fn wu_gu_dead_zone_stops_the_learning_and_removing_it_restores_it() {
             payload[i]
         );
     }
-    let adapting = paper.sink.column("adapting").unwrap();
+    let adapting = paper.records.column("adapting").unwrap();
     let fraction = adapting.iter().sum::<f64>() / adapting.len() as f64;
     assert!(fraction < 0.2, "adapting on {fraction} of the ticks");
-    let m_hat = *paper.sink.column("m_hat_kg").unwrap().last().unwrap();
+    let m_hat = *paper.records.column("m_hat_kg").unwrap().last().unwrap();
     assert!(m_hat < 0.1 * 45.2, "m̂ = {m_hat} kg");
 
     let open = run_all(&shipped("wu-gu-gradient-law"));
     let learning = find(&open, "F_a, no dead zone, σ = 0");
-    let m_hat = *learning.sink.column("m_hat_kg").unwrap().last().unwrap();
+    let m_hat = *learning.records.column("m_hat_kg").unwrap().last().unwrap();
     assert!(
         (m_hat - 45.2).abs() < 0.01 * 45.2,
         "without the dead zone m̂ = {m_hat} kg"
@@ -246,14 +246,14 @@ fn gradient_law_converges_to_the_truth_plus_its_null_direction() {
     let s = shipped("wu-gu-gradient-law");
     let runs = run_all(&s);
     let r = find(&runs, "F_a, no dead zone, σ = 0");
-    assert!(r.out.stop.is_none());
+    assert!(r.outcome.stop.is_none());
     let truth = payload_parameters(s.model.platform());
     let limit = gradient_limit(&truth, &Vector6::zeros());
     let expected = Vector6::new(45.2, 4.675, 5.375, 11.3, 11.3, 10.05);
     assert!((limit - expected).amax() < 1e-12, "{limit}");
     let series: Vec<Vec<f64>> = ESTIMATE_SIGNALS
         .iter()
-        .map(|c| r.sink.column(c).unwrap())
+        .map(|c| r.records.column(c).unwrap())
         .collect();
     let at = |k: usize| Vector6::from_fn(|p, _| series[p][k]);
     let n = series[0].len();
@@ -315,10 +315,10 @@ fn lyapunov_function_falls_along_a_fine_step_run() {
         let s = inline(&text(coriolis));
         let runs = run_all(&s);
         let r = &runs[0].1;
-        assert!(r.out.stop.is_none());
+        assert!(r.outcome.stop.is_none());
         let model = &s.model;
         let mut data = model.make_data();
-        let col = |c: &str| r.sink.column(c).unwrap();
+        let col = |c: &str| r.records.column(c).unwrap();
         let pose_cols: Vec<Vec<f64>> = ["x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"]
             .iter()
             .map(|c| col(c))
@@ -415,8 +415,8 @@ fn wu_gu_layer_gain_is_past_the_sampling_limit() {
         "identification_duration_s = 10.0\nboundary_layer = 0.3",
     ));
     let (c_paper, c_thick) = (
-        find(&paper, "paper: F_a + F_s").out.chattering_per_s,
-        find(&thick, "paper: F_a + F_s").out.chattering_per_s,
+        find(&paper, "paper: F_a + F_s").outcome.chattering_per_s,
+        find(&thick, "paper: F_a + F_s").outcome.chattering_per_s,
     );
     println!("chattering: paper's layer {c_paper:e}, thick layer {c_thick:e} N/s");
     assert!(c_paper > 100.0 * c_thick);
@@ -432,7 +432,7 @@ fn least_squares_identifies_the_payload_within_one_percent() {
     let s = shipped("wu-gu-identification");
     let runs = run_all(&s);
     let ours = find(&runs, "ours: least squares");
-    assert!(ours.out.stop.is_none(), "{:?}", ours.out.stop);
+    assert!(ours.outcome.stop.is_none(), "{:?}", ours.outcome.stop);
     for p in ours.summary.extra["parameters"]
         .as_array()
         .unwrap()
@@ -461,18 +461,18 @@ fn payload_switch_is_reidentified_within_three_seconds() {
     let paper = find(&runs, "paper: F_a + F_s");
     let after = figure(reset, "payload_switch", "reidentified_after_s");
     assert!(after < 3.0, "re-identified {after} s after the switch");
-    let resets = reset.sink.column("identifier_resets").unwrap();
+    let resets = reset.records.column("identifier_resets").unwrap();
     assert_eq!(*resets.last().unwrap(), 1.0);
-    let t = reset.sink.column("time_s").unwrap();
+    let t = reset.records.column("time_s").unwrap();
     let first_reset = t[resets.iter().position(|&r| r > 0.0).unwrap()];
     assert!(first_reset > 10.0 && first_reset < 10.5, "{first_reset}");
     assert!(none.summary.extra["payload_switch"]["reidentified_after_s"].is_null());
-    let m_none = *none.sink.column("m_hat_kg").unwrap().last().unwrap();
+    let m_none = *none.records.column("m_hat_kg").unwrap().last().unwrap();
     assert!(
         (m_none - 80.0).abs() > 0.05 * 80.0,
         "no forgetting: m̂ = {m_none}"
     );
-    let m_paper = *paper.sink.column("m_hat_kg").unwrap().last().unwrap();
+    let m_paper = *paper.records.column("m_hat_kg").unwrap().last().unwrap();
     assert!((m_paper - 45.2).abs() < 0.05 * 45.2, "paper: m̂ = {m_paper}");
 }
 
@@ -492,18 +492,18 @@ fn direct_sliding_mode_with_a_wrong_model() {
     let light = find(&runs, "sat, model 30 % lighter");
     let mass_only = find(&runs, "sat, platform mass only");
     for r in [exact, heavy, light, mass_only] {
-        assert!(r.out.stop.is_none());
+        assert!(r.outcome.stop.is_none());
     }
     let product = |r: &Run| figure(r, "sampled_layer", "effective_product");
     assert!((product(heavy) - 1.95).abs() < 1e-9 && product(heavy) < 2.0);
     assert!((product(light) - 1.05).abs() < 1e-9);
-    let rms = |r: &Run| r.out.tracking.position_m.rms();
+    let rms = |r: &Run| r.outcome.tracking.position_m.rms();
     assert!(rms(heavy) < 1.1 * rms(exact));
-    assert!(heavy.out.chattering_per_s > exact.out.chattering_per_s);
-    assert!(light.out.chattering_per_s < exact.out.chattering_per_s);
+    assert!(heavy.outcome.chattering_per_s > exact.outcome.chattering_per_s);
+    assert!(light.outcome.chattering_per_s < exact.outcome.chattering_per_s);
     assert!(rms(light) > 1.5 * rms(exact));
     assert!(figure(mass_only, "sampled_layer", "belief_factor_min") < 0.05);
-    let rot = |r: &Run| r.out.tracking.orientation_rad.rms();
+    let rot = |r: &Run| r.outcome.tracking.orientation_rad.rms();
     assert!(
         rot(mass_only) > 100.0 * rot(exact),
         "{} vs {}",
@@ -521,13 +521,13 @@ fn appendix_angles_track_like_roll_pitch_yaw() {
     let runs = run_all(&shipped("iqbal-bhatti-tracking"));
     let zyx = find(&runs, "sat");
     let xyz = find(&runs, "sat, the appendix's X-Y-Z angles");
-    assert!(xyz.out.stop.is_none());
+    assert!(xyz.outcome.stop.is_none());
     let bound = 0.01 / 5.0;
     for axis in ["err_x_m", "err_y_m", "err_z_m"] {
-        let (_, max) = window(&xyz.sink, axis, 2.0);
+        let (_, max) = window(&xyz.records, axis, 2.0);
         assert!(max < bound, "{axis}: {max}");
-        let a = zyx.sink.column(axis).unwrap();
-        let b = xyz.sink.column(axis).unwrap();
+        let a = zyx.records.column(axis).unwrap();
+        let b = xyz.records.column(axis).unwrap();
         let diff = a
             .iter()
             .zip(&b)
@@ -552,7 +552,7 @@ fn drive_lag_moves_the_sampled_layers_limit() {
         "lag_s = 0.002",
         "lag_s = 0.0",
     ));
-    let chat = |runs: &[(String, Run)], label: &str| find(runs, label).out.chattering_per_s;
+    let chat = |runs: &[(String, Run)], label: &str| find(runs, label).outcome.chattering_per_s;
     let smooth = chat(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 1.5");
     let limit = figure(
         find(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 2.1"),
@@ -564,6 +564,6 @@ fn drive_lag_moves_the_sampled_layers_limit() {
     assert!(chat(&free, "Iqbal & Bhatti sat, K_d T/δ = 2.1") > 1000.0 * smooth);
     assert!(chat(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 2.5") > 100.0 * smooth);
     for (label, r) in lagged.iter() {
-        assert!(r.out.stop.is_none(), "{label}: {:?}", r.out.stop);
+        assert!(r.outcome.stop.is_none(), "{label}: {:?}", r.outcome.stop);
     }
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use hexapod_report::timeseries::Resolution;
 use hexapod_report::RunReport;
-use hexapod_sim::{MemorySink, Outcome, Scenario, Summary};
+use hexapod_sim::{run_entry, Detail, Outcome, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::SimulateArgs;
@@ -42,35 +42,29 @@ pub fn run_into(
         }
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create '{}'", dir.display()))?;
-        let run_scenario = scenario.for_run(entry)?;
-        let scenario = &*run_scenario;
-        let mut memory = MemorySink::with_capacity(scenario.ticks());
-        let mut controller = entry.build(&scenario.model);
-        let mut last = 0;
         // what an earlier run left in this folder goes first, so that nothing
         // of it can pass for this run's
         clear_outputs(&dir)?;
-        let outcome = hexapod_sim::run_until(
+        let mut last = 0;
+        let run = run_entry(
             scenario,
-            controller.as_mut(),
-            &mut memory,
+            entry,
+            Detail::Full,
             &mut |done, _| {
                 progress((done - last) as u64);
                 last = done;
             },
             &crate::INTERRUPT,
-        );
-        let mut summary = Summary::new(scenario, entry, &outcome);
-        summary.add_extras(scenario, controller.as_ref(), &memory);
+        )?;
         let report = hexapod_report::write_run(
             &dir,
             &folder,
-            &summary,
+            &run.summary,
             &scenario.model,
-            &memory,
+            &run.records,
             resolution,
         )?;
-        runs.push((outcome, report));
+        runs.push((run.outcome, report));
     }
     Ok(runs)
 }

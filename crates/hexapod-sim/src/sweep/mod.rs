@@ -18,8 +18,9 @@ use serde::{Deserialize, Serialize};
 
 pub use distribution::Distribution;
 
+use crate::pipeline::{run_entry, Detail};
 use crate::scenario::{path, Scenario, ScenarioError};
-use crate::{run_until, MemorySink, StopReason, Summary};
+use crate::{StopReason, Summary};
 
 /// The figures a sweep keeps of every run, in the table's order.
 pub const FIGURES: [&str; 6] = [
@@ -369,8 +370,8 @@ impl Sweep {
         };
         let mut rows = Vec::new();
         for entry in &scenario.controllers {
-            let scenario = match scenario.for_run(entry) {
-                Ok(s) => s,
+            let run = match run_entry(&scenario, entry, Detail::Basic, &mut |_, _| {}, interrupt) {
+                Ok(run) => run,
                 Err(e) => {
                     rows.push(Row {
                         draw: k,
@@ -385,20 +386,10 @@ impl Sweep {
                     continue;
                 }
             };
-            let scenario = &*scenario;
-            let mut controller = entry.build(&scenario.model);
-            let mut sink = MemorySink::with_capacity(scenario.ticks());
-            let outcome = run_until(
-                scenario,
-                controller.as_mut(),
-                &mut sink,
-                &mut |_, _| {},
-                interrupt,
-            );
+            let (outcome, summary) = (&run.outcome, &run.summary);
             if matches!(outcome.stop, Some(StopReason::Interrupted { .. })) {
                 return None;
             }
-            let summary = Summary::new(scenario, entry, &outcome);
             rows.push(Row {
                 draw: k,
                 seed,
@@ -406,7 +397,7 @@ impl Sweep {
                 values: values.clone(),
                 figures: match &outcome.stop {
                     Some(_) => vec![None; FIGURES.len()],
-                    None => figures(&summary).into_iter().map(Some).collect(),
+                    None => figures(summary).into_iter().map(Some).collect(),
                 },
                 stop_kind: outcome.stop.as_ref().map(|s| s.kind().to_string()),
                 stopped: outcome.stop.as_ref().map(|s| s.to_string()),

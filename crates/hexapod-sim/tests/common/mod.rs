@@ -1,7 +1,7 @@
 //! Helpers shared by the simulator tests.
 #![allow(dead_code)] // each test binary uses its own subset
 
-use hexapod_sim::{run, MemorySink, Outcome, Scenario, Summary};
+use hexapod_sim::{run, MemorySink, Outcome, Scenario};
 
 /// Path of a file in the workspace's `scenarios/` folder.
 pub fn scenario_path(name: &str) -> String {
@@ -35,27 +35,26 @@ pub fn simulate(s: &Scenario) -> (Outcome, MemorySink) {
     (out, sink)
 }
 
-/// One run of a scenario, with its summary and records.
-pub struct Run {
-    pub out: Outcome,
-    pub sink: MemorySink,
-    pub summary: Summary,
-}
+pub use hexapod_sim::Run;
 
 /// Every controller of `s`, by label.
 pub fn run_all(s: &Scenario) -> Vec<(String, Run)> {
     s.controllers
         .iter()
-        .map(|e| {
-            let s = &*s.for_run(e).expect("the run's reference");
-            let mut c = e.build(&s.model);
-            let mut sink = MemorySink::with_capacity(s.ticks());
-            let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
-            let mut summary = Summary::new(s, e, &out);
-            summary.add_extras(s, c.as_ref(), &sink);
-            (e.label.clone(), Run { out, sink, summary })
-        })
+        .map(|e| (e.label.clone(), run_entry_of(s, e)))
         .collect()
+}
+
+/// The full run of entry `e` of `s`, through the library's pipeline.
+fn run_entry_of(s: &Scenario, e: &hexapod_sim::ControllerEntry) -> Run {
+    hexapod_sim::run_entry(
+        s,
+        e,
+        hexapod_sim::Detail::Full,
+        &mut |_, _| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .expect("the run's reference")
 }
 
 pub fn find<'a>(runs: &'a [(String, Run)], label: &str) -> &'a Run {
@@ -80,13 +79,7 @@ pub fn run_labelled(s: &Scenario, label: &str) -> Run {
         .iter()
         .find(|e| e.label == label)
         .unwrap_or_else(|| panic!("no controller labelled {label}"));
-    let s = &*s.for_run(e).expect("the run's reference");
-    let mut c = e.build(&s.model);
-    let mut sink = MemorySink::with_capacity(s.ticks());
-    let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
-    let mut summary = Summary::new(s, e, &out);
-    summary.add_extras(s, c.as_ref(), &sink);
-    Run { out, sink, summary }
+    run_entry_of(s, e)
 }
 
 /// Write into `qp` (2 unknowns, 2 rows, 1 equality) the programme whose
