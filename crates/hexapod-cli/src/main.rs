@@ -6,6 +6,7 @@ mod commands;
 mod input;
 mod jsonl;
 mod output;
+mod progress;
 
 use std::process::ExitCode;
 

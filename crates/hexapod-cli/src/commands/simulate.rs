@@ -3,106 +3,14 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
-use hexapod_report::timeseries::Resolution;
-use hexapod_report::RunReport;
-use hexapod_sim::{run_entry, Detail, Outcome, Scenario};
-use indicatif::{ProgressBar, ProgressStyle};
+use anyhow::Result;
+use hexapod_report::reproduce::write_runs;
+use hexapod_sim::Scenario;
+
+use crate::progress::bar;
 
 use crate::args::SimulateArgs;
 use crate::Outcome as CommandOutcome;
-
-/// Run every controller of `scenario` into `dir` (created if needed):
-/// `timeseries.csv.gz` at `resolution`, `summary.json` and the plots, in `dir` itself for a
-/// scenario with one controller and in `dir/<label>` for each of several.
-/// `folder` is `dir` as the report links it. `progress(ticks_done_since_last_call)`
-/// follows the runs.
-///
-/// The loop records to memory and the time series is written when the run
-/// ends (also when it stops early): formatting a hundred numbers a tick costs
-/// more than the simulation itself and would slow the loop through the caches
-/// it evicts.
-pub fn run_into(
-    scenario: &Scenario,
-    dir: &Path,
-    folder: &str,
-    resolution: Resolution,
-    progress: &mut dyn FnMut(u64),
-) -> Result<Vec<(Outcome, RunReport)>> {
-    let mut runs = Vec::new();
-    let several = scenario.controllers.len() > 1;
-    for entry in &scenario.controllers {
-        let (dir, folder) = if several {
-            (dir.join(entry.slug()), format!("{folder}/{}", entry.slug()))
-        } else {
-            (dir.to_path_buf(), folder.to_string())
-        };
-        if crate::INTERRUPT.load(std::sync::atomic::Ordering::SeqCst) {
-            break;
-        }
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create '{}'", dir.display()))?;
-        // what an earlier run left in this folder goes first, so that nothing
-        // of it can pass for this run's
-        clear_outputs(&dir)?;
-        let mut last = 0;
-        let run = run_entry(
-            scenario,
-            entry,
-            Detail::Full,
-            &mut |done, _| {
-                progress((done - last) as u64);
-                last = done;
-            },
-            &crate::INTERRUPT,
-        )?;
-        let report = hexapod_report::write_run(
-            &dir,
-            &folder,
-            &run.summary,
-            &scenario.model,
-            &run.records,
-            resolution,
-        )?;
-        runs.push((run.outcome, report));
-    }
-    Ok(runs)
-}
-
-/// Remove the files a run writes from `dir` (not its sub-folders: the
-/// runs of a scenario with several controllers live there).
-fn clear_outputs(dir: &Path) -> Result<()> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Ok(());
-    };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        let name = entry.file_name().to_string_lossy().into_owned();
-        let ours = name == "summary.json"
-            || name == hexapod_report::timeseries::FILE
-            || name == hexapod_report::replay::FILE
-            || name.ends_with(".svg")
-            || name.ends_with(".part");
-        if ours && path.is_file() {
-            std::fs::remove_file(&path).with_context(|| {
-                format!("cannot remove the earlier output '{}'", path.display())
-            })?;
-        }
-    }
-    Ok(())
-}
-
-/// A progress bar on a terminal; hidden when stderr is not one.
-pub fn bar(len: u64, prefix: &str) -> ProgressBar {
-    let bar = ProgressBar::new(len);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:40}] {percent:>3}% {elapsed_precise}")
-            .expect("a fixed template parses")
-            .progress_chars("=> "),
-    );
-    bar.set_prefix(prefix.to_string());
-    bar
-}
 
 /// Run the command.
 pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
@@ -113,9 +21,14 @@ pub fn run(args: &SimulateArgs) -> Result<CommandOutcome> {
     };
     let total = (scenario.ticks() * scenario.controllers.len()) as u64;
     let progress = bar(total, &scenario.name);
-    let runs = run_into(&scenario, &dir, ".", args.timeseries.into(), &mut |n| {
-        progress.inc(n)
-    })?;
+    let runs = write_runs(
+        &scenario,
+        &dir,
+        ".",
+        args.timeseries.into(),
+        &mut |n| progress.inc(n),
+        &crate::INTERRUPT,
+    )?;
     progress.finish_and_clear();
     let mut result = if crate::INTERRUPT.load(std::sync::atomic::Ordering::SeqCst) {
         CommandOutcome::Interrupted

@@ -2,18 +2,16 @@
 //! and `hexapod sweep merge DIR… --out DIR`: a scenario's Monte Carlo sweep
 //! on all cores, split over machines when asked, joined again exactly.
 
-use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
-use std::sync::Mutex;
-use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use hexapod_report::sweep::{self as files, SweepInfo};
-use hexapod_sim::sweep::{Draw, Sweep};
+use hexapod_report::reproduce::write_runs;
+use hexapod_report::sweep::{self as files, run_sweep, Ran, SweepInfo};
+use hexapod_sim::sweep::Sweep;
 
-use super::simulate::{bar, run_into};
 use crate::args::{MergeArgs, SweepArgs, SweepCommand};
+use crate::progress::{bar, Bar};
 use crate::Outcome;
 
 /// Run the command.
@@ -42,20 +40,17 @@ pub fn run(args: &SweepArgs) -> Result<Outcome> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .max(1);
-    let ran = run_sweep(&sweep, &info, &dir, (index, count), args.resume, jobs)?;
+    let ran = run_sweep(
+        &sweep,
+        &info,
+        &dir,
+        (index, count),
+        args.resume,
+        jobs,
+        &Bar::new(),
+        &crate::INTERRUPT,
+    )?;
     report(&dir, &info, &ran)
-}
-
-/// What a sweep run did.
-pub struct Ran {
-    /// Every finished draw of the folder (this run's and earlier ones).
-    pub draws: Vec<Draw>,
-    /// How many this run ran, and in how long [s].
-    pub ran: usize,
-    /// Wall time [s].
-    pub wall_s: f64,
-    /// The draws this run was to finish.
-    pub wanted: usize,
 }
 
 /// `K/M` with 0 ≤ K < M.
@@ -71,104 +66,6 @@ fn parse_shard(s: &str) -> Result<(usize, usize)> {
         return Err(bad());
     }
     Ok((k, m))
-}
-
-/// Run the pending draws of shard `(index, count)` of `sweep` into `dir`,
-/// each written as it finishes; then the table and the page of every draw
-/// the folder holds.
-pub fn run_sweep(
-    sweep: &Sweep,
-    info: &SweepInfo,
-    dir: &Path,
-    (index, count): (usize, usize),
-    resume: bool,
-    jobs: usize,
-) -> Result<Ran> {
-    if resume {
-        if let Ok(old) = files::read_info(dir) {
-            if old.fingerprint != info.fingerprint {
-                bail!(
-                    "'{}' holds a sweep of another scenario or model (fingerprint {}, this one {}): remove it or choose another --out",
-                    dir.display(),
-                    old.fingerprint,
-                    info.fingerprint
-                );
-            }
-        }
-    } else {
-        files::clear_draws(dir)?;
-    }
-    files::start(dir, info)?;
-    let mine: Vec<usize> = sweep.shard(index, count);
-    let done: BTreeSet<usize> = files::read_draws(&[dir], &info.fingerprint)?
-        .iter()
-        .map(|d| d.draw)
-        .collect();
-    let pending: Vec<usize> = mine.iter().copied().filter(|k| !done.contains(k)).collect();
-    if !done.is_empty() {
-        crate::output::warn(format_args!(
-            "hexapod: {} of the {} draws are done already; running the other {}",
-            mine.len() - pending.len(),
-            mine.len(),
-            pending.len()
-        ));
-    }
-    let progress = bar(
-        pending.len() as u64,
-        &format!("{} sweep", sweep.nominal.name),
-    );
-    let failure: Mutex<Option<hexapod_report::ReportError>> = Mutex::new(None);
-    let ran = std::sync::atomic::AtomicUsize::new(0);
-    let clock = Instant::now();
-    sweep
-        .run_draws(&pending, jobs, &crate::INTERRUPT, &|draw| {
-            match files::write_draw(dir, &draw) {
-                Ok(()) => {
-                    ran.fetch_add(1, Ordering::SeqCst);
-                }
-                Err(e) => {
-                    // a draw that cannot be kept stops the sweep
-                    failure
-                        .lock()
-                        .expect("no panics under the lock")
-                        .get_or_insert(e);
-                    crate::INTERRUPT.store(true, Ordering::SeqCst);
-                }
-            }
-            progress.inc(1);
-        })
-        .map_err(anyhow::Error::msg)?;
-    progress.finish_and_clear();
-    let wall_s = clock.elapsed().as_secs_f64();
-    if let Some(e) = failure.into_inner().expect("the workers are done") {
-        return Err(e).context("the sweep could not keep a finished draw");
-    }
-    let mine: BTreeSet<usize> = mine.into_iter().collect();
-    let draws: Vec<Draw> = files::read_draws(&[dir], &info.fingerprint)?
-        .into_iter()
-        .filter(|d| mine.contains(&d.draw))
-        .collect();
-    files::finish(dir, info, &draws)?;
-    let ran = ran.into_inner();
-    let timing = serde_json::json!({
-        "draws_run": ran,
-        "wall_time_s": wall_s,
-        "draws_per_s": if wall_s > 0.0 { ran as f64 / wall_s } else { 0.0 },
-        "jobs": jobs,
-        "runs_per_draw": info.controllers.len(),
-    });
-    hexapod_report::write_file(
-        &dir.join("timing.json"),
-        serde_json::to_string_pretty(&timing)
-            .expect("json")
-            .as_bytes(),
-    )?;
-    Ok(Ran {
-        draws,
-        ran,
-        wall_s,
-        wanted: mine.len(),
-    })
 }
 
 /// Print where the outputs are and how each controller did; the outcome.
@@ -220,12 +117,13 @@ fn one_draw(sweep: &Sweep, k: usize, out: Option<&Path>) -> Result<Outcome> {
         (scenario.ticks() * scenario.controllers.len()) as u64,
         &format!("draw {k}"),
     );
-    let runs = run_into(
+    let runs = write_runs(
         &scenario,
         &dir,
         ".",
         hexapod_report::timeseries::Resolution::Full,
         &mut |n| progress.inc(n),
+        &crate::INTERRUPT,
     )?;
     progress.finish_and_clear();
     let values: Vec<String> = sweep

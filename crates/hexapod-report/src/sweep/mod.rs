@@ -6,6 +6,7 @@
 //! and merged gives exactly the files of one unsplit run.
 
 mod page;
+mod run;
 mod table;
 
 use std::collections::BTreeMap;
@@ -17,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::{write_file, ReportError};
 
 pub use page::holding;
+pub use run::{run_sweep, Ran, SweepRunError};
 pub use table::write_table;
 
 /// The folder of the draw files inside a sweep's folder.
