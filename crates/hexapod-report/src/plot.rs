@@ -422,7 +422,7 @@ pub fn signals(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool
 /// summary's `"parameters"` (each names its recorded column and unit);
 /// nothing for controllers that estimate nothing.
 pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
-    let Some(list) = summary.extra.get("parameters").and_then(|v| v.as_array()) else {
+    let Some(list) = &summary.parameters else {
         return Ok(false);
     };
     let t = column(sink, "time_s");
@@ -430,10 +430,10 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
     // the true values of each group's members, drawn as flat lines when few
     let mut truths: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
     for p in list {
-        let name = p["name"].as_str().unwrap_or("?").to_string();
-        let unit = p["unit"].as_str().unwrap_or("");
-        let c = p["column"].as_str().unwrap_or("");
-        if let Some(group) = p.get("group").and_then(|g| g.as_str()) {
+        let name = p.name.clone();
+        let unit = p.unit.as_str();
+        let c = p.column.as_str();
+        if let Some(group) = p.group.as_deref() {
             // one panel per group, one series per estimate, its truth dashed
             // as a flat line when every member shares it
             let at = match panels.iter().position(|(caption, _, _)| caption == group) {
@@ -444,16 +444,16 @@ pub fn parameters(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<b
                 }
             };
             panels[at].2.push((name, column(sink, c)));
-            if let Some(truth) = p["true"].as_f64() {
+            if let Some(truth) = p.truth {
                 truths.entry(at).or_default().push(truth);
             }
             continue;
         }
         let mut series = vec![("estimate".to_string(), column(sink, c))];
-        if let Some(truth) = p["true"].as_f64() {
+        if let Some(truth) = p.truth {
             series.push(("true".to_string(), vec![truth; t.len()]));
         }
-        if let Some(paper) = p["paper"].as_f64() {
+        if let Some(paper) = p.paper {
             series.push(("paper's Table 1".to_string(), vec![paper; t.len()]));
         }
         panels.push((name.clone(), format!("{name} [{unit}]"), series));
@@ -566,7 +566,7 @@ pub fn joint_errors(
 /// nothing for other runs.
 pub fn phases(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
     let Some(list) = summary
-        .extra
+        .controller_figures
         .get("learning")
         .and_then(|l| l["phases"].as_array())
     else {
@@ -640,7 +640,7 @@ pub fn phases(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool,
 /// the reference and to the truth over time (like Kim, Kim & Ryu's Fig. 9);
 /// nothing for runs whose sensors give the true pose.
 pub fn fk_path(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool, ReportError> {
-    if !summary.extra.contains_key("fk_path") {
+    if summary.fk_path.is_none() {
         return Ok(false);
     }
     let t = column(sink, "time_s");

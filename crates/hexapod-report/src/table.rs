@@ -1,5 +1,7 @@
 //! The table of key figures, one row per run, shared by the Markdown and HTML pages.
 
+use hexapod_sim::summary::{AfterDisturbance, CueingFigures};
+
 use crate::RunReport;
 
 /// Column headers.
@@ -46,30 +48,29 @@ pub fn row(run: &RunReport) -> [String; 13] {
 /// A run's estimated parameters beside the truth and the paper's values, as
 /// Markdown lines (none for a run that estimates nothing).
 pub fn parameter_table(run: &RunReport) -> Vec<String> {
-    let x = &run.summary.extra;
     let mut out = Vec::new();
-    if let Some(list) = x.get("parameters").and_then(|v| v.as_array()) {
+    if let Some(list) = &run.summary.parameters {
         out.push(
             "| parameter | true | estimate | error | paper (its truth → learned) | paper's error |"
                 .to_string(),
         );
         out.push("| --- | --- | --- | --- | --- | --- |".to_string());
         for p in list {
-            let e = p["estimate"].as_f64().unwrap_or(f64::NAN);
+            let e = p.estimate;
             let dash = || "–".to_string();
             // the paper's error against its own truth where its experiment
             // is not ours
-            let paper_truth = p["paper_true"].as_f64().or(p["true"].as_f64());
-            let paper_err = match (p["paper"].as_f64(), paper_truth) {
+            let paper_truth = p.paper_true.or(p.truth);
+            let paper_err = match (p.paper, paper_truth) {
                 (Some(v), Some(t)) => format!("{:+.1} %", 100.0 * (v - t) / t),
                 _ => dash(),
             };
-            let paper = match (p["paper"].as_f64(), p["paper_true"].as_f64()) {
+            let paper = match (p.paper, p.paper_true) {
                 (Some(v), Some(t)) => format!("{t} → {v}"),
                 (Some(v), None) => format!("{v}"),
                 _ => dash(),
             };
-            let (truth, error, paper, paper_err) = match p["true"].as_f64() {
+            let (truth, error, paper, paper_err) = match p.truth {
                 Some(t) => (
                     format!("{t:.4}"),
                     format!("{:+.3} %", 100.0 * (e - t) / t),
@@ -80,78 +81,9 @@ pub fn parameter_table(run: &RunReport) -> Vec<String> {
             };
             out.push(format!(
                 "| {} | {truth} | {e:.4} | {error} | {paper} | {paper_err} |",
-                p["name"].as_str().unwrap_or("?"),
+                p.name,
             ));
         }
-    }
-    out
-}
-
-/// The figures particular to a run (identified parameters, settling,
-/// disturbance rejection, identification obstacles) as Markdown lines.
-pub fn extras(run: &RunReport) -> Vec<String> {
-    let x = &run.summary.extra;
-    let mut out = parameter_table(run);
-    if !out.is_empty() {
-        out.push(String::new());
-    }
-    // every other figure a run has, whoever computed it; a list of records
-    // (phases, say) becomes a table of its own under the line
-    for (key, value) in x.iter().filter(|(k, _)| k.as_str() != "parameters") {
-        if let Some(obj) = value.as_object() {
-            let mut tables = Vec::new();
-            let items: Vec<String> = obj
-                .iter()
-                .filter_map(|(k, v)| match (v.as_f64(), v.as_array()) {
-                    (Some(f), _) => Some(format!("{k} = {f:.4e}")),
-                    (None, Some(list))
-                        if list.iter().all(|e| e.is_object()) && !list.is_empty() =>
-                    {
-                        tables.push(records(k, list));
-                        None
-                    }
-                    _ => Some(format!("{k} = {v}")),
-                })
-                .collect();
-            out.push(format!("- **{key}**: {}", items.join(", ")));
-            for t in tables {
-                out.push(String::new());
-                out.extend(t);
-                out.push(String::new());
-            }
-        }
-    }
-    out
-}
-
-/// A list of JSON records as a Markdown table headed by their keys.
-fn records(name: &str, list: &[serde_json::Value]) -> Vec<String> {
-    let mut keys: Vec<String> = Vec::new();
-    for e in list {
-        for k in e.as_object().into_iter().flat_map(|o| o.keys()) {
-            if !keys.contains(k) {
-                keys.push(k.clone());
-            }
-        }
-    }
-    let mut out = vec![
-        format!("| {name}: {} |", keys.join(" | ")),
-        format!("|{}", " --- |".repeat(keys.len())),
-    ];
-    for e in list {
-        let cells: Vec<String> = keys
-            .iter()
-            .map(|k| match &e[k] {
-                serde_json::Value::Number(n) => match n.as_f64() {
-                    Some(f) if f.fract() != 0.0 => format!("{f:.4e}"),
-                    _ => n.to_string(),
-                },
-                serde_json::Value::String(s) => s.clone(),
-                serde_json::Value::Null => "–".to_string(),
-                other => other.to_string(),
-            })
-            .collect();
-        out.push(format!("| {} |", cells.join(" | ")));
     }
     out
 }
@@ -221,18 +153,17 @@ pub fn comparison(runs: &[RunReport]) -> Vec<String> {
 /// the wrench's start, and each run's ratio to the best of its scenario.
 pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
     let mut out = Vec::new();
-    let x = |r: &RunReport, k: &str| {
-        r.summary
-            .extra
-            .get("after_disturbance")
-            .and_then(|v| v[k].as_f64())
+    let x = |r: &RunReport, k: fn(&AfterDisturbance) -> Option<f64>| {
+        r.summary.after_disturbance.as_ref().and_then(k)
     };
+    let rms_x = |a: &AfterDisturbance| a.rms_x_error_m;
+    let max_x = |a: &AfterDisturbance| a.max_x_error_m;
     let mut names: Vec<&str> = runs.iter().map(|r| r.summary.scenario.as_str()).collect();
     names.dedup();
     for name in names {
         let group: Vec<&RunReport> = runs
             .iter()
-            .filter(|r| r.summary.scenario == name && x(r, "rms_x_error_m").is_some())
+            .filter(|r| r.summary.scenario == name && x(r, rms_x).is_some())
             .collect();
         if group.len() < 2 {
             continue;
@@ -243,16 +174,16 @@ pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
         }
         let best_rms = group
             .iter()
-            .filter_map(|r| x(r, "rms_x_error_m"))
+            .filter_map(|r| x(r, rms_x))
             .fold(f64::INFINITY, f64::min);
         let best_max = group
             .iter()
-            .filter_map(|r| x(r, "max_x_error_m"))
+            .filter_map(|r| x(r, max_x))
             .fold(f64::INFINITY, f64::min);
         for r in group {
             let (rms, max) = (
-                x(r, "rms_x_error_m").unwrap_or(f64::NAN),
-                x(r, "max_x_error_m").unwrap_or(f64::NAN),
+                x(r, rms_x).unwrap_or(f64::NAN),
+                x(r, max_x).unwrap_or(f64::NAN),
             );
             out.push(format!(
                 "| {name} | {} | {rms:.3e} | {max:.3e} | {:.2} | {:.2} |",
@@ -270,37 +201,33 @@ pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
 /// the runs whose sensors give the pose that way (as Kim, Kim & Ryu's do),
 /// in µm; nothing when there are none.
 pub fn joint_space(runs: &[RunReport]) -> Vec<String> {
-    let um = |v: &serde_json::Value, k: &str| {
-        v[k].as_f64()
-            .map_or_else(|| "–".to_string(), |x| format!("{:.2}", x * 1e6))
-    };
+    let um = |x: f64| format!("{:.2}", x * 1e6);
     let mut out = Vec::new();
     for r in runs {
-        let x = &r.summary.extra;
+        let x = &r.summary;
         // a run with faults is judged in the faults' table: after a trip it
         // no longer follows the reference by design
-        let (Some(j), Some(f), None) = (x.get("joint_tracking"), x.get("fk_path"), x.get("faults"))
-        else {
+        let (Some(j), Some(f), None) = (&x.joint_tracking, &x.fk_path, &x.faults) else {
             continue;
         };
         if out.is_empty() {
             out.push("| scenario | controller | window [s] | joint RMS [µm] | joint max [µm] | reversal peak [µm] | reversals | FK to desired, max [µm] | FK to desired, RMS [µm] | FK to true, max [µm] |".to_string());
             out.push("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |".to_string());
         }
-        let w = &j["window_s"];
+        let w = &j.window_s;
         out.push(format!(
-            "| {} | {} | {}–{} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {:?}–{:?} | {} | {} | {} | {} | {} | {} | {} |",
             r.summary.scenario,
             r.summary.controller,
             w[0],
             w[1],
-            um(j, "rms_m"),
-            um(j, "max_m"),
-            um(j, "reversal_peak_m"),
-            j["reversals"],
-            um(f, "max_error_to_desired_m"),
-            um(f, "rms_error_to_desired_m"),
-            um(f, "max_error_to_true_m"),
+            um(j.rms_m),
+            um(j.max_m),
+            um(j.reversal_peak_m),
+            j.reversals,
+            um(f.max_error_to_desired_m),
+            um(f.rms_error_to_desired_m),
+            um(f.max_error_to_true_m),
         ));
     }
     out
@@ -313,30 +240,22 @@ pub fn joint_space(runs: &[RunReport]) -> Vec<String> {
 pub fn faults(runs: &[RunReport]) -> Vec<String> {
     let mut out = Vec::new();
     for r in runs {
-        let Some(f) = r.summary.extra.get("faults") else {
+        let Some(f) = &r.summary.faults else {
             continue;
         };
         if out.is_empty() {
             out.push("| scenario | controller | faults | supervisor | tripped at [s] | why | travel after trip [mm] | at rest after [s] | least margin to stroke end [mm] | ended |".to_string());
             out.push("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |".to_string());
         }
-        let text = |k: &str| {
-            f[k].as_str()
-                .map_or_else(|| "–".to_string(), str::to_string)
+        let num = |x: Option<f64>, scale: f64, digits: usize| {
+            x.map_or_else(|| "–".to_string(), |x| format!("{:.digits$}", x * scale))
         };
-        let num = |k: &str, scale: f64, digits: usize| {
-            f[k].as_f64()
-                .map_or_else(|| "–".to_string(), |x| format!("{:.digits$}", x * scale))
-        };
-        let injected: Vec<&str> = f["injected"]
-            .as_array()
-            .map(|a| a.iter().filter_map(|v| v.as_str()).collect())
-            .unwrap_or_default();
-        let tripped = f["tripped"].as_bool().unwrap_or(false);
-        let rest = if tripped && f["at_rest_after_s"].is_null() {
-            "not at rest".to_string()
-        } else {
-            num("at_rest_after_s", 1.0, 3)
+        let trip = f.trip.as_ref();
+        let injected: Vec<&str> = f.injected.iter().map(String::as_str).collect();
+        let tripped = f.tripped;
+        let rest = match trip {
+            Some(t) if t.at_rest_after_s.is_none() => "not at rest".to_string(),
+            _ => num(trip.and_then(|t| t.at_rest_after_s), 1.0, 3),
         };
         let ended = r
             .summary
@@ -352,16 +271,15 @@ pub fn faults(runs: &[RunReport]) -> Vec<String> {
             } else {
                 injected.join("; ")
             },
-            text("supervisor"),
-            if tripped {
-                num("tripped_at_s", 1.0, 3)
-            } else {
-                "did not trip".to_string()
+            f.supervisor.unwrap_or("–"),
+            match trip {
+                Some(t) if tripped => num(Some(t.tripped_at_s), 1.0, 3),
+                _ => "did not trip".to_string(),
             },
-            text("reason"),
-            num("travel_after_trip_m", 1e3, 1),
+            trip.map_or("–", |t| t.reason.as_str()),
+            num(trip.map(|t| t.travel_after_trip_m), 1e3, 1),
             rest,
-            num("min_margin_to_range_m", 1e3, 1),
+            num(f.min_margin_to_range_m, 1e3, 1),
             ended.replace('|', "/"),
         ));
     }
@@ -373,7 +291,7 @@ pub fn faults(runs: &[RunReport]) -> Vec<String> {
 pub fn cueing(runs: &[RunReport]) -> Vec<String> {
     let mut out = Vec::new();
     for r in runs {
-        let Some(c) = r.summary.extra.get("cueing") else {
+        let Some(c) = &r.summary.cueing else {
             continue;
         };
         if out.is_empty() {
@@ -383,31 +301,25 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
                     .to_string(),
             );
         }
-        let num = |k: &str, scale: f64, digits: usize| {
-            c[k].as_f64()
-                .map_or_else(|| "–".to_string(), |x| format!("{:.digits$}", x * scale))
-        };
-        let fallbacks = format!(
-            "{} ({})",
-            num("fallbacks", 1.0, 0),
-            num("washout_steps", 1.0, 0)
-        );
+        let num = |x: f64, scale: f64, digits: usize| format!("{:.digits$}", x * scale);
+        let ms = |x: Option<f64>| x.map_or_else(|| "–".to_string(), |x| format!("{:.3}", x * 1e3));
+        let fallbacks = format!("{} ({})", c.fallbacks, c.washout_steps);
         out.push(format!(
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.summary.scenario,
             r.summary.controller,
-            num("perceived_force_rms_error_m_s2", 1.0, 3),
-            num("perceived_force_peak_error_m_s2", 1.0, 3),
-            num("perceived_rate_rms_error_rad_s", 1e3, 1),
-            num("correlation", 1.0, 3),
-            num("delay_s", 1.0, 2),
-            num("false_cue_time_s", 1.0, 2),
-            num("tilt_rate_max_rad_s", 180.0 / std::f64::consts::PI, 2),
-            num("leg_margin_min_m", 1e3, 0),
-            num("solve_time_p99_s", 1e3, 3),
-            num("solve_time_max_s", 1e3, 3),
+            num(c.perceived_force_rms_error_m_s2, 1.0, 3),
+            num(c.perceived_force_peak_error_m_s2, 1.0, 3),
+            num(c.perceived_rate_rms_error_rad_s, 1e3, 1),
+            num(c.correlation, 1.0, 3),
+            num(c.delay_s, 1.0, 2),
+            num(c.false_cue_time_s, 1.0, 2),
+            num(c.tilt_rate_max_rad_s, 180.0 / std::f64::consts::PI, 2),
+            num(c.leg_margin_min_m, 1e3, 0),
+            ms(c.solve_time_p99_s),
+            ms(c.solve_time_max_s),
             fallbacks,
-            num("safety_limited_steps", 1.0, 0),
+            c.safety_limited_steps,
         ));
     }
     out
@@ -424,24 +336,25 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
         ("mpc", "MPC"),
         ("clairvoyant", "clairvoyant"),
     ];
-    const KEYS: [(&str, &str); 3] = [
+    type Figure = fn(&CueingFigures) -> f64;
+    const KEYS: [(Figure, &str); 3] = [
         (
-            "perceived_force_rms_error_m_s2",
+            |c| c.perceived_force_rms_error_m_s2,
             "perceived force RMS error",
         ),
-        ("perceived_force_peak_error_m_s2", "peak error"),
-        ("false_cue_time_s", "false-cue time"),
+        (|c| c.perceived_force_peak_error_m_s2, "peak error"),
+        (|c| c.false_cue_time_s, "false-cue time"),
     ];
-    let figure = |scenario: &str, law: &str, key: &str| {
+    let figure = |scenario: &str, law: &str, key: Figure| {
         runs.iter()
             .find(|r| r.summary.scenario == scenario && r.summary.controller == law)
-            .and_then(|r| r.summary.extra.get("cueing"))
-            .and_then(|c| c[key].as_f64())
+            .and_then(|r| r.summary.cueing.as_ref())
+            .map(key)
     };
     let mut scenarios: Vec<&str> = Vec::new();
     for r in runs {
         if LAWS.iter().any(|(l, _)| r.summary.controller == *l)
-            && r.summary.extra.contains_key("cueing")
+            && r.summary.cueing.is_some()
             && !scenarios.contains(&r.summary.scenario.as_str())
         {
             scenarios.push(&r.summary.scenario);
@@ -450,7 +363,7 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
     if scenarios.is_empty() {
         return Vec::new();
     }
-    let columns: Vec<(&str, &str)> = KEYS
+    let columns: Vec<(&str, Figure)> = KEYS
         .iter()
         .flat_map(|(k, _)| LAWS.iter().map(move |(l, _)| (*l, *k)))
         .collect();
@@ -471,7 +384,7 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
             .iter()
             .enumerate()
             .map(
-                |(i, (law, k))| match (figure(s, law, k), figure(s, "classical washout", k)) {
+                |(i, (law, k))| match (figure(s, law, *k), figure(s, "classical washout", *k)) {
                     (Some(m), Some(w)) if w > 0.0 => {
                         sums[i] += m / w;
                         counts[i] += 1;
@@ -546,7 +459,11 @@ pub fn key_figures(run: &RunReport) -> Vec<[String; 3]> {
     if let Some(reason) = &s.stopped {
         out.push(["stopped".to_string(), reason.clone(), String::new()]);
     }
-    for (key, value) in s.extra.iter().filter(|(k, _)| k.as_str() != "parameters") {
+    for (key, value) in s
+        .figure_groups()
+        .iter()
+        .filter(|(k, _)| k.as_str() != "parameters")
+    {
         let (group, _) = split(key);
         let Some(obj) = value.as_object() else {
             continue;
@@ -588,7 +505,7 @@ pub fn key_figures(run: &RunReport) -> Vec<[String; 3]> {
 /// phases, say): title, column names, rows.
 pub fn run_records(run: &RunReport) -> Vec<(String, Vec<String>, Vec<Vec<String>>)> {
     let mut out = Vec::new();
-    for (key, value) in run.summary.extra.iter() {
+    for (key, value) in run.summary.figure_groups().iter() {
         let Some(obj) = value.as_object() else {
             continue;
         };

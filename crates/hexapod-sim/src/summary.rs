@@ -1,8 +1,9 @@
-//! The `summary.json` of a run: serde structs with units in the key names.
-//! Beside the figures every run has, `extra` holds those that depend on the
-//! scenario (settling, disturbance rejection, a payload switch) and what the
-//! controller exposes: its parameter estimates against the truth and the
-//! paper, and figures of its own (`Controller::figures`).
+//! The `summary.json` of a run: serde structs with units in the key names,
+//! read by field. Beside the figures every run has, typed optional groups
+//! hold those that depend on the scenario (settling, disturbance
+//! rejection, a payload switch, faults, cueing) and on what the controller
+//! estimates (its parameters against the truth and the paper); the
+//! controller's own figures (`Controller::figures`) are the one map.
 
 use std::collections::BTreeMap;
 
@@ -99,9 +100,41 @@ pub struct Summary {
     pub comparison: bool,
     /// Where the time went.
     pub timing: TimingSummary,
-    /// Keys added by particular controllers or scenarios.
+    /// The controller's estimates against the truth and the paper, for a
+    /// controller that estimates.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<Vec<ParameterReport>>,
+    /// When every identifiable estimate was first, and stayed, within 1 %
+    /// of its truth.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parameters_within_1_percent: Option<Settling>,
+    /// Where the plant's payload changes: when the estimates found it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub payload_switch: Option<PayloadSwitch>,
+    /// Joint-space tracking over the evaluation window.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_tracking: Option<joint_figures::JointTracking>,
+    /// The path by forward kinematics of the readings, for sensors that
+    /// give the pose that way.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fk_path: Option<joint_figures::FkPath>,
+    /// Settling from a displaced start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regulation: Option<Regulation>,
+    /// Injected faults and the supervisor's answer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<FaultsFigure>,
+    /// Tracking from the start of the first external wrench.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub after_disturbance: Option<AfterDisturbance>,
+    /// A cueing run's perception figures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cueing: Option<CueingFigures>,
+    /// The controller's own figures (`Controller::figures`), under the keys
+    /// it gives: the one open part of the summary, since a controller is a
+    /// plug-in the simulator does not know.
     #[serde(flatten)]
-    pub extra: BTreeMap<String, serde_json::Value>,
+    pub controller_figures: BTreeMap<String, serde_json::Value>,
     /// Why and when the supervisor took the drives (for the faults' figures).
     #[serde(skip)]
     pub trip: Option<crate::supervisor::Trip>,
@@ -122,6 +155,124 @@ pub struct CueingSeries {
     pub platform: Vec<hexapod_cueing::perception::Perceived>,
     /// How long the law's step at each of those times took [s].
     pub law_step_time_s: Vec<f64>,
+}
+
+/// When the estimates reached their truth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Settling {
+    /// The first time every identifiable estimate was within 1 % of its truth [s].
+    pub first_s: Option<f64>,
+    /// From when on they all stay there to the end of the run [s].
+    pub from_s_to_the_end: Option<f64>,
+}
+
+/// A payload that changes during the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PayloadSwitch {
+    /// When the plant changes [s].
+    pub at_s: f64,
+    /// How long after it every identifiable estimate stays within 1 % of
+    /// the new truth [s]; `null` if they do not by the end.
+    pub reidentified_after_s: Option<f64>,
+    /// Why there is nothing to say, where there is not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<&'static str>,
+}
+
+/// Settling of a run that starts displaced from its reference.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Regulation {
+    /// From when on the errors stay inside the band [s]; `null` if never.
+    pub settling_time_s: Option<f64>,
+    /// What the band is.
+    pub settling_band: &'static str,
+    /// Position error at the end [m].
+    pub final_position_error_m: Option<f64>,
+    /// Orientation error at the end [rad].
+    pub final_orientation_error_rad: Option<f64>,
+}
+
+/// What the faults did and how the supervisor answered them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultsFigure {
+    /// Each injected fault (and payload change), described.
+    pub injected: Vec<String>,
+    /// The supervisor's reaction (`hold`, `home`, `cut`), if there is one.
+    pub supervisor: Option<&'static str>,
+    /// Whether it tripped.
+    pub tripped: bool,
+    /// The least margin of any joint to its range over the run [m].
+    pub min_margin_to_range_m: Option<f64>,
+    /// When and why it tripped and what followed.
+    #[serde(flatten)]
+    pub trip: Option<TripFigures>,
+}
+
+/// A supervisor's trip and what followed it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TripFigures {
+    /// When [s].
+    pub tripped_at_s: f64,
+    /// Why.
+    pub reason: String,
+    /// The largest travel of a joint after it [m].
+    pub travel_after_trip_m: f64,
+    /// How long after it every joint moves slower than 1 mm/s [s]; `null`
+    /// if not by the end.
+    pub at_rest_after_s: Option<f64>,
+}
+
+/// Tracking from the start of the first external wrench.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AfterDisturbance {
+    /// When the first wrench starts [s].
+    pub start_s: f64,
+    /// RMS of the x error from then on [m].
+    pub rms_x_error_m: Option<f64>,
+    /// Largest x error from then on [m].
+    pub max_x_error_m: Option<f64>,
+    /// RMS of the position error from then on [m].
+    pub rms_position_error_m: Option<f64>,
+    /// Largest position error from then on [m].
+    pub max_position_error_m: Option<f64>,
+    /// Why there is nothing to say, where there is not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<&'static str>,
+}
+
+/// A cueing run judged through the vestibular model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CueingFigures {
+    /// The law's name.
+    pub law: String,
+    /// Its rate [Hz].
+    pub rate_hz: f64,
+    /// RMS of the perceived specific force's error [m/s²].
+    pub perceived_force_rms_error_m_s2: f64,
+    /// Its peak [m/s²].
+    pub perceived_force_peak_error_m_s2: f64,
+    /// RMS of the perceived angular velocity's error [rad/s].
+    pub perceived_rate_rms_error_rad_s: f64,
+    /// Correlation of the perceived forces, platform against vehicle [-].
+    pub correlation: f64,
+    /// The platform's perception's delay behind the vehicle's [s].
+    pub delay_s: f64,
+    /// Time during which the platform gives a cue the vehicle does not [s].
+    pub false_cue_time_s: f64,
+    /// The largest tilt-coordination rate the law asked for [rad/s].
+    pub tilt_rate_max_rad_s: f64,
+    /// The closest any actuator came to its range's end [m].
+    pub leg_margin_min_m: f64,
+    /// The 99th percentile of the law's step times [s].
+    pub solve_time_p99_s: Option<f64>,
+    /// The longest step [s].
+    pub solve_time_max_s: Option<f64>,
+    /// Steps that gave up their own solve.
+    pub fallbacks: usize,
+    /// Of those, the steps the washout took.
+    pub washout_steps: usize,
+    /// Steps whose cue the safety layer drew toward home.
+    pub safety_limited_steps: usize,
 }
 
 fn rms_max(v: &[f64]) -> (f64, f64) {
@@ -299,10 +450,7 @@ impl Summary {
                     }),
                 })
                 .collect();
-            self.extra.insert(
-                "parameters".into(),
-                serde_json::to_value(list).expect("plain numbers serialize"),
-            );
+            self.parameters = Some(list);
             // how fast: every identifiable one first within 1 % of the
             // truth, and from when on it stays there to the end of the run
             if estimates
@@ -310,10 +458,10 @@ impl Summary {
                 .any(|e| e.identifiable && e.truth.is_some())
             {
                 let (first, stays) = settle_times(&t, &estimates, &series, 0, 0.01);
-                self.extra.insert(
-                    "parameters_within_1_percent".into(),
-                    serde_json::json!({ "first_s": first, "from_s_to_the_end": stays }),
-                );
+                self.parameters_within_1_percent = Some(Settling {
+                    first_s: first,
+                    from_s_to_the_end: stays,
+                });
             }
 
             // a change of the plant: from when after it every identifiable
@@ -322,36 +470,23 @@ impl Summary {
                 let after = controller.estimates(model);
                 let from = t.iter().position(|&x| x >= *at_s).unwrap_or(t.len());
                 let (_, stays) = settle_times(&t, &after, &series, from, 0.01);
-                let mut value = serde_json::json!({
-                    "at_s": at_s,
-                    "reidentified_after_s": stays.map(|s| s - at_s),
+                self.payload_switch = Some(PayloadSwitch {
+                    at_s: *at_s,
+                    reidentified_after_s: stays.map(|s| s - at_s),
+                    note: (*at_s >= end_s).then_some("the run ended before the payload changed"),
                 });
-                if *at_s >= end_s {
-                    value["note"] = "the run ended before the payload changed".into();
-                }
-                self.extra.insert("payload_switch".into(), value);
             }
         }
 
         // joint space and the pose the controller was given, over the window
-        if let Some(j) = joint_figures::joint_tracking(sink, scenario.evaluation_s) {
-            self.extra.insert(
-                "joint_tracking".into(),
-                serde_json::to_value(j).expect("plain numbers serialize"),
-            );
-        }
+        self.joint_tracking = joint_figures::joint_tracking(sink, scenario.evaluation_s);
         if scenario.sensors.pose == PoseEstimate::ForwardKinematics {
-            if let Some(f) = joint_figures::fk_path(sink, scenario.evaluation_s) {
-                self.extra.insert(
-                    "fk_path".into(),
-                    serde_json::to_value(f).expect("plain numbers serialize"),
-                );
-            }
+            self.fk_path = joint_figures::fk_path(sink, scenario.evaluation_s);
         }
 
         // what the controller says of itself
         for (key, value) in controller.figures(&record) {
-            self.extra.insert(key, value);
+            self.controller_figures.insert(key, value);
         }
 
         if scenario.initial_offset.amax() > 0.0 && !position.is_empty() {
@@ -375,52 +510,48 @@ impl Summary {
                 Some(k) if k + 1 < t.len() => Some(t[k + 1]),
                 Some(_) => None,
             };
-            self.extra.insert(
-                "regulation".into(),
-                serde_json::json!({
-                    "settling_time_s": settling,
-                    "settling_band": "2 % of the initial position and orientation errors",
-                    "final_position_error_m": position.last(),
-                    "final_orientation_error_rad": orientation.last(),
-                }),
-            );
+            self.regulation = Some(Regulation {
+                settling_time_s: settling,
+                settling_band: "2 % of the initial position and orientation errors",
+                final_position_error_m: position.last().copied(),
+                final_orientation_error_rad: orientation.last().copied(),
+            });
         }
 
         if !scenario.faults.is_empty() || scenario.supervisor.is_some() {
-            self.extra
-                .insert("faults".into(), self.faults_figure(scenario, sink));
+            self.faults = Some(self.faults_figure(scenario, sink));
         }
 
         if let Some(start) = scenario.wrenches.iter().map(|w| w.start_s).reduce(f64::min) {
             let from = t.iter().position(|&x| x >= start);
-            let value = match from {
+            self.after_disturbance = Some(match from {
                 // nothing to say of a disturbance the run never reached
-                None => serde_json::json!({
-                    "start_s": start,
-                    "rms_x_error_m": null,
-                    "max_x_error_m": null,
-                    "rms_position_error_m": null,
-                    "max_position_error_m": null,
-                    "note": "the run ended before the disturbance started",
-                }),
+                None => AfterDisturbance {
+                    start_s: start,
+                    rms_x_error_m: None,
+                    max_x_error_m: None,
+                    rms_position_error_m: None,
+                    max_position_error_m: None,
+                    note: Some("the run ended before the disturbance started"),
+                },
                 Some(from) => {
                     let ex = col("err_x_m");
                     let (rms_x, max_x) = rms_max(&ex[from.min(ex.len())..]);
                     let (rms_p, max_p) = rms_max(&position[from..]);
-                    serde_json::json!({
-                        "start_s": start,
-                        "rms_x_error_m": rms_x,
-                        "max_x_error_m": max_x,
-                        "rms_position_error_m": rms_p,
-                        "max_position_error_m": max_p,
-                    })
+                    AfterDisturbance {
+                        start_s: start,
+                        rms_x_error_m: Some(rms_x),
+                        max_x_error_m: Some(max_x),
+                        rms_position_error_m: Some(rms_p),
+                        max_position_error_m: Some(max_p),
+                        note: None,
+                    }
                 }
-            };
-            self.extra.insert("after_disturbance".into(), value);
+            });
         }
         if let Some(c) = &scenario.cueing {
-            let (value, series) = cueing_figures(scenario, c, sink);
-            self.extra.insert("cueing".into(), value);
+            let (figures, series) = cueing_figures(scenario, c, sink);
+            self.cueing = Some(figures);
             self.cueing_series = Some(series);
         }
     }
@@ -429,7 +560,7 @@ impl Summary {
     /// and how far the platform went: the largest travel of a joint after
     /// the trip, the least margin of any joint to its range over the run,
     /// and from when after the trip every joint stays below 1 mm/s.
-    fn faults_figure(&self, scenario: &Scenario, sink: &MemorySink) -> serde_json::Value {
+    fn faults_figure(&self, scenario: &Scenario, sink: &MemorySink) -> FaultsFigure {
         let t = sink.column("time_s").unwrap_or_default();
         let q: Vec<Vec<f64>> = (1..=6)
             .map(|i| sink.column(&format!("q_leg{i}_m")).unwrap_or_default())
@@ -455,12 +586,13 @@ impl Summary {
             crate::supervisor::Reaction::Home => "home",
             crate::supervisor::Reaction::Cut => "cut",
         });
-        let mut value = serde_json::json!({
-            "injected": list,
-            "supervisor": reaction,
-            "tripped": self.trip.is_some(),
-            "min_margin_to_range_m": if margin.is_finite() { Some(margin) } else { None },
-        });
+        let mut value = FaultsFigure {
+            injected: list,
+            supervisor: reaction,
+            tripped: self.trip.is_some(),
+            min_margin_to_range_m: margin.is_finite().then_some(margin),
+            trip: None,
+        };
         if let Some(trip) = &self.trip {
             let from = t.partition_point(|&x| x < trip.time_s).min(n);
             let travel = q
@@ -483,12 +615,49 @@ impl Summary {
                 Some(k) if k + 1 < n => Some(t[k + 1] - trip.time_s),
                 Some(_) => None,
             };
-            value["tripped_at_s"] = trip.time_s.into();
-            value["reason"] = trip.reason.clone().into();
-            value["travel_after_trip_m"] = travel.into();
-            value["at_rest_after_s"] = rest.into();
+            value.trip = Some(TripFigures {
+                tripped_at_s: trip.time_s,
+                reason: trip.reason.clone(),
+                travel_after_trip_m: travel,
+                at_rest_after_s: rest,
+            });
         }
         value
+    }
+
+    /// Every group of figures beyond the ones every run has, as
+    /// `summary.json` holds them, under its key: for displays that show
+    /// whatever a run has (the report's figure list). Code that wants a
+    /// figure reads its field.
+    pub fn figure_groups(&self) -> Vec<(String, serde_json::Value)> {
+        fn group<T: Serialize>(key: &str, v: &Option<T>) -> Option<(String, serde_json::Value)> {
+            v.as_ref().map(|v| {
+                (
+                    key.to_string(),
+                    serde_json::to_value(v).expect("plain numbers serialize"),
+                )
+            })
+        }
+        let mut out: Vec<(String, serde_json::Value)> = [
+            group("after_disturbance", &self.after_disturbance),
+            group("cueing", &self.cueing),
+            group("faults", &self.faults),
+            group("fk_path", &self.fk_path),
+            group("joint_tracking", &self.joint_tracking),
+            group("parameters", &self.parameters),
+            group(
+                "parameters_within_1_percent",
+                &self.parameters_within_1_percent,
+            ),
+            group("payload_switch", &self.payload_switch),
+            group("regulation", &self.regulation),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        out.extend(self.controller_figures.clone());
+        out.sort_by(|a, b| a.0.cmp(&b.0));
+        out
     }
 
     /// The summary of `outcome`, the run of `entry` in `scenario`.
@@ -534,7 +703,16 @@ impl Summary {
                 steps_per_second: steps / wall,
                 real_time_factor: outcome.simulated_s / wall,
             },
-            extra: BTreeMap::new(),
+            parameters: None,
+            parameters_within_1_percent: None,
+            payload_switch: None,
+            joint_tracking: None,
+            fk_path: None,
+            regulation: None,
+            faults: None,
+            after_disturbance: None,
+            cueing: None,
+            controller_figures: BTreeMap::new(),
             trip: outcome.trip.clone(),
             cueing_series: None,
         }
@@ -550,7 +728,7 @@ fn cueing_figures(
     scenario: &Scenario,
     c: &crate::scenario::CueingSpec,
     sink: &MemorySink,
-) -> (serde_json::Value, CueingSeries) {
+) -> (CueingFigures, CueingSeries) {
     use hexapod_cueing::cue::Cue;
     use hexapod_cueing::judge::{delivered, judge_perceived, perceive};
     let col = |name: &str| sink.column(name).unwrap_or_default();
@@ -610,22 +788,22 @@ fn cueing_figures(
             .get(((steps.len().max(1) - 1) as f64 * q).round() as usize)
             .copied()
     };
-    let value = serde_json::json!({
-        "law": c.law,
-        "rate_hz": c.rate_hz,
-        "perceived_force_rms_error_m_s2": j.perceived_force_rms_error_m_s2,
-        "perceived_force_peak_error_m_s2": j.perceived_force_peak_error_m_s2,
-        "perceived_rate_rms_error_rad_s": j.perceived_rate_rms_error_rad_s,
-        "correlation": j.correlation,
-        "delay_s": j.delay_s,
-        "false_cue_time_s": j.false_cue_time_s,
-        "tilt_rate_max_rad_s": c.tilt_rate_max_rad_s,
-        "leg_margin_min_m": margin,
-        "solve_time_p99_s": quantile(0.99),
-        "solve_time_max_s": steps.last(),
-        "fallbacks": c.fallbacks,
-        "washout_steps": c.washout_steps,
-        "safety_limited_steps": c.safety_limited_steps,
-    });
+    let value = CueingFigures {
+        law: c.law.clone(),
+        rate_hz: c.rate_hz,
+        perceived_force_rms_error_m_s2: j.perceived_force_rms_error_m_s2,
+        perceived_force_peak_error_m_s2: j.perceived_force_peak_error_m_s2,
+        perceived_rate_rms_error_rad_s: j.perceived_rate_rms_error_rad_s,
+        correlation: j.correlation,
+        delay_s: j.delay_s,
+        false_cue_time_s: j.false_cue_time_s,
+        tilt_rate_max_rad_s: c.tilt_rate_max_rad_s,
+        leg_margin_min_m: margin,
+        solve_time_p99_s: quantile(0.99),
+        solve_time_max_s: steps.last().copied(),
+        fallbacks: c.fallbacks,
+        washout_steps: c.washout_steps,
+        safety_limited_steps: c.safety_limited_steps,
+    };
     (value, series)
 }

@@ -172,7 +172,7 @@ fn a_cueing_scenario_is_judged_from_the_plants_motion() {
     let run = common::run_labelled(&s, "classical washout");
     assert!(run.summary.stopped.is_none());
     assert!(run.summary.tracking.max_position_error_m < 1e-6);
-    let f = |k: &str| common::figure(&run, "cueing", k);
+    let f = common::cueing(&run);
     // the law's cue judged without the platform
     let h = 1.0 / c.rate_hz;
     let mut law = ClassicalWashout::new(c.washout, h);
@@ -186,25 +186,29 @@ fn a_cueing_scenario_is_judged_from_the_plants_motion() {
         }
     }
     let offline = judge(h, &vehicle, &platform);
-    let rms = f("perceived_force_rms_error_m_s2");
+    let rms = f.perceived_force_rms_error_m_s2;
     assert!(
         (rms - offline.perceived_force_rms_error_m_s2).abs() < 2e-3 * rms,
         "{rms} vs {offline:?}"
     );
-    assert!((f("correlation") - offline.correlation).abs() < 1e-3);
-    assert!(f("tilt_rate_max_rad_s") <= 3f64.to_radians() + 1e-12);
-    assert!(f("leg_margin_min_m") > 0.01);
-    for key in [
-        "perceived_force_peak_error_m_s2",
-        "perceived_rate_rms_error_rad_s",
-        "delay_s",
-        "false_cue_time_s",
-        "solve_time_p99_s",
-        "solve_time_max_s",
-        "fallbacks",
-        "washout_steps",
+    assert!((f.correlation - offline.correlation).abs() < 1e-3);
+    assert!(f.tilt_rate_max_rad_s <= 3f64.to_radians() + 1e-12);
+    assert!(f.leg_margin_min_m > 0.01);
+    for (key, value) in [
+        (
+            "perceived_force_peak_error_m_s2",
+            f.perceived_force_peak_error_m_s2,
+        ),
+        (
+            "perceived_rate_rms_error_rad_s",
+            f.perceived_rate_rms_error_rad_s,
+        ),
+        ("delay_s", f.delay_s),
+        ("false_cue_time_s", f.false_cue_time_s),
+        ("solve_time_p99_s", f.solve_time_p99_s.unwrap_or(f64::NAN)),
+        ("solve_time_max_s", f.solve_time_max_s.unwrap_or(f64::NAN)),
     ] {
-        assert!(f(key).is_finite(), "{key}");
+        assert!(value.is_finite(), "{key}");
     }
 }
 
@@ -354,9 +358,9 @@ fn each_cueing_table_is_a_run_labelled_by_its_law() {
         common::find(&runs, "mpc"),
     );
     assert!(w.summary.stopped.is_none() && m.summary.stopped.is_none());
-    assert_eq!(common::figure(m, "cueing", "fallbacks"), 0.0);
-    assert!(common::figure(m, "cueing", "solve_time_max_s") > 0.0);
-    let delay = |r: &common::Run| common::figure(r, "cueing", "delay_s");
+    assert_eq!(common::cueing(m).fallbacks, 0);
+    assert!(common::cueing(m).solve_time_max_s.is_some_and(|t| t > 0.0));
+    let delay = |r: &common::Run| common::cueing(r).delay_s;
     assert!(delay(m) < delay(w), "{} vs {}", delay(m), delay(w));
 }
 
@@ -376,14 +380,14 @@ fn the_clairvoyant_reference_runs_as_a_scenario_law() {
         common::find(&runs, "clairvoyant"),
     );
     assert!(c.summary.stopped.is_none());
-    let rms = |r: &common::Run| common::figure(r, "cueing", "perceived_force_rms_error_m_s2");
+    let rms = |r: &common::Run| common::cueing(r).perceived_force_rms_error_m_s2;
     assert!(rms(c) < 0.8 * rms(w), "{} vs {}", rms(c), rms(w));
     // the plan (of 3 s) takes longer than any step of playing it back
     let run = s.for_run(&s.controllers[1]).unwrap();
     let spec = run.cueing.as_ref().unwrap();
     let (first, rest) = spec.step_times_s.split_first().unwrap();
     assert!(rest.iter().all(|t| t < first), "{first} s planning");
-    assert!(common::figure(c, "cueing", "leg_margin_min_m") > 0.010);
+    assert!(common::cueing(c).leg_margin_min_m > 0.010);
 }
 
 /// A second table's mistakes name it: `cueing[1]`.

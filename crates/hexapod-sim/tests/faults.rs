@@ -27,8 +27,12 @@ fn only(s: &Scenario) -> Run {
     run_all(s).into_iter().next().unwrap().1
 }
 
-fn faults(run: &Run, key: &str) -> serde_json::Value {
-    run.summary.extra["faults"][key].clone()
+fn faults(run: &Run) -> &hexapod_sim::summary::FaultsFigure {
+    run.summary.faults.as_ref().unwrap()
+}
+
+fn trip_figures(run: &Run) -> &hexapod_sim::summary::TripFigures {
+    faults(run).trip.as_ref().unwrap()
 }
 
 /// The true joint positions at the last recorded tick [m].
@@ -68,9 +72,9 @@ fn encoder_dropout_stops_the_run_unsupervised_and_is_held_supervised() {
     );
     // it held: the platform came to rest within 3 cm of where it was, inside
     // its soft limits
-    let travel = faults(&held, "travel_after_trip_m").as_f64().unwrap();
-    let rest = faults(&held, "at_rest_after_s").as_f64().expect("at rest");
-    let margin = faults(&held, "min_margin_to_range_m").as_f64().unwrap();
+    let travel = trip_figures(&held).travel_after_trip_m;
+    let rest = trip_figures(&held).at_rest_after_s.expect("at rest");
+    let margin = faults(&held).min_margin_to_range_m.unwrap();
     assert!(travel < 0.03, "travel {travel} m");
     assert!(rest < 1.0, "at rest after {rest} s");
     assert!(margin > 0.02, "margin {margin} m");
@@ -81,7 +85,7 @@ fn encoder_dropout_stops_the_run_unsupervised_and_is_held_supervised() {
         t.replace("at_s = 2.0", "at_s = 2.0\nduration_s = 1.0e-3")
     }));
     assert!(brief.outcome.stop.is_none());
-    assert!(faults(&brief, "travel_after_trip_m").as_f64().unwrap() < 0.03);
+    assert!(trip_figures(&brief).travel_after_trip_m < 0.03);
 }
 
 #[test]
@@ -116,7 +120,7 @@ fn failing_drive_trips_on_following_error_and_goes_home() {
     // home and at rest: the five healthy joints within 1 mm of their home
     // positions, leg 2 — 5 % of its stiffness and of its gravity force —
     // sagging below home by less than 4 cm
-    assert!(faults(&run, "at_rest_after_s").as_f64().is_some());
+    assert!(trip_figures(&run).at_rest_after_s.is_some());
     let off = last_q(&run) - home;
     for i in [0, 2, 3, 4, 5] {
         assert!(off[i].abs() < 1e-3, "leg {} {} m from home", i + 1, off[i]);
@@ -143,10 +147,8 @@ fn failing_drive_trips_on_following_error_and_goes_home() {
 fn payload_shift_does_not_trip_and_reports_no_trip_figures() {
     let run = only(&scenario("faults-payload-shift", str::to_string));
     assert!(run.outcome.stop.is_none() && run.outcome.trip.is_none());
-    assert_eq!(faults(&run, "tripped"), serde_json::Value::Bool(false));
-    assert!(run.summary.extra["faults"]
-        .get("travel_after_trip_m")
-        .is_none());
+    assert!(!faults(&run).tripped);
+    assert!(faults(&run).trip.is_none());
     // a following error limit tighter than the shift's error trips it
     let tight = only(&scenario("faults-payload-shift", |t| {
         t.replace(

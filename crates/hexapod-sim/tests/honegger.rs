@@ -9,13 +9,14 @@ use common::{find, run_all, shipped, Run};
 
 /// The relative error of every learned parameter, by name.
 fn errors(run: &Run) -> Vec<(String, f64)> {
-    run.summary.extra["parameters"]
-        .as_array()
+    run.summary
+        .parameters
+        .as_ref()
         .unwrap()
         .iter()
         .map(|p| {
-            let (t, e) = (p["true"].as_f64().unwrap(), p["estimate"].as_f64().unwrap());
-            (p["name"].as_str().unwrap().to_string(), (e - t) / t)
+            let (t, e) = (p.truth.unwrap(), p.estimate);
+            (p.name.clone(), (e - t) / t)
         })
         .collect()
 }
@@ -29,7 +30,9 @@ fn error_of(run: &Run, name: &str) -> f64 {
 }
 
 fn learning(run: &Run, key: &str) -> f64 {
-    run.summary.extra["learning"][key].as_f64().unwrap()
+    run.summary.controller_figures["learning"][key]
+        .as_f64()
+        .unwrap()
 }
 
 /// With the thirteen on the lumped bars and the fourteen on the uniform

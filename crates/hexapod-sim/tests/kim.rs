@@ -21,12 +21,12 @@ fn runs() -> &'static [(String, Run)] {
     RUNS.get_or_init(|| run_all(&shipped(SCENARIO)))
 }
 
-fn joint(run: &Run, field: &str) -> f64 {
-    run.summary.extra["joint_tracking"][field].as_f64().unwrap()
+fn joint(run: &Run) -> &hexapod_sim::joint_figures::JointTracking {
+    run.summary.joint_tracking.as_ref().unwrap()
 }
 
-fn fk(run: &Run, field: &str) -> f64 {
-    run.summary.extra["fk_path"][field].as_f64().unwrap()
+fn fk(run: &Run) -> &hexapod_sim::joint_figures::FkPath {
+    run.summary.fk_path.as_ref().unwrap()
 }
 
 /// The estimates `p̂` (`"m"`, `"c"`, `"k"`, `"f"`) of axis `i` (1-based) over the run.
@@ -55,35 +55,31 @@ fn protected_law_meets_the_targets_and_feed_forward_cuts_the_reversal_peaks() {
             "{label}: {:?}",
             run.outcome.stop
         );
-        assert_eq!(joint(run, "reversals"), 24.0, "{label}");
+        assert_eq!(joint(run).reversals, 24, "{label}");
     }
     let protected = find(runs(), "protected");
-    assert!(
-        joint(protected, "rms_m") <= 3e-6,
-        "{}",
-        joint(protected, "rms_m")
-    );
-    assert!(joint(protected, "reversal_peak_m") <= 25e-6);
-    assert!(fk(protected, "max_error_to_desired_m") <= 12e-6);
+    assert!(joint(protected).rms_m <= 3e-6, "{}", joint(protected).rms_m);
+    assert!(joint(protected).reversal_peak_m <= 25e-6);
+    assert!(fk(protected).max_error_to_desired_m <= 12e-6);
     for label in [
         "protected + friction feed-forward",
         "protected + friction feed-forward, 30 % wrong",
     ] {
         let r = find(runs(), label);
         assert!(
-            joint(r, "reversal_peak_m") <= 10e-6,
+            joint(r).reversal_peak_m <= 10e-6,
             "{label}: {}",
-            joint(r, "reversal_peak_m")
+            joint(r).reversal_peak_m
         );
-        assert!(joint(r, "rms_m") <= 3e-6);
+        assert!(joint(r).rms_m <= 3e-6);
     }
     // what the feed-forward buys is at the reversals
     let ff = find(runs(), "protected + friction feed-forward");
-    assert!(joint(ff, "reversal_peak_m") < 0.5 * joint(protected, "reversal_peak_m"));
+    assert!(joint(ff).reversal_peak_m < 0.5 * joint(protected).reversal_peak_m);
     // the pose by forward kinematics is off the true one by what the
     // quantisation of six 4 µm encoders allows, whatever the controller
     for (label, run) in runs() {
-        assert!(fk(run, "max_error_to_true_m") < 6e-6, "{label}");
+        assert!(fk(run).max_error_to_true_m < 6e-6, "{label}");
     }
 }
 
@@ -93,7 +89,7 @@ fn protected_law_meets_the_targets_and_feed_forward_cuts_the_reversal_peaks() {
 #[test]
 fn loop_design_has_its_double_roots_and_the_joint_pd_its_gains() {
     let protected = find(runs(), "protected");
-    let d = &protected.summary.extra["loop_design"];
+    let d = &protected.summary.controller_figures["loop_design"];
     let num = |k: &str| d[k].as_f64().unwrap();
     for (key, root) in [
         ("error_poles_rad_s", -40.0),
@@ -139,7 +135,7 @@ fn loop_design_has_its_double_roots_and_the_joint_pd_its_gains() {
 #[test]
 fn joint_pd_misses_by_the_force_it_needs_over_its_stiffness() {
     let pd = find(runs(), "joint PD");
-    assert!(joint(pd, "rms_m") > 3.0 * 3e-6, "{}", joint(pd, "rms_m"));
+    assert!(joint(pd).rms_m > 3.0 * 3e-6, "{}", joint(pd).rms_m);
     let s = shipped(SCENARIO);
     let model = &s.model;
     let kp = 6.5692e6;
@@ -193,13 +189,13 @@ fn printed_law_drifts_by_its_a1_edot_term_and_the_desired_regressor_removes_it()
         ..early
     };
     let run = run_labelled(&early, "paper's law");
-    let drift = &run.summary.extra["mass_drift"];
+    let drift = &run.summary.controller_figures["mass_drift"];
     let numbers = |k: &str| -> Vec<f64> { serde_json::from_value(drift[k].clone()).unwrap() };
     let (change, from_edot) = (
         numbers("mass_estimate_change_kg"),
         numbers("from_a1_s_edot_kg"),
     );
-    let nominal = run.summary.extra["loop_design"]["nominal_mass_kg"]
+    let nominal = run.summary.controller_figures["loop_design"]["nominal_mass_kg"]
         .as_f64()
         .unwrap();
     for i in 0..6 {
@@ -225,7 +221,7 @@ fn printed_law_drifts_by_its_a1_edot_term_and_the_desired_regressor_removes_it()
             m[m.len() - 1]
         );
     }
-    assert!(joint(paper, "rms_m") > 10.0 * 3e-6);
+    assert!(joint(paper).rms_m > 10.0 * 3e-6);
 
     let fixed = variant(
         SCENARIO,
@@ -238,7 +234,7 @@ fn printed_law_drifts_by_its_a1_edot_term_and_the_desired_regressor_removes_it()
         let moved = m.iter().map(|x| (x - m[0]).abs()).fold(0.0, f64::max);
         assert!(moved < 10.0, "axis {i}: m̂ moved {moved} kg");
     }
-    assert!(joint(&run, "rms_m") <= 3e-6 && joint(&run, "reversal_peak_m") <= 25e-6);
+    assert!(joint(&run).rms_m <= 3e-6 && joint(&run).reversal_peak_m <= 25e-6);
 }
 
 /// The protection over 60 s: every estimate stays inside its bounds on

@@ -306,8 +306,8 @@ fn the_optimal_washout_runs_in_a_scenario_and_its_keys_are_checked() {
     let runs = common::run_all(&s);
     let o = common::find(&runs, "optimal washout");
     assert!(o.summary.stopped.is_none());
-    assert!(common::figure(o, "cueing", "tilt_rate_max_rad_s") <= 3f64.to_radians() + 1e-12);
-    assert!(common::figure(o, "cueing", "leg_margin_min_m") > 0.010);
+    assert!(common::cueing(o).tilt_rate_max_rad_s <= 3f64.to_radians() + 1e-12);
+    assert!(common::cueing(o).leg_margin_min_m > 0.010);
     for (from, to, key) in [
         (
             "position_weight = 900.0",

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{figure, find, inline, run_all, shipped, variant, Run};
+use common::{controller_figure, find, inline, run_all, shipped, variant, Run};
 use hexapod_control::adaptive_sliding::{
     self, gradient_limit, null_direction, payload_parameters, ESTIMATE_SIGNALS, SLIDING_SIGNALS,
 };
@@ -82,8 +82,8 @@ fn boundary_layer_holds_the_sliding_variable_without_chattering() {
     assert!(sat.outcome.chattering_per_s < 3.0 * smooth);
     assert!(sign.outcome.chattering_per_s > 100.0 * smooth);
     assert!(fast.outcome.chattering_per_s > 100.0 * smooth);
-    assert!((figure(sat, "sampled_layer", "effective_product") - 1.5).abs() < 1e-9);
-    assert!((figure(fast, "sampled_layer", "effective_product") - 3.0).abs() < 1e-9);
+    assert!((controller_figure(sat, "sampled_layer", "effective_product") - 1.5).abs() < 1e-9);
+    assert!((controller_figure(fast, "sampled_layer", "effective_product") - 3.0).abs() < 1e-9);
     // after 2 s the layer holds s, and s holds e
     let (delta, lambda) = (0.01, 5.0);
     let t = sat.records.column("time_s").unwrap();
@@ -197,7 +197,7 @@ fn wu_gu_dead_zone_stops_the_learning_and_removing_it_restores_it() {
     let runs = run_all(&shipped("wu-gu-identification"));
     let paper = find(&runs, "paper: F_a + F_s");
     assert!(paper.outcome.stop.is_none(), "{:?}", paper.outcome.stop);
-    let obstacles = &paper.summary.extra["identification_obstacles"];
+    let obstacles = &paper.summary.controller_figures["identification_obstacles"];
     let axes = |k: &str| -> Vec<f64> {
         obstacles[k]
             .as_array()
@@ -433,17 +433,17 @@ fn least_squares_identifies_the_payload_within_one_percent() {
     let runs = run_all(&s);
     let ours = find(&runs, "ours: least squares");
     assert!(ours.outcome.stop.is_none(), "{:?}", ours.outcome.stop);
-    for p in ours.summary.extra["parameters"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .take(5)
-    {
-        let (t, e) = (p["true"].as_f64().unwrap(), p["estimate"].as_f64().unwrap());
-        println!("{}: {e:.4} ({:+.3} %)", p["name"], 100.0 * (e - t) / t);
-        assert!((e - t).abs() < 0.01 * t, "{}: {e} vs {t}", p["name"]);
+    for p in ours.summary.parameters.as_ref().unwrap().iter().take(5) {
+        let (t, e) = (p.truth.unwrap(), p.estimate);
+        println!("{}: {e:.4} ({:+.3} %)", p.name, 100.0 * (e - t) / t);
+        assert!((e - t).abs() < 0.01 * t, "{}: {e} vs {t}", p.name);
     }
-    let first = figure(ours, "parameters_within_1_percent", "first_s");
+    let first = ours
+        .summary
+        .parameters_within_1_percent
+        .unwrap()
+        .first_s
+        .unwrap();
     assert!(first < 5.0, "first within 1 % at {first} s");
 }
 
@@ -459,14 +459,26 @@ fn payload_switch_is_reidentified_within_three_seconds() {
     let reset = find(&runs, "ours: least squares, reset on change");
     let none = find(&runs, "ours: least squares, no forgetting");
     let paper = find(&runs, "paper: F_a + F_s");
-    let after = figure(reset, "payload_switch", "reidentified_after_s");
+    let after = reset
+        .summary
+        .payload_switch
+        .as_ref()
+        .unwrap()
+        .reidentified_after_s
+        .unwrap();
     assert!(after < 3.0, "re-identified {after} s after the switch");
     let resets = reset.records.column("identifier_resets").unwrap();
     assert_eq!(*resets.last().unwrap(), 1.0);
     let t = reset.records.column("time_s").unwrap();
     let first_reset = t[resets.iter().position(|&r| r > 0.0).unwrap()];
     assert!(first_reset > 10.0 && first_reset < 10.5, "{first_reset}");
-    assert!(none.summary.extra["payload_switch"]["reidentified_after_s"].is_null());
+    assert!(none
+        .summary
+        .payload_switch
+        .as_ref()
+        .unwrap()
+        .reidentified_after_s
+        .is_none());
     let m_none = *none.records.column("m_hat_kg").unwrap().last().unwrap();
     assert!(
         (m_none - 80.0).abs() > 0.05 * 80.0,
@@ -494,7 +506,7 @@ fn direct_sliding_mode_with_a_wrong_model() {
     for r in [exact, heavy, light, mass_only] {
         assert!(r.outcome.stop.is_none());
     }
-    let product = |r: &Run| figure(r, "sampled_layer", "effective_product");
+    let product = |r: &Run| controller_figure(r, "sampled_layer", "effective_product");
     assert!((product(heavy) - 1.95).abs() < 1e-9 && product(heavy) < 2.0);
     assert!((product(light) - 1.05).abs() < 1e-9);
     let rms = |r: &Run| r.outcome.tracking.position_m.rms();
@@ -502,7 +514,7 @@ fn direct_sliding_mode_with_a_wrong_model() {
     assert!(heavy.outcome.chattering_per_s > exact.outcome.chattering_per_s);
     assert!(light.outcome.chattering_per_s < exact.outcome.chattering_per_s);
     assert!(rms(light) > 1.5 * rms(exact));
-    assert!(figure(mass_only, "sampled_layer", "belief_factor_min") < 0.05);
+    assert!(controller_figure(mass_only, "sampled_layer", "belief_factor_min") < 0.05);
     let rot = |r: &Run| r.outcome.tracking.orientation_rad.rms();
     assert!(
         rot(mass_only) > 100.0 * rot(exact),
@@ -554,7 +566,7 @@ fn drive_lag_moves_the_sampled_layers_limit() {
     ));
     let chat = |runs: &[(String, Run)], label: &str| find(runs, label).outcome.chattering_per_s;
     let smooth = chat(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 1.5");
-    let limit = figure(
+    let limit = controller_figure(
         find(&lagged, "Iqbal & Bhatti sat, K_d T/δ = 2.1"),
         "sampled_layer",
         "limit",

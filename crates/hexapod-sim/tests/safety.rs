@@ -76,8 +76,8 @@ fn a_washout_tuned_past_the_workspace_runs_limited_inside_it() {
     assert!(c.safety_limited_steps > 0);
     let run = common::run_labelled(&s, "classical washout");
     assert!(run.summary.stopped.is_none());
-    let f = |k: &str| common::figure(&run, "cueing", k);
-    assert_eq!(f("safety_limited_steps"), c.safety_limited_steps as f64);
+    let f = common::cueing(&run);
+    assert_eq!(f.safety_limited_steps, c.safety_limited_steps);
     // the plant, following the limited cue, keeps its actuators 10 mm in
-    assert!(f("leg_margin_min_m") > 0.010, "{}", f("leg_margin_min_m"));
+    assert!(f.leg_margin_min_m > 0.010, "{}", f.leg_margin_min_m);
 }

@@ -65,11 +65,19 @@ pub fn find<'a>(runs: &'a [(String, Run)], label: &str) -> &'a Run {
         .1
 }
 
-/// A summary figure by path, as a number.
-pub fn figure(run: &Run, key: &str, field: &str) -> f64 {
-    run.summary.extra[key][field]
+/// One of a controller's own figures (`Controller::figures`), as a number.
+pub fn controller_figure(run: &Run, key: &str, field: &str) -> f64 {
+    run.summary.controller_figures[key][field]
         .as_f64()
         .unwrap_or_else(|| panic!("{key}.{field} missing"))
+}
+
+/// A cueing run's figures.
+pub fn cueing(run: &Run) -> &hexapod_sim::summary::CueingFigures {
+    run.summary
+        .cueing
+        .as_ref()
+        .unwrap_or_else(|| panic!("{} has no cueing figures", run.label))
 }
 
 /// The run of the controller labelled `label` in `s` alone.
