@@ -141,7 +141,10 @@ pub struct MpcParams {
 
 impl Default for MpcParams {
     /// The one tuning the shipped cueing scenarios run, found by `cargo run
-    /// --release -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`).
+    /// --release -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`)
+    /// and written here rounded to the digits that guide gives; the
+    /// search's unrounded end point differs by less than 0.05 % in each
+    /// weight, far inside the targets' room (`SEARCH_ROOM`).
     fn default() -> Self {
         Self {
             horizon_s: 2.0,
@@ -149,14 +152,14 @@ impl Default for MpcParams {
             force_scale: 1.0,
             force_weight: 1.0,
             rate_weight: 0.0005,
-            yaw_rate_weight: 8.399999999999999,
-            position_weight: 0.16099999999999998,
+            yaw_rate_weight: 8.4,
+            position_weight: 0.161,
             angle_weight: 200.0,
-            velocity_weight: 21.60410477990819,
+            velocity_weight: 21.6,
             acceleration_weight: 1e-3,
             jerk_weight: 0.003125,
             false_cue_weight: 100.0,
-            horizon_decay_s: 2.857142857142857,
+            horizon_decay_s: 2.86,
             prediction: PredictionParams::default(),
             tilt_rate_limit_rad_s: 3f64.to_radians(),
             leg_margin_m: 0.016,

@@ -46,16 +46,17 @@ pub struct PredictionParams {
 
 impl Default for PredictionParams {
     /// The MPC's tuning, found with the rest of it by `cargo run --release
-    /// -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`).
+    /// -p hexapod-sim --example tune_mpc` (`docs/motion-cueing.md`),
+    /// rounded to the digits that guide gives.
     fn default() -> Self {
         Self {
-            decay_s: 1.4374999999999998,
-            trend_horizon_s: 0.26449999999999996,
+            decay_s: 1.44,
+            trend_horizon_s: 0.264,
             trend_filter_s: 0.05,
             jump_jerk_m_s3: 10.0,
-            steady_jerk_m_s3: 0.21428571428571427,
-            steady_hold_s: 0.03571428571428572,
-            oscillation_memory_s: 0.3644314868804665,
+            steady_jerk_m_s3: 0.214,
+            steady_hold_s: 0.036,
+            oscillation_memory_s: 0.364,
             oscillation_fit: 0.01,
         }
     }

@@ -107,16 +107,6 @@ impl MemorySink {
         &self.data[r * n..(r + 1) * n]
     }
 
-    /// Write every row as CSV to `path`, the same format [`CsvSink`] writes.
-    pub fn write_csv(&self, path: impl AsRef<Path>) -> io::Result<()> {
-        let mut csv = CsvSink::create(path)?;
-        csv.begin(&self.columns)?;
-        for r in 0..self.rows() {
-            csv.record(self.row(r))?;
-        }
-        csv.finish()
-    }
-
     /// The values of the named column, or `None` if there is no such column.
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let c = self.columns.iter().position(|n| n == name)?;

@@ -19,7 +19,7 @@ use crate::columns::{Columns, Tick};
 use crate::machine::{Machine, SimulatedMachine};
 use crate::plant::PlantState;
 use crate::record::Sink;
-use crate::reference::{ReferenceSource, TrajectorySource};
+use crate::reference::{CueingLog, ReferenceSource, ScenarioSource};
 use crate::scenario::{Limits, Scenario};
 use crate::supervisor::{Supervisor, SupervisorSpec};
 
@@ -109,6 +109,37 @@ pub struct Outcome {
     pub columns: Vec<String>,
     /// Why and when the supervisor took the drives, if it did.
     pub trip: Option<crate::supervisor::Trip>,
+    /// What the cueing law did, for a run whose reference it made.
+    pub cueing: Option<CueingLog>,
+}
+
+impl Outcome {
+    /// The outcome of a run that could not start: no tick, the plant at
+    /// home, `stop` why.
+    fn not_started(scenario: &Scenario, stop: StopReason) -> Self {
+        let home = PlantState {
+            pose: *scenario.model.home(),
+            twist: TaskVector::zeros(),
+            drive_n: Vector6::zeros(),
+        };
+        Outcome {
+            stop: Some(stop),
+            controller: String::new(),
+            ticks: 0,
+            simulated_s: 0.0,
+            wall_time_s: 0.0,
+            timing: Timing::default(),
+            tracking: Tracking::default(),
+            peak_force_n: 0.0,
+            saturation_time_s: 0.0,
+            chattering_per_s: 0.0,
+            initial_state: home,
+            final_state: home,
+            columns: Vec::new(),
+            trip: None,
+            cueing: None,
+        }
+    }
 }
 
 /// Seconds since `clock`, which moves to now.
@@ -146,7 +177,16 @@ pub fn run_until(
     progress: &mut dyn FnMut(usize, usize),
     stop_flag: &AtomicBool,
 ) -> Outcome {
-    let mut reference = TrajectorySource::new(&scenario.trajectory);
+    let mut reference = match ScenarioSource::new(scenario) {
+        Ok(source) => source,
+        Err(e) => {
+            let reason = StopReason::SourceFailed {
+                message: e.to_string(),
+                time_s: 0.0,
+            };
+            return Outcome::not_started(scenario, reason);
+        }
+    };
     let start = {
         let model = &scenario.model;
         let (x0, v0, a0) = reference.sample(0.0);
@@ -158,10 +198,16 @@ pub fn run_until(
             &v0,
             &a0,
         )
-        .expect("validated scenarios start where every leg reaches")
+    };
+    let start = match start {
+        Ok(start) => start,
+        Err(error) => {
+            let reason = StopReason::ReferenceUnreachable { error, time_s: 0.0 };
+            return Outcome::not_started(scenario, reason);
+        }
     };
     let mut machine = SimulatedMachine::new(scenario, &start);
-    run_loop(
+    let mut outcome = run_loop(
         &LoopSettings::of(scenario),
         &mut reference,
         &mut machine,
@@ -169,7 +215,9 @@ pub fn run_until(
         sink,
         progress,
         stop_flag,
-    )
+    );
+    outcome.cueing = reference.into_log();
+    outcome
 }
 
 /// What the loop needs to know beyond its two ends and the controller.
@@ -558,6 +606,7 @@ impl<'s, 'm> Loop<'s, 'm> {
             final_state: self.machine.state(),
             columns: self.columns.names().to_vec(),
             trip: self.supervisor.as_ref().and_then(|s| s.trip().cloned()),
+            cueing: None,
         }
     }
 }

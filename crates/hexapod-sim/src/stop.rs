@@ -82,6 +82,14 @@ pub enum StopReason {
         /// When [s].
         time_s: f64,
     },
+    /// The reference source could not start (a cueing law whose plan
+    /// failed).
+    SourceFailed {
+        /// Why.
+        message: String,
+        /// When [s].
+        time_s: f64,
+    },
     /// The user asked the run to stop (Ctrl-C).
     Interrupted {
         /// When [s].
@@ -103,6 +111,7 @@ impl StopReason {
             StopReason::NonFinite { .. } => "not finite",
             StopReason::LimitExceeded { .. } => "limit exceeded",
             StopReason::RecordingFailed { .. } => "recording failed",
+            StopReason::SourceFailed { .. } => "reference source failed",
             StopReason::Interrupted { .. } => "interrupted",
         }
     }
@@ -119,6 +128,7 @@ impl StopReason {
             | StopReason::NonFinite { time_s, .. }
             | StopReason::LimitExceeded { time_s, .. }
             | StopReason::RecordingFailed { time_s, .. }
+            | StopReason::SourceFailed { time_s, .. }
             | StopReason::Interrupted { time_s } => *time_s,
         }
     }
@@ -181,6 +191,12 @@ impl fmt::Display for StopReason {
             }
             StopReason::RecordingFailed { message, time_s } => {
                 write!(f, "recording failed at t = {time_s:.4} s: {message}")
+            }
+            StopReason::SourceFailed { message, time_s } => {
+                write!(
+                    f,
+                    "the reference source failed at t = {time_s:.4} s: {message}"
+                )
             }
             StopReason::Interrupted { time_s } => {
                 write!(f, "interrupted at t = {time_s:.4} s")

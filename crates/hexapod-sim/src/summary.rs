@@ -141,6 +141,9 @@ pub struct Summary {
     /// A cueing run's perceptions, for the report's plot.
     #[serde(skip)]
     pub cueing_series: Option<CueingSeries>,
+    /// What the run's cueing law did (its figures and the reference it made).
+    #[serde(skip)]
+    pub cueing_log: Option<crate::reference::CueingLog>,
 }
 
 /// What the pilot perceives on the platform and in the vehicle, every
@@ -296,6 +299,9 @@ pub struct Recorded<'a> {
     pub scenario: &'a Scenario,
     /// Its recorded rows.
     pub sink: &'a MemorySink,
+    /// The reference the run followed where the scenario's trajectory is
+    /// not it (a cueing law's, made in the loop).
+    pub reference: Option<&'a crate::trajectory::Trajectory>,
 }
 
 impl RunRecord for Recorded<'_> {
@@ -312,7 +318,9 @@ impl RunRecord for Recorded<'_> {
     }
 
     fn reference(&self, t_s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
-        self.scenario.trajectory.evaluate(t_s)
+        self.reference
+            .unwrap_or(&self.scenario.trajectory)
+            .evaluate(t_s)
     }
 
     fn plant_at(&self, t_s: f64) -> &Model {
@@ -419,7 +427,12 @@ impl Summary {
                 .map(|k| (x[k] * x[k] + y[k] * y[k] + z[k] * z[k]).sqrt())
                 .collect()
         };
-        let record = Recorded { scenario, sink };
+        let law_reference = self.cueing_log.as_ref().map(|l| l.trajectory());
+        let record = Recorded {
+            scenario,
+            sink,
+            reference: law_reference.as_ref(),
+        };
         let end_s = t.last().copied().unwrap_or(0.0);
 
         // the controller's estimates against the truth at the end
@@ -549,8 +562,8 @@ impl Summary {
                 }
             });
         }
-        if let Some(c) = &scenario.cueing {
-            let (figures, series) = cueing_figures(scenario, c, sink);
+        if let (Some(c), Some(log)) = (&scenario.cueing, &self.cueing_log) {
+            let (figures, series) = cueing_figures(scenario, c, log, sink);
             self.cueing = Some(figures);
             self.cueing_series = Some(series);
         }
@@ -715,6 +728,7 @@ impl Summary {
             controller_figures: BTreeMap::new(),
             trip: outcome.trip.clone(),
             cueing_series: None,
+            cueing_log: outcome.cueing.clone(),
         }
     }
 }
@@ -727,6 +741,7 @@ impl Summary {
 fn cueing_figures(
     scenario: &Scenario,
     c: &crate::scenario::CueingSpec,
+    log: &crate::reference::CueingLog,
     sink: &MemorySink,
 ) -> (CueingFigures, CueingSeries) {
     use hexapod_cueing::cue::Cue;
@@ -765,7 +780,7 @@ fn cueing_figures(
         .iter()
         .map(|t| {
             let k = (t * c.rate_hz).round() as usize;
-            c.step_times_s.get(k).copied().unwrap_or(0.0)
+            log.step_times_s.get(k).copied().unwrap_or(0.0)
         })
         .collect();
     let series = CueingSeries {
@@ -781,7 +796,7 @@ fn cueing_figures(
             margin = margin.min(leg.range.margin_m(q));
         }
     }
-    let mut steps = c.step_times_s.clone();
+    let mut steps = log.step_times_s.clone();
     steps.sort_by(f64::total_cmp);
     let quantile = |q: f64| {
         steps
@@ -797,13 +812,13 @@ fn cueing_figures(
         correlation: j.correlation,
         delay_s: j.delay_s,
         false_cue_time_s: j.false_cue_time_s,
-        tilt_rate_max_rad_s: c.tilt_rate_max_rad_s,
+        tilt_rate_max_rad_s: log.tilt_rate_max_rad_s,
         leg_margin_min_m: margin,
         solve_time_p99_s: quantile(0.99),
         solve_time_max_s: steps.last().copied(),
-        fallbacks: c.fallbacks,
-        washout_steps: c.washout_steps,
-        safety_limited_steps: c.safety_limited_steps,
+        fallbacks: log.fallbacks,
+        washout_steps: log.washout_steps,
+        safety_limited_steps: log.safety_limited_steps,
     };
     (value, series)
 }

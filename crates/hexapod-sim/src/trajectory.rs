@@ -136,6 +136,25 @@ pub enum Component {
     },
 }
 
+/// Knots `[x, ẋ, ẍ]` every `step_s` [s] from `start_s` [s], joined by
+/// quintic Hermite pieces, at `t` [s]: the first knot's pose (at rest)
+/// before them, the last's after. Allocates nothing.
+pub fn sampled(knots: &[[Vector6<f64>; 3]], start_s: f64, step_s: f64, t: f64) -> Sample {
+    let z = Vector6::zeros();
+    let Some(last) = knots.last() else {
+        return (z, z, z);
+    };
+    let u = (t - start_s) / step_s;
+    if u <= 0.0 {
+        return (knots[0][0], z, z);
+    }
+    let k = u.floor() as usize;
+    if k + 1 >= knots.len() {
+        return (last[0], z, z);
+    }
+    hermite5(&knots[k], &knots[k + 1], step_s, u - k as f64)
+}
+
 /// The quintic Hermite piece through `(x, v, a)` at `s = 0` and at `s = 1`
 /// of a step of `h` [s], at `s`, with its derivatives in time.
 fn hermite5(k0: &[Vector6<f64>; 3], k1: &[Vector6<f64>; 3], h: f64, s: f64) -> Sample {
@@ -262,20 +281,7 @@ impl Component {
                 start_s,
                 step_s,
                 knots,
-            } => {
-                let Some(last) = knots.last() else {
-                    return (z, z, z);
-                };
-                let u = (t - start_s) / step_s;
-                if u <= 0.0 {
-                    return (knots[0][0], z, z);
-                }
-                let k = u.floor() as usize;
-                if k + 1 >= knots.len() {
-                    return (last[0], z, z);
-                }
-                hermite5(&knots[k], &knots[k + 1], *step_s, u - k as f64)
-            }
+            } => sampled(knots, *start_s, *step_s, t),
         }
     }
 }

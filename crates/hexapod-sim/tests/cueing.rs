@@ -339,9 +339,9 @@ kind = "computed-torque"
 natural_frequency_hz = 15.0
 "#;
 
-/// A scenario listing two laws runs each, labelled by its law, the MPC's
-/// reference made when its run starts; its summary counts its fall-backs
-/// and times its solves, and the two runs' cues differ.
+/// A scenario listing two laws runs each, labelled by its law, the MPC
+/// stepped in its run's loop; its summary counts its fall-backs and times
+/// its solves, and the two runs' cues differ.
 #[test]
 fn each_cueing_table_is_a_run_labelled_by_its_law() {
     let s = common::inline(TWO_LAWS);
@@ -349,14 +349,15 @@ fn each_cueing_table_is_a_run_labelled_by_its_law() {
     assert_eq!(labels, ["classical washout", "mpc"]);
     assert_eq!(s.cueing.as_ref().unwrap().law, "classical washout");
     let mpc = s.for_run(&s.controllers[1]).unwrap();
-    let spec = mpc.cueing.as_ref().unwrap();
-    assert_eq!((spec.law.as_str(), spec.fallbacks), ("mpc", 0));
-    assert_eq!(spec.step_times_s.len(), 301);
+    assert_eq!(mpc.cueing.as_ref().unwrap().law, "mpc");
     let runs = common::run_all(&s);
     let (w, m) = (
         common::find(&runs, "classical washout"),
         common::find(&runs, "mpc"),
     );
+    // a step of the law for every knot of the 3 s at 100 Hz, 0 to 300
+    let log = m.outcome.cueing.as_ref().unwrap();
+    assert_eq!((log.step_times_s.len(), log.fallbacks), (301, 0));
     assert!(w.summary.stopped.is_none() && m.summary.stopped.is_none());
     assert_eq!(common::cueing(m).fallbacks, 0);
     assert!(common::cueing(m).solve_time_max_s.is_some_and(|t| t > 0.0));
@@ -383,9 +384,8 @@ fn the_clairvoyant_reference_runs_as_a_scenario_law() {
     let rms = |r: &common::Run| common::cueing(r).perceived_force_rms_error_m_s2;
     assert!(rms(c) < 0.8 * rms(w), "{} vs {}", rms(c), rms(w));
     // the plan (of 3 s) takes longer than any step of playing it back
-    let run = s.for_run(&s.controllers[1]).unwrap();
-    let spec = run.cueing.as_ref().unwrap();
-    let (first, rest) = spec.step_times_s.split_first().unwrap();
+    let log = c.outcome.cueing.as_ref().unwrap();
+    let (first, rest) = log.step_times_s.split_first().unwrap();
     assert!(rest.iter().all(|t| t < first), "{first} s planning");
     assert!(common::cueing(c).leg_margin_min_m > 0.010);
 }
@@ -466,4 +466,46 @@ fn osqp_is_refused_with_false_cues_priced() {
     );
     hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .expect("OSQP without the false-cue price");
+}
+
+/// The law stepped in the loop, one of its steps ahead of the loop's time,
+/// makes exactly the knots it makes stepped on its own over the whole run
+/// (each cue through the safety layer), and the reference the controller
+/// followed is those knots joined: the loop asks nothing of the law that an
+/// open-loop plan would not give.
+#[test]
+fn the_law_in_the_loop_makes_the_knots_it_makes_on_its_own() {
+    use hexapod_cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
+    let s = common::inline(STEP);
+    let spec = s.cueing.as_ref().unwrap();
+    let run = common::run_labelled(&s, "classical washout");
+    let log = run.outcome.cueing.as_ref().unwrap();
+    let (mut law, _) = hexapod_sim::reference::build_law(spec, &s.model, s.duration_s).unwrap();
+    let h = 1.0 / spec.rate_hz;
+    let mut guard = SafetyLayer::new(SAFETY_MARGIN_M, h);
+    let mut data = s.model.make_data();
+    let steps = (s.duration_s * spec.rate_hz).ceil() as usize;
+    assert_eq!(log.knots.len(), steps + 1);
+    for (k, knot) in log.knots.iter().enumerate() {
+        let m = spec.signal.at(k as f64 * h);
+        let mut cue = law.cue(&m.force_m_s2, &m.rate_rad_s);
+        if let Some(limited) = guard.apply(&s.model, &mut data, &cue) {
+            cue = limited;
+        }
+        assert_eq!(knot[0].fixed_rows::<3>(0), cue.position_m, "knot {k}");
+        assert_eq!(knot[0].fixed_rows::<3>(3), cue.rpy_rad, "knot {k}");
+        assert_eq!(knot[1].fixed_rows::<3>(0), cue.velocity_m_s, "knot {k}");
+        assert_eq!(
+            knot[2].fixed_rows::<3>(0),
+            cue.acceleration_m_s2,
+            "knot {k}"
+        );
+    }
+    // the recorded reference is the knots' trajectory at every tick
+    let reference = log.trajectory();
+    let t = run.records.column("time_s").unwrap();
+    let x = run.records.column("ref_x_m").unwrap();
+    for k in (0..t.len()).step_by(37) {
+        assert_eq!(x[k], reference.evaluate(t[k]).0[0], "tick {k}");
+    }
 }

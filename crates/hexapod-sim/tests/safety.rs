@@ -72,12 +72,12 @@ fn a_washout_tuned_past_the_workspace_runs_limited_inside_it() {
         "law = \"classical washout\"\nrate_hz = 100.0\n",
         "law = \"classical washout\"\nrate_hz = 100.0\n[cueing.washout]\ntranslation_omega_rad_s = 0.5\ntranslation_break_rad_s = 0.05\n",
     );
-    let c = s.cueing.as_ref().unwrap();
-    assert!(c.safety_limited_steps > 0);
     let run = common::run_labelled(&s, "classical washout");
     assert!(run.summary.stopped.is_none());
+    let limited = run.outcome.cueing.as_ref().unwrap().safety_limited_steps;
+    assert!(limited > 0);
     let f = common::cueing(&run);
-    assert_eq!(f.safety_limited_steps, c.safety_limited_steps);
+    assert_eq!(f.safety_limited_steps, limited);
     // the plant, following the limited cue, keeps its actuators 10 mm in
     assert!(f.leg_margin_min_m > 0.010, "{}", f.leg_margin_min_m);
 }

@@ -151,11 +151,6 @@ impl PusLeg {
             self.singularity_margin_rad,
         )
     }
-
-    /// The slider joint `A = A₀ + q a` in {B} [m] for the coordinate `q_m` [m].
-    pub fn slider_joint_b_m(&self, q_m: f64) -> Vector3<f64> {
-        self.rail.start_b_m + self.rail.direction_b * q_m
-    }
 }
 
 /// The coefficients of eq. (5).

@@ -1,27 +1,18 @@
-//! `[cueing]` of a scenario file: the vehicle's motion and the law, run at
-//! the law's rate over the whole scenario when the file is read (the law
-//! is open loop), its cues the knots of the reference the controller
-//! follows at its own rate (`trajectory::Component::Sampled`).
+//! `[cueing]` of a scenario file: the vehicle's motion and the law, checked
+//! when the file is read; the law runs in the loop as the run's reference
+//! source (`reference::CueingSource`).
 
 use std::path::Path;
-
-use hexapod_core::Model;
-use nalgebra::Vector6;
 
 use super::error::Ck;
 use super::file::CueingFile;
 use super::ScenarioError;
-use crate::trajectory::{Component, Trajectory};
-use hexapod_cueing::clairvoyant::{self, ClairvoyantParams};
 use hexapod_cueing::evaluate::Case;
-use hexapod_cueing::law::CueLaw;
-use hexapod_cueing::mpc::{MpcCueing, MpcParams, MAX_BLOCKS};
+use hexapod_cueing::mpc::{MpcParams, MAX_BLOCKS};
 use hexapod_cueing::optimal::{OptimalParams, OptimalWashout};
 use hexapod_cueing::qp::QpSolverKind;
-use hexapod_cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
 use hexapod_cueing::signal::Signal;
-use hexapod_cueing::washout::{ClassicalWashout, SecondOrder, WashoutParams};
-use hexapod_cueing::LawError;
+use hexapod_cueing::washout::{SecondOrder, WashoutParams};
 
 /// The laws there are, by the name a scenario gives (`"clairvoyant"` the
 /// reference that knows the vehicle's whole motion, planned before the run).
@@ -108,81 +99,6 @@ pub(crate) fn plan(
         washout,
         mpc,
         optimal,
-        tilt_rate_max_rad_s: 0.0,
-        step_times_s: Vec::new(),
-        fallbacks: 0,
-        washout_steps: 0,
-        safety_limited_steps: 0,
-    })
-}
-
-/// Run the law of `spec` over `duration_s` on `model`'s legs, every cue
-/// through the safety layer: the reference it makes, its tilt rates, step
-/// times, fall-backs and limited steps recorded in `spec`.
-pub(crate) fn reference(
-    spec: &mut CueingSpec,
-    model: &Model,
-    duration_s: f64,
-) -> Result<Trajectory, LawError> {
-    let h = 1.0 / spec.rate_hz;
-    let steps = (duration_s * spec.rate_hz).ceil() as usize;
-    // the reference's planning of the whole run is its first step's time
-    let mut planned_s = 0.0;
-    let mut law: Box<dyn CueLaw> = match (spec.mpc, spec.optimal) {
-        (Some(p), _) => Box::new(MpcCueing::new(model, p, spec.washout, h)?.with_head(spec.head_m)),
-        (None, Some(p)) => Box::new(OptimalWashout::new(p, h)?.with_head(spec.head_m)),
-        (None, None) if spec.law == "clairvoyant" => {
-            let clock = std::time::Instant::now();
-            let vehicle: Vec<_> = (0..=steps).map(|k| spec.signal.at(k as f64 * h)).collect();
-            let params = ClairvoyantParams::default();
-            let plan = clairvoyant::plan(model, &vehicle, h, &spec.head_m, &params)?;
-            planned_s = clock.elapsed().as_secs_f64();
-            Box::new(plan.replay(h))
-        }
-        (None, None) => Box::new(ClassicalWashout::new(spec.washout, h).with_head(spec.head_m)),
-    };
-    let mut knots = Vec::with_capacity(steps + 1);
-    let mut step_times_s = Vec::with_capacity(steps + 1);
-    let mut tilt_rate_max: f64 = 0.0;
-    let mut data = model.make_data();
-    let mut limited_steps = 0;
-    let mut guard = SafetyLayer::new(SAFETY_MARGIN_M, h);
-    let join = |a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>| {
-        Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
-    };
-    for k in 0..=steps {
-        let m = spec.signal.at(k as f64 * h);
-        let clock = std::time::Instant::now();
-        let mut cue = law.cue(&m.force_m_s2, &m.rate_rad_s);
-        step_times_s.push(clock.elapsed().as_secs_f64() + if k == 0 { planned_s } else { 0.0 });
-        if let Some(limited) = guard.apply(model, &mut data, &cue) {
-            cue = limited;
-            limited_steps += 1;
-        }
-        tilt_rate_max = tilt_rate_max
-            .max(cue.tilt_rate_rad_s[0].abs())
-            .max(cue.tilt_rate_rad_s[1].abs());
-        knots.push([
-            join(&cue.position_m, &cue.rpy_rad),
-            join(&cue.velocity_m_s, &cue.rpy_rate_rad_s),
-            join(&cue.acceleration_m_s2, &cue.rpy_accel_rad_s2),
-        ]);
-    }
-    spec.tilt_rate_max_rad_s = tilt_rate_max;
-    spec.step_times_s = step_times_s;
-    spec.fallbacks = law.fallbacks();
-    spec.washout_steps = law.washout_steps();
-    spec.safety_limited_steps = limited_steps;
-    let home = model.home();
-    let rpy = home.rpy_rad();
-    let p = home.position_m;
-    Ok(Trajectory {
-        base: Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z),
-        components: vec![Component::Sampled {
-            start_s: 0.0,
-            step_s: h,
-            knots,
-        }],
     })
 }
 
@@ -492,7 +408,9 @@ fn washout(ck: &Ck, key: &str, c: &CueingFile) -> Result<WashoutParams, Scenario
     Ok(p)
 }
 
-/// A scenario's cueing: the vehicle's motion, the law and what it did.
+/// A scenario's cueing: the vehicle's motion and the law, checked; the
+/// law runs in the loop (`reference::CueingSource`), what it did is the
+/// run's (`Outcome::cueing`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CueingSpec {
     /// The run's name (the `label` key, else the law's).
@@ -512,18 +430,6 @@ pub struct CueingSpec {
     pub mpc: Option<MpcParams>,
     /// The optimal washout's tuning, for the law `"optimal washout"`.
     pub optimal: Option<OptimalParams>,
-    /// The largest tilt-coordination rate the law asked for [rad/s].
-    pub tilt_rate_max_rad_s: f64,
-    /// How long each of the law's steps took [s].
-    pub step_times_s: Vec<f64>,
-    /// Steps that gave up their own solve (failed or overran): the last
-    /// plan followed, or the washout's step taken.
-    pub fallbacks: usize,
-    /// Of those, the steps the washout took (no plan fresh enough).
-    pub washout_steps: usize,
-    /// Steps whose cue the safety layer drew toward home to keep every
-    /// actuator inside its stroke by the margin.
-    pub safety_limited_steps: usize,
 }
 
 /// Every `cueing-*.toml` of folder `dir`, read, in the order of their names.

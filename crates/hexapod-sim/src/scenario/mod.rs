@@ -115,9 +115,11 @@ pub struct Scenario {
     pub control_hz: f64,
     /// RK4 steps per control period.
     pub substeps: usize,
-    /// The reference.
+    /// The reference of a `[trajectory]` scenario; for a `[cueing]` one,
+    /// home at rest (its law makes the reference in the loop, and the run's
+    /// `Outcome::cueing` holds what it made).
     pub trajectory: Trajectory,
-    /// The cueing law that made the reference, for `[cueing]` scenarios
+    /// The cueing law that makes the reference, for `[cueing]` scenarios
     /// (the first law, or the run's after [`Scenario::for_run`]).
     pub cueing: Option<crate::scenario::CueingSpec>,
     /// Every cueing law the scenario lists, not yet run (a run each).
@@ -209,23 +211,15 @@ impl Scenario {
     }
 
     /// The scenario as the run of `entry` sees it: for a run of another
-    /// cueing law than the first, its law run now (the MPC takes seconds)
-    /// to make the reference, which is checked like the file's.
+    /// cueing law than the first, that law (it runs in the run's loop).
     pub fn for_run(
         &self,
         entry: &ControllerEntry,
     ) -> Result<std::borrow::Cow<'_, Scenario>, ScenarioError> {
         match entry.cueing {
             Some(i) if i > 0 && i < self.cueings.len() => {
-                let mut spec = self.cueings[i].clone();
-                let ck = error::Ck::new(&self.path);
-                let key = format!("cueing[{i}]");
-                let trajectory = cueing::reference(&mut spec, &self.model, self.duration_s)
-                    .map_err(|e| ck.invalid(&key, e.to_string(), "a law that can run"))?;
-                validate::check_reference_in_range(&ck, &self.model, &trajectory, self.duration_s)?;
                 let mut s = self.clone();
-                s.trajectory = trajectory;
-                s.cueing = Some(spec);
+                s.cueing = Some(self.cueings[i].clone());
                 Ok(std::borrow::Cow::Owned(s))
             }
             _ => Ok(std::borrow::Cow::Borrowed(self)),

@@ -128,11 +128,24 @@ pub(super) fn validate(
                 }
                 plans.push(plan);
             }
-            // the first law's reference now; the others' when their run starts
-            let mut first = plans[0].clone();
-            let t = super::cueing::reference(&mut first, &model, duration_s)
-                .map_err(|e| ck.invalid("cueing[0]", e.to_string(), "a law that can run"))?;
-            (t, Some(first), plans)
+            // every law made once, not stepped, so that one that cannot be
+            // is refused now (the clairvoyant reference's plan of the whole
+            // run is made when its run starts); each runs in its run's loop
+            for (i, plan) in plans.iter().enumerate() {
+                if plan.law != "clairvoyant" {
+                    crate::reference::build_law(plan, &model, duration_s).map_err(|e| {
+                        ck.invalid(&format!("cueing[{i}]"), e.to_string(), "a law that can run")
+                    })?;
+                }
+            }
+            // the reference until the law's first cue: home, at rest
+            let home = model.home();
+            let (p, rpy) = (home.position_m, home.rpy_rad());
+            let at_home = Trajectory {
+                base: Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z),
+                components: Vec::new(),
+            };
+            (at_home, Some(plans[0].clone()), plans)
         }
         (Some(_), Some(_)) => {
             return Err(ck.invalid(
