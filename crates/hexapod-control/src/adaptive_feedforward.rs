@@ -43,6 +43,7 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
+use crate::controller::MidReference;
 use crate::controller::{ControlError, ControlInput, Controller, Estimate, RunRecord};
 
 /// Number of parameters of the extended form.
@@ -514,6 +515,10 @@ impl AdaptiveFeedforwardConfig {
 }
 
 impl Controller for AdaptiveFeedforward {
+    fn mid_reference(&self) -> MidReference {
+        MidReference::None
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

@@ -50,6 +50,7 @@ use nalgebra::{Matrix6, SMatrix, SVector, Vector6};
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
+use crate::controller::MidReference;
 use crate::controller::{
     pose_error, ControlError, ControlInput, Controller, Estimate, Reference, RunRecord,
 };
@@ -628,6 +629,10 @@ impl AdaptiveSliding {
 }
 
 impl Controller for AdaptiveSliding {
+    fn mid_reference(&self) -> MidReference {
+        MidReference::None
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

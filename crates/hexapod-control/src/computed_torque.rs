@@ -19,6 +19,7 @@ use hexapod_core::{Data, Model, TaskVector};
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
+use crate::controller::MidReference;
 use crate::controller::{pose_error, ControlError, ControlInput, Controller};
 use crate::laws::hold_average_friction_n;
 
@@ -109,6 +110,16 @@ impl ComputedTorque {
 }
 
 impl Controller for ComputedTorque {
+    /// The law at the middle of the hold reads the reference's task-space
+    /// part there.
+    fn mid_reference(&self) -> MidReference {
+        if self.gains.hold_compensation {
+            MidReference::TaskSpace
+        } else {
+            MidReference::None
+        }
+    }
+
     fn name(&self) -> &str {
         "computed torque"
     }

@@ -65,6 +65,36 @@ pub struct Reference {
 }
 
 impl Reference {
+    /// The task-space part alone of [`Reference::from_coordinates`], its
+    /// joint-space fields NaN, so that a controller that reads them by
+    /// mistake stops the run at the loop's check of its output.
+    pub fn task_space(
+        time_s: f64,
+        x: &Vector6<f64>,
+        xd: &Vector6<f64>,
+        xdd: &Vector6<f64>,
+    ) -> Self {
+        let rpy = Vector3::new(x[3], x[4], x[5]);
+        let rpy_rate = Vector3::new(xd[3], xd[4], xd[5]);
+        let rpy_acc = Vector3::new(xdd[3], xdd[4], xdd[5]);
+        let e = so3::euler_rate_matrix(&rpy);
+        let omega = e * rpy_rate;
+        let alpha = e * rpy_acc + so3::euler_rate_matrix_derivative(&rpy, &rpy_rate) * rpy_rate;
+        let nan = Vector6::repeat(f64::NAN);
+        Self {
+            time_s,
+            coordinates: *x,
+            coordinate_rates: *xd,
+            coordinate_accelerations: *xdd,
+            pose: Pose::from_rpy(Vector3::new(x[0], x[1], x[2]), rpy),
+            twist: TaskVector::new(xd[0], xd[1], xd[2], omega.x, omega.y, omega.z),
+            accel: TaskVector::new(xdd[0], xdd[1], xdd[2], alpha.x, alpha.y, alpha.z),
+            q_m: nan,
+            qd_m_s: nan,
+            qdd_m_s2: nan,
+        }
+    }
+
     /// The reference for pose coordinates `x = [p; rpy]` and their first two
     /// derivatives: `ω = E(rpy)·rpy'`, `α = E·rpy'' + Ė·rpy'` (`math::so3`), then
     /// inverse kinematics on `model` for the joint-space part; fails where a
@@ -77,28 +107,12 @@ impl Reference {
         xd: &Vector6<f64>,
         xdd: &Vector6<f64>,
     ) -> Result<Self, IkError> {
-        let rpy = Vector3::new(x[3], x[4], x[5]);
-        let rpy_rate = Vector3::new(xd[3], xd[4], xd[5]);
-        let rpy_acc = Vector3::new(xdd[3], xdd[4], xdd[5]);
-        let e = so3::euler_rate_matrix(&rpy);
-        let omega = e * rpy_rate;
-        let alpha = e * rpy_acc + so3::euler_rate_matrix_derivative(&rpy, &rpy_rate) * rpy_rate;
-        let pose = Pose::from_rpy(Vector3::new(x[0], x[1], x[2]), rpy);
-        let twist = TaskVector::new(xd[0], xd[1], xd[2], omega.x, omega.y, omega.z);
-        let accel = TaskVector::new(xdd[0], xdd[1], xdd[2], alpha.x, alpha.y, alpha.z);
-        inverse(model, data, &pose, &twist, &accel)?;
-        Ok(Self {
-            time_s,
-            coordinates: *x,
-            coordinate_rates: *xd,
-            coordinate_accelerations: *xdd,
-            pose,
-            twist,
-            accel,
-            q_m: data.q_m,
-            qd_m_s: data.qd_m_s,
-            qdd_m_s2: data.qdd_m_s2,
-        })
+        let mut r = Self::task_space(time_s, x, xd, xdd);
+        inverse(model, data, &r.pose, &r.twist, &r.accel)?;
+        r.q_m = data.q_m;
+        r.qd_m_s = data.qd_m_s;
+        r.qdd_m_s2 = data.qdd_m_s2;
+        Ok(r)
     }
 
     /// A reference at rest at `pose` (regulation).
@@ -117,6 +131,18 @@ impl Reference {
             &Vector6::zeros(),
         )
     }
+}
+
+/// How much of the reference at the middle of the hold a controller reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MidReference {
+    /// None of it: the loop gives the reference now in its place.
+    None,
+    /// Its task-space part (pose, twist, acceleration); the joint-space
+    /// fields are NaN.
+    TaskSpace,
+    /// All of it, joint space by inverse kinematics included.
+    Full,
 }
 
 /// Everything a controller is given at one tick.
@@ -210,6 +236,12 @@ pub trait Controller: Send {
     fn estimates(&self, plant: &Model) -> Vec<Estimate> {
         let _ = plant;
         Vec::new()
+    }
+    /// What the controller reads of [`ControlInput::reference_mid`], the
+    /// reference at the middle of the hold: the loop computes only that
+    /// (asked once, before the run). By default all of it.
+    fn mid_reference(&self) -> MidReference {
+        MidReference::Full
     }
     /// How far ahead of the tick the controller wants the reference as
     /// [`ControlInput::reference_ahead`] [s] (a feed-forward that has to

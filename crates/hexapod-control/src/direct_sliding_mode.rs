@@ -44,6 +44,7 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
+use crate::controller::MidReference;
 use crate::controller::{ControlError, ControlInput, Controller, RunRecord};
 use crate::laws::sat;
 
@@ -225,6 +226,10 @@ impl DirectSlidingMode {
 }
 
 impl Controller for DirectSlidingMode {
+    fn mid_reference(&self) -> MidReference {
+        MidReference::None
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

@@ -36,7 +36,8 @@ pub use adaptive_sliding::{AdaptiveSliding, AdaptiveSlidingGains};
 pub use computed_torque::{ComputedTorque, ComputedTorqueGains};
 pub use config::{ConfigError, ControllerConfig};
 pub use controller::{
-    ControlError, ControlInput, Controller, Estimate, Measurement, Reference, RunRecord,
+    ControlError, ControlInput, Controller, Estimate, Measurement, MidReference, Reference,
+    RunRecord,
 };
 pub use direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeGains, Switching};
 pub use pd::{JointPd, JointPdGains};

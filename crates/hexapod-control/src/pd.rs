@@ -7,6 +7,7 @@ use hexapod_core::{Data, Model, TaskVector};
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
+use crate::controller::MidReference;
 use crate::controller::{ControlError, ControlInput, Controller};
 
 /// The keys of `kind = "joint-pd"`.
@@ -98,6 +99,10 @@ impl JointPd {
 }
 
 impl Controller for JointPd {
+    fn mid_reference(&self) -> MidReference {
+        MidReference::None
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

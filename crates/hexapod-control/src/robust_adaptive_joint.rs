@@ -43,6 +43,7 @@ use nalgebra::{Complex, Matrix4x6, Vector4, Vector6};
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
+use crate::controller::MidReference;
 use crate::controller::{ControlError, ControlInput, Controller, Estimate, RunRecord};
 use crate::laws::{loop_margins, sat, Margins};
 
@@ -538,6 +539,10 @@ impl RobustAdaptiveJoint {
 }
 
 impl Controller for RobustAdaptiveJoint {
+    fn mid_reference(&self) -> MidReference {
+        MidReference::None
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

@@ -116,6 +116,58 @@ fn computed_torque_step_is_mass_matrix_times_commanded_acceleration_plus_bias() 
     assert!(rel(&f, &expected) < 1e-9, "{f} vs {expected}");
 }
 
+/// Computed torque at the middle of the hold reads only the task-space
+/// part of the reference there (it says so, `MidReference::TaskSpace`): its
+/// step with the task-space reference, whose joint fields are NaN, is its
+/// step with the full one to the last bit, and the task-space reference is
+/// the full one's task-space part exactly.
+#[test]
+fn computed_torque_needs_only_the_task_space_of_the_mid_reference() {
+    use hexapod_control::MidReference;
+    let model = flight_sim();
+    let (r, m) = state(&model);
+    let (x, xd, xdd) = (
+        r.coordinates,
+        r.coordinate_rates,
+        r.coordinate_accelerations,
+    );
+    let task = Reference::task_space(r.time_s, &x, &xd, &xdd);
+    assert_eq!(
+        (task.pose, task.twist, task.accel),
+        (r.pose, r.twist, r.accel)
+    );
+    assert!(task
+        .q_m
+        .iter()
+        .chain(&task.qd_m_s)
+        .chain(&task.qdd_m_s2)
+        .all(|q| q.is_nan()));
+    let gains = ComputedTorqueGains {
+        natural_frequency_hz: 12.0,
+        damping_ratio: 0.8,
+        hold_compensation: true,
+        friction: FrictionMode::Included,
+    };
+    let mut ct = ComputedTorque::new(&model, gains);
+    assert_eq!(ct.mid_reference(), MidReference::TaskSpace);
+    let full = ct.step(&input(&r, &m)).unwrap();
+    let with_task = ct
+        .step(&ControlInput {
+            reference_mid: &task,
+            ..input(&r, &m)
+        })
+        .unwrap();
+    assert_eq!(full, with_task);
+    let plain = ComputedTorque::new(
+        &model,
+        ComputedTorqueGains {
+            hold_compensation: false,
+            ..gains
+        },
+    );
+    assert_eq!(plain.mid_reference(), MidReference::None);
+}
+
 /// Iqbal & Bhatti's tracker (3.26) in matrix form:
 /// `u = J_q⁻ᵀ(M_q q̈_c + C q̇ + G)` with `J_q = J H`, `M_q = HᵀMH`,
 /// `C q̇ + G = Hᵀ(M Ḣ q̇ + h)` and `q̈_c = q̈_d − Λ ė − K_d sat(s/δ)` — for both

@@ -67,6 +67,11 @@ impl PlantState {
 pub struct Plant {
     phases: Vec<(f64, Model, Data)>,
     current: usize,
+    /// The pose and twist whose position and velocity kinematics the
+    /// current phase's `Data` holds, with the joint rates they gave: the
+    /// state the last substep ended on is the next step's first stage, so
+    /// its kinematics are not computed twice.
+    kinematics_of: Option<(Pose, TaskVector, Vector6<f64>)>,
     /// Friction law.
     pub friction: PlantFriction,
     /// Actuator limits and lag.
@@ -94,6 +99,7 @@ impl Plant {
         Self {
             phases,
             current: 0,
+            kinematics_of: None,
             friction,
             actuator,
             wrenches,
@@ -112,6 +118,9 @@ impl Plant {
         while self.current + 1 < self.phases.len() && self.phases[self.current + 1].0 <= t_s {
             self.current += 1;
         }
+        if self.current != before {
+            self.kinematics_of = None;
+        }
         self.current != before
     }
 
@@ -123,6 +132,7 @@ impl Plant {
     /// Restart from the first phase.
     pub fn reset(&mut self) {
         self.current = 0;
+        self.kinematics_of = None;
     }
 
     /// The external wrench at `t_s` [s] [N, N·m].
@@ -148,10 +158,19 @@ impl Plant {
         let (_, model, data) = &mut self.phases[self.current];
         let drive = if lag { state.drive_n } else { *target_n };
 
-        // joint rates, then friction, then the accelerations
-        inverse_position(model, data, &state.pose)?;
-        let rates = *hexapod_core::kinematics::inverse_velocity(model, data, &state.twist);
+        // joint rates (kept from `joints` when it was given this state),
+        // then friction, then the accelerations
+        let rates = match self.kinematics_of {
+            Some((pose, twist, rates)) if pose == state.pose && twist == state.twist => rates,
+            _ => {
+                self.kinematics_of = None;
+                inverse_position(model, data, &state.pose)?;
+                *hexapod_core::kinematics::inverse_velocity(model, data, &state.twist)
+            }
+        };
         let net = drive - self.friction.forces_n(&rates, t_s);
+        // the accelerations leave the position and velocity kinematics as
+        // they are; the next stage's state is another
         let acc = *dynamics::forward_at_current_pose(
             model,
             data,
@@ -175,14 +194,17 @@ impl Plant {
     /// that cannot reach its pose.
     pub fn joints(&mut self, state: &PlantState) -> Result<(Vector6<f64>, Vector6<f64>), IkError> {
         let (_, model, data) = &mut self.phases[self.current];
+        self.kinematics_of = None;
         let q = *inverse_position(model, data, &state.pose)?;
         let qd = *hexapod_core::kinematics::inverse_velocity(model, data, &state.twist);
+        self.kinematics_of = Some((state.pose, state.twist, qd));
         Ok((q, qd))
     }
 
     /// Kinetic plus potential energy of `state` [J], or the leg that cannot
     /// reach its pose.
     pub fn energy_j(&mut self, state: &PlantState) -> Result<f64, IkError> {
+        self.kinematics_of = None;
         let (_, model, data) = &mut self.phases[self.current];
         inverse_position(model, data, &state.pose)?;
         Ok(dynamics::kinetic_energy(model, data, &state.twist)

@@ -10,7 +10,7 @@
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use hexapod_control::{ControlInput, Controller, Measurement, Reference};
+use hexapod_control::{ControlInput, Controller, Measurement, MidReference, Reference};
 use hexapod_core::math::wrap_angle;
 use hexapod_core::{Data, Model, TaskVector};
 use nalgebra::{Vector3, Vector6};
@@ -269,6 +269,7 @@ pub fn run_loop(
         reference,
         &controller.signal_names(),
         controller.lookahead_s(),
+        controller.mid_reference(),
     );
     let mut stop = sink
         .begin(run.columns.names())
@@ -308,6 +309,19 @@ pub fn run_loop(
     run.outcome(stop, controller.name(), total)
 }
 
+/// The source's reference at `time_s` [s], joint space by inverse
+/// kinematics of `model` included.
+fn full_reference(
+    model: &Model,
+    data: &mut Data,
+    source: &mut dyn ReferenceSource,
+    time_s: f64,
+) -> Result<Reference, StopReason> {
+    let (x, xd, xdd) = source.sample(time_s);
+    Reference::from_coordinates(model, data, time_s, &x, &xd, &xdd)
+        .map_err(|error| StopReason::ReferenceUnreachable { error, time_s })
+}
+
 /// The loop's state between ticks: its two ends, the reference's scratch,
 /// the row being recorded and the running statistics.
 struct Loop<'s, 'm> {
@@ -329,6 +343,8 @@ struct Loop<'s, 'm> {
     recorded: usize,
     /// How far ahead the controller wants the reference [s].
     lookahead_s: f64,
+    /// What it reads of the reference at the middle of the hold.
+    mid: MidReference,
     /// The supervisor, if the run has one.
     supervisor: Option<Supervisor>,
 }
@@ -340,6 +356,7 @@ impl<'s, 'm> Loop<'s, 'm> {
         reference: &'m mut dyn ReferenceSource,
         signal_names: &[String],
         lookahead_s: f64,
+        mid: MidReference,
     ) -> Self {
         let model = settings.model;
         let columns = Columns::new(signal_names);
@@ -361,6 +378,7 @@ impl<'s, 'm> Loop<'s, 'm> {
             previous_command: None,
             recorded: 0,
             lookahead_s,
+            mid,
         }
     }
 
@@ -417,21 +435,25 @@ impl<'s, 'm> Loop<'s, 'm> {
         }
     }
 
-    /// The reference now, at the middle of the hold and as far ahead as the
-    /// controller asks (now again when it asks for nothing).
+    /// The reference now, at the middle of the hold (as much of it as the
+    /// controller reads) and as far ahead as it asks (now again where it
+    /// asks for nothing).
     fn references(&mut self, t_s: f64) -> Result<[Reference; 3], StopReason> {
         let model = self.settings.model;
         let source = &mut *self.reference;
         let data = &mut self.ref_data;
-        let mut at = |time_s: f64| {
-            let (x, xd, xdd) = source.sample(time_s);
-            Reference::from_coordinates(model, data, time_s, &x, &xd, &xdd)
-                .map_err(|error| StopReason::ReferenceUnreachable { error, time_s })
+        let now = full_reference(model, data, source, t_s)?;
+        let mid_s = t_s + 0.5 * self.settings.period_s;
+        let mid = match self.mid {
+            MidReference::Full => full_reference(model, data, source, mid_s)?,
+            MidReference::None => now,
+            MidReference::TaskSpace => {
+                let (x, xd, xdd) = source.sample(mid_s);
+                Reference::task_space(mid_s, &x, &xd, &xdd)
+            }
         };
-        let now = at(t_s)?;
-        let mid = at(t_s + 0.5 * self.settings.period_s)?;
         let ahead = if self.lookahead_s > 0.0 {
-            at(t_s + self.lookahead_s)?
+            full_reference(model, data, source, t_s + self.lookahead_s)?
         } else {
             now
         };

@@ -226,3 +226,34 @@ fn drive_lag_of_any_length_is_stable_and_converges() {
     let d = (coarse.final_state.pose.position_m - fine.final_state.pose.position_m).norm();
     assert!(d < 1e-7, "2 ms lag: {d} m between 1 and 10 substeps");
 }
+
+/// The plant keeps the kinematics of the state it was last asked the joints
+/// of, and the next step's first stage, at that state, takes them instead of
+/// computing them again: stepping with the joints asked between steps (the
+/// loop's order) gives the same states, bit for bit, as a plant never asked.
+#[test]
+fn kept_kinematics_give_the_states_computed_afresh() {
+    let s = common::shipped("hexaslide-computed-torque-circle");
+    let (mut asked, mut fresh) = (s.plant(), s.plant());
+    let start = {
+        let model = &s.model;
+        let home = *model.home();
+        hexapod_sim::plant::PlantState {
+            pose: home,
+            twist: TaskVector::new(0.01, -0.02, 0.005, 0.02, 0.01, -0.03),
+            drive_n: TaskVector::repeat(50.0),
+        }
+    };
+    let target = TaskVector::new(40.0, 60.0, 55.0, 45.0, 50.0, 52.0);
+    let h = 2e-4;
+    let (mut a, mut b) = (start, start);
+    for k in 0..200 {
+        let t = k as f64 * h;
+        // asked first: the step's first stage takes the kept kinematics
+        asked.joints(&a).unwrap();
+        a = hexapod_sim::integrator::rk4_step(&mut asked, &a, t, h, &target).unwrap();
+        // never asked: every stage computes its own
+        b = hexapod_sim::integrator::rk4_step(&mut fresh, &b, t, h, &target).unwrap();
+        assert_eq!(a, b, "step {k}");
+    }
+}
