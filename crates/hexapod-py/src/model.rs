@@ -8,7 +8,6 @@ use hexapod_core::dynamics::{self, FrictionMode};
 use hexapod_core::kinematics::{
     forward, inverse_position, out_of_range, FkError, FkOptions, IkError,
 };
-use hexapod_core::leg::LegKind;
 use hexapod_core::{Data, DynamicsError, Model, Pose, TaskVector};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use numpy::ndarray::{Array1, Array2};
@@ -222,10 +221,7 @@ impl PyModel {
     /// rails with constant-length links).
     #[getter]
     fn leg_kind(&self) -> &'static str {
-        match self.model.legs()[0].kind {
-            LegKind::Ups(_) => "ups",
-            LegKind::Pus(_) => "pus",
-        }
+        self.model.legs()[0].kind.name()
     }
 
     /// The home pose: (position [m] (3,), quaternion [w, x, y, z] (4,)).

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use hexapod_core::{LegKind, Model};
+use hexapod_core::Model;
 use hexapod_sim::MemorySink;
 
 use crate::ReportError;
@@ -49,27 +49,23 @@ fn point(v: &nalgebra::Vector3<f64>) -> String {
     list(v.iter().copied(), 4)
 }
 
-/// The machine as the replay draws it: for each leg its base point (a UPS
-/// leg's base joint, a PUS leg's rail start) and rail direction and length
-/// (PUS only), its platform joint in {P}; the joints' ranges; the drives'
-/// peak forces.
+/// The machine as the replay draws it: for each leg its lower joint's place
+/// at `q = 0`, the direction it moves along (zero for a fixed base joint)
+/// and its guide's length (a slider's rail, 0 when fixed), its platform
+/// joint in {P}; the joints' ranges; the drives' peak forces.
 fn machine(model: &Model) -> String {
     let mut legs = Vec::new();
     for leg in model.legs() {
         let p = point(&leg.platform_joint_p_m);
-        let entry = match &leg.kind {
-            LegKind::Ups(u) => format!(
-                "{{\"kind\":\"ups\",\"base\":{},\"platform\":{p}}}",
-                point(&u.base_joint_b_m)
-            ),
-            LegKind::Pus(s) => format!(
-                "{{\"kind\":\"pus\",\"base\":{},\"direction\":{},\"rail\":{:.4},\"link\":{:.4},\"platform\":{p}}}",
-                point(&s.rail.start_b_m),
-                point(&s.rail.direction_b),
-                s.rail.length_m,
-                s.link_length_m
-            ),
-        };
+        // the lower joint: fixed (a base joint) or moving along a guide
+        // (a slider's rail), where the viewer puts it at q
+        let lower = leg.kind.lower_joint();
+        let entry = format!(
+            "{{\"base\":{},\"direction\":{},\"guide\":{:.4},\"platform\":{p}}}",
+            point(&lower.origin_b_m),
+            point(&lower.direction_b),
+            lower.guide_m,
+        );
         legs.push(entry);
     }
     let peak = model

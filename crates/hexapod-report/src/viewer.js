@@ -58,20 +58,19 @@ function hexapodFrame(data, k) {
   };
 }
 
-// Everything the machine shows at frame k: per leg its base point, the
-// point its actuated joint has reached, its platform joint; the rails.
+// Everything the machine shows at frame k: per leg its lower joint (fixed,
+// or where its slider has reached on its rail), its platform joint; the
+// rails.
 function hexapodGeometry(data, k) {
   const s = hexapodFrame(data, k);
   const [x, y, z, r, p, w] = s.pose;
   const R = hexapodRotation(r, p, w);
   const legs = data.machine.legs.map((leg, i) => {
     const top = add([x, y, z], apply(R, leg.platform));
-    if (leg.kind === "pus") {
-      const slider = add(leg.base, scale(leg.direction, s.q[i]));
-      const end = add(leg.base, scale(leg.direction, leg.rail));
-      return { from: slider, to: top, rail: [leg.base, end], joint: slider };
-    }
-    return { from: leg.base, to: top, rail: null, joint: leg.base };
+    // the lower joint at q along its guide (a fixed base joint has none)
+    const joint = add(leg.base, scale(leg.direction, s.q[i]));
+    const rail = leg.guide > 0 ? [leg.base, add(leg.base, scale(leg.direction, leg.guide))] : null;
+    return { from: joint, to: top, rail, joint };
   });
   return legs;
 }

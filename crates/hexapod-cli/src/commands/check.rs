@@ -7,7 +7,6 @@
 use anyhow::Result;
 use hexapod_core::dynamics;
 use hexapod_core::kinematics::{condition_number, inverse_position};
-use hexapod_core::{leg, LegKind};
 use serde::Serialize;
 
 use crate::args::CheckArgs;
@@ -19,8 +18,11 @@ use crate::Outcome;
 struct Figures {
     name: String,
     file: String,
-    /// `"ups"` or `"pus"`.
+    /// The kind of leg's key in model files (`"ups"`, `"pus"`).
     leg_kind: &'static str,
+    /// What the text calls the coordinates and their range.
+    #[serde(skip)]
+    coordinate_words: (&'static str, &'static str),
     /// `"ball-screw"` or `"linear-motor"`.
     drive_kind: &'static str,
     home: PoseOut,
@@ -64,17 +66,19 @@ pub fn run(args: &CheckArgs) -> Result<Outcome> {
     let forces = *dynamics::static_forces(&model, &mut data, &home)?;
     let legs = model.legs();
     let first = &legs[0];
-    let serial_singularity = match &first.kind {
-        LegKind::Pus(p) => Some(SerialSingularity {
-            home_link_angles_deg: transmission.map(|c| c.abs().min(1.0).asin().to_degrees()),
-            margin_deg: p.singularity_margin_rad.to_degrees(),
-        }),
-        LegKind::Ups(_) => None,
-    };
+    let serial_singularity =
+        first
+            .kind
+            .serial_singularity_margin_rad()
+            .map(|margin| SerialSingularity {
+                home_link_angles_deg: transmission.map(|c| c.abs().min(1.0).asin().to_degrees()),
+                margin_deg: margin.to_degrees(),
+            });
     let figures = Figures {
         name: model.name().to_string(),
         file: model.source().display().to_string(),
-        leg_kind: leg::kind_name(&first.kind),
+        leg_kind: first.kind.name(),
+        coordinate_words: first.kind.coordinate_words(),
         drive_kind: first.drive.kind_name(),
         home: PoseOut::from(&home),
         home_joints_m: q.into(),
@@ -111,10 +115,7 @@ fn line(label: &str, value: impl std::fmt::Display) -> String {
 }
 
 fn text(f: &Figures, description: &str) -> String {
-    let (joint, range) = match f.leg_kind {
-        "pus" => ("slider positions", "rail"),
-        _ => ("leg lengths", "stroke"),
-    };
+    let (joint, range) = f.coordinate_words;
     let same_range = f.joint_ranges_m.iter().all(|r| *r == f.joint_ranges_m[0]);
     let range_text = if same_range {
         format!(

@@ -28,7 +28,7 @@ use std::fmt;
 
 use crate::data::Data;
 use crate::kinematics::{inverse_position, out_of_range};
-use crate::leg::{LegError, LegKind};
+use crate::leg::LegError;
 use crate::model::Model;
 use crate::pose::Pose;
 
@@ -166,7 +166,7 @@ pub fn limit_at(model: &Model, data: &mut Data, pose: &Pose, sign: f64) -> Optio
         });
     }
     if let Some((leg, q)) = out_of_range(model, data) {
-        let slider = matches!(model.legs()[leg].kind, LegKind::Pus(_));
+        let slider = !model.legs()[leg].kind.lower_joint().is_fixed();
         let r = model.legs()[leg].range;
         return Some(if (q - r.min_m).abs() <= (q - r.max_m).abs() {
             Limit::JointMin { leg, slider }

@@ -15,7 +15,6 @@ use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 use super::home_sign;
 use crate::data::Data;
 use crate::kinematics::inverse_position;
-use crate::leg::LegKind;
 use crate::model::Model;
 use crate::pose::Pose;
 
@@ -30,10 +29,12 @@ pub fn ups_determinant_polynomial(
     let r = pose.rotation_matrix();
     let mut bases = Vec::with_capacity(6);
     for leg in model.legs() {
-        match &leg.kind {
-            LegKind::Ups(u) => bases.push((u.base_joint_b_m, r * leg.platform_joint_p_m)),
-            LegKind::Pus(_) => return None,
+        // the form holds for legs whose links pivot about fixed base joints
+        let base = leg.kind.lower_joint();
+        if !base.is_fixed() {
+            return None;
         }
+        bases.push((base.origin_b_m, r * leg.platform_joint_p_m));
     }
     let det_n = |s: f64| {
         let p = pose.position_m + direction * s;

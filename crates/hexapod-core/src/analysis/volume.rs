@@ -18,7 +18,7 @@ use nalgebra::{Matrix6, Vector3};
 
 use super::{home_sign, limit_at};
 use crate::data::Data;
-use crate::leg::LegKind;
+use crate::math::quadratic_roots;
 use crate::model::Model;
 use crate::pose::Pose;
 
@@ -38,21 +38,7 @@ pub fn bounds(model: &Model, rotation: &nalgebra::UnitQuaternion<f64>) -> Bounds
     let mut max = Vector3::repeat(f64::INFINITY);
     for leg in model.legs() {
         let ra = rotation * leg.platform_joint_p_m;
-        let (lo, hi) = match &leg.kind {
-            LegKind::Ups(u) => {
-                let c = u.base_joint_b_m - ra;
-                (
-                    c.add_scalar(-leg.range.max_m),
-                    c.add_scalar(leg.range.max_m),
-                )
-            }
-            LegKind::Pus(p) => {
-                let a = p.rail.start_b_m + p.rail.direction_b * leg.range.min_m.max(0.0);
-                let b = p.rail.start_b_m + p.rail.direction_b * leg.range.max_m;
-                let l = p.link_length_m;
-                (a.inf(&b).add_scalar(-l) - ra, a.sup(&b).add_scalar(l) - ra)
-            }
-        };
+        let (lo, hi) = leg.kind.reach_box([leg.range.min_m, leg.range.max_m], &ra);
         min = min.sup(&lo);
         max = max.inf(&hi);
     }
@@ -126,29 +112,6 @@ pub fn feasible_bounds(
     Some(found)
 }
 
-/// Real roots of `a y² + b y + c = 0`.
-fn quadratic(a: f64, b: f64, c: f64, out: &mut Vec<f64>) {
-    if a.abs() < 1e-14 * (b.abs() + c.abs()).max(1e-300) {
-        if b != 0.0 {
-            out.push(-c / b);
-        }
-        return;
-    }
-    let disc = b * b - 4.0 * a * c;
-    if disc < 0.0 {
-        return;
-    }
-    let s = disc.sqrt();
-    // the numerically stable pair
-    let q = -0.5 * (b + b.signum() * s);
-    if q != 0.0 {
-        out.push(q / a);
-        out.push(c / q);
-    } else {
-        out.push(0.0);
-    }
-}
-
 /// Real roots of the cubic `c₀ + c₁y + c₂y² + c₃y³` (by the companion
 /// matrix's eigenvalues, polished by Newton steps).
 fn cubic(c: [f64; 4], out: &mut Vec<f64>) {
@@ -157,7 +120,7 @@ fn cubic(c: [f64; 4], out: &mut Vec<f64>) {
         return;
     }
     if c[3].abs() < 1e-12 * scale {
-        quadratic(c[2], c[1], c[0], out);
+        quadratic_roots(c[2], c[1], c[0], out);
         return;
     }
     let (a, b, d) = (c[2] / c[3], c[1] / c[3], c[0] / c[3]);
@@ -237,61 +200,18 @@ pub fn line_intervals(
     let passive = model.passive_limits();
     for (i, leg) in model.legs().iter().enumerate() {
         let ra = rotation * leg.platform_joint_p_m;
-        match &leg.kind {
-            LegKind::Ups(u) => {
-                // the leg L(t) = L₀ + t·e: its range is a shell, |L|² = r²
-                let l0 = line.origin + ra - u.base_joint_b_m;
-                let (le, l2) = (l0[k], l0.norm_squared());
-                for r in [leg.range.min_m, leg.range.max_m] {
-                    let h = le * le - (l2 - r * r);
-                    if h >= 0.0 {
-                        points.push(-le - h.sqrt());
-                        points.push(-le + h.sqrt());
-                    }
-                }
-                // a cone about n holds the leg where n·L ≥ cos θ·|L|: its
-                // edge is where (n·L)² = cos²θ·|L|²
-                if let Some(p) = passive {
-                    let cones = [
-                        (p.base_cone_rad, p.base_axes_b[i]),
-                        (p.platform_cone_rad, rotation * p.platform_axes_p[i]),
-                    ];
-                    for (cone, n) in cones {
-                        let Some(theta) = cone else { continue };
-                        let c2 = theta.cos().powi(2);
-                        let nl = n.dot(&l0);
-                        quadratic(
-                            n[k] * n[k] - c2,
-                            2.0 * (nl * n[k] - c2 * le),
-                            nl * nl - c2 * l2,
-                            points,
-                        );
-                    }
-                }
-            }
-            LegKind::Pus(p) => {
-                ups = false;
-                // d(t) = x_i − A₀ = d0 + t·e
-                let d0 = line.origin + ra - p.rail.start_b_m;
-                let a = p.rail.direction_b;
-                let l = p.link_length_m;
-                // k(t) = (a·d)² − d·d + l² = ka t² + kb t + kc
-                let (ad0, ae) = (a.dot(&d0), a[k]);
-                let (ka, kb, kc) = (
-                    ae * ae - 1.0,
-                    2.0 * (ad0 * ae - d0[k]),
-                    ad0 * ad0 - d0.dot(&d0) + l * l,
-                );
-                let margin = (l * p.singularity_margin_rad.sin()).powi(2);
-                quadratic(ka, kb, kc - margin, points);
-                quadratic(ka, kb, kc, points);
-                // q(t) = q* ⇔ (q* − a·d)² = k(t): (q* − ad0 − ae t)² − k(t) = 0
-                for qs in [leg.range.min_m, leg.range.max_m] {
-                    let e = qs - ad0;
-                    quadratic(ae * ae - ka, -2.0 * e * ae - kb, e * e - kc, points);
-                }
-            }
-        }
+        // a leg whose lower joint moves (a slider) has no determinant cubic
+        ups &= leg.kind.lower_joint().is_fixed();
+        let cones = match passive {
+            Some(p) => [
+                (p.base_cone_rad, p.base_axes_b[i]),
+                (p.platform_cone_rad, rotation * p.platform_axes_p[i]),
+            ],
+            None => [(None, Vector3::zeros()); 2],
+        };
+        let range = [leg.range.min_m, leg.range.max_m];
+        leg.kind
+            .line_crossings(range, &line.origin, &ra, k, &cones, points);
     }
     let at = |t: f64| Pose {
         position_m: line.at(t),
@@ -307,11 +227,12 @@ pub fn line_intervals(
             let p = line.at(t);
             Matrix6::from_fn(|i, j| {
                 let leg = &model.legs()[i];
-                let LegKind::Ups(u) = &leg.kind else {
+                let base = leg.kind.lower_joint();
+                if !base.is_fixed() {
                     return 0.0;
-                };
+                }
                 let ra = r * leg.platform_joint_p_m;
-                let l = p + ra - u.base_joint_b_m;
+                let l = p + ra - base.origin_b_m;
                 if j < 3 {
                     l[j]
                 } else {
@@ -347,9 +268,9 @@ pub fn line_intervals(
     // along rails parallel to the line the sliders all move with the
     // platform and the Jacobian does not change: its sign is the midpoint's
     let pus_constant = !ups
-        && model.legs().iter().all(|leg| match &leg.kind {
-            LegKind::Pus(p) => p.rail.direction_b[k].abs() >= 1.0 - 1e-12,
-            LegKind::Ups(_) => false,
+        && model.legs().iter().all(|leg| {
+            let rail = leg.kind.lower_joint();
+            !rail.is_fixed() && rail.direction_b[k].abs() >= 1.0 - 1e-12
         });
     let grid = (!ups && !pus_constant) || pus_cones || (!ups && interference);
     let trace = ups && interference;
@@ -401,21 +322,11 @@ pub fn line_intervals(
 /// margin) — the cheap part of [`limit_at`], which tells most stretches of a
 /// line apart without kinematics.
 fn legs_hold(model: &Model, joints: &[Vector3<f64>; 6]) -> bool {
-    model
-        .legs()
-        .iter()
-        .zip(joints)
-        .all(|(leg, x)| match &leg.kind {
-            LegKind::Ups(u) => leg.range.contains((x - u.base_joint_b_m).norm()),
-            LegKind::Pus(p) => {
-                let d = x - p.rail.start_b_m;
-                let ad = p.rail.direction_b.dot(&d);
-                let l = p.link_length_m;
-                let k = ad * ad - d.norm_squared() + l * l;
-                k >= (l * p.singularity_margin_rad.sin()).powi(2)
-                    && leg.range.contains(ad + p.branch * k.sqrt())
-            }
-        })
+    model.legs().iter().zip(joints).all(|(leg, x)| {
+        leg.kind
+            .coordinate_at(x)
+            .is_some_and(|q| leg.range.contains(q))
+    })
 }
 
 /// Points per stretch on which limits with no closed form are bracketed.
@@ -506,10 +417,11 @@ const TRACE_RESOLUTION_M: f64 = 1e-4;
 pub fn line_axis(model: &Model) -> usize {
     let mut mean = Vector3::zeros();
     for leg in model.legs() {
-        match &leg.kind {
-            LegKind::Ups(_) => return 1,
-            LegKind::Pus(p) => mean += p.rail.direction_b.abs(),
+        let lower = leg.kind.lower_joint();
+        if lower.is_fixed() {
+            return 1;
         }
+        mean += lower.direction_b.abs();
     }
     mean.imax()
 }

@@ -293,9 +293,129 @@ pub fn with_inertia_scaled(kind: &LegKind, s: f64) -> LegKind {
 
 /// The kind's key in model files: `"ups"` or `"pus"`.
 pub fn kind_name(kind: &LegKind) -> &'static str {
-    match kind {
-        LegKind::Ups(_) => "ups",
-        LegKind::Pus(_) => "pus",
+    kind.name()
+}
+
+/// Where a leg's lower joint — the one its link pivots about, opposite the
+/// platform joint — is for the actuated coordinate `q`: `origin + direction·q`,
+/// moving along a guide (a rail) of `guide_m` from `origin`, or fixed where
+/// the direction is zero (the base joint of a leg that changes length).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LowerJoint {
+    /// Where it is at `q = 0` in {B} [m] (the fixed joint itself if fixed).
+    pub origin_b_m: Vector3<f64>,
+    /// The unit direction it moves along, or zero [-].
+    pub direction_b: Vector3<f64>,
+    /// The length of its guide [m] (0 if fixed).
+    pub guide_m: f64,
+}
+
+impl LowerJoint {
+    /// Whether it stays where it is.
+    pub fn is_fixed(&self) -> bool {
+        self.direction_b == Vector3::zeros()
+    }
+
+    /// Where it is at `q` [m] in {B} [m].
+    pub fn at(&self, q: f64) -> Vector3<f64> {
+        self.origin_b_m + self.direction_b * q
+    }
+}
+
+/// What the rest of hexapod asks of a kind of leg beyond its kinematics and
+/// dynamics — names, the lower joint, the workspace's pieces — answered here
+/// so that nothing outside `leg/` and `model/` matches on the kind.
+impl LegKind {
+    /// The kind's key in model files: `"ups"` or `"pus"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            LegKind::Ups(_) => "ups",
+            LegKind::Pus(_) => "pus",
+        }
+    }
+
+    /// The unit of its actuated coordinate `q` (a rotary leg's would be `"rad"`).
+    pub fn coordinate_unit(&self) -> &'static str {
+        match self {
+            LegKind::Ups(_) | LegKind::Pus(_) => "m",
+        }
+    }
+
+    /// What people call its coordinates and their range, in text: `("leg
+    /// lengths", "stroke")` or `("slider positions", "rail")`.
+    pub fn coordinate_words(&self) -> (&'static str, &'static str) {
+        match self {
+            LegKind::Ups(_) => ("leg lengths", "stroke"),
+            LegKind::Pus(_) => ("slider positions", "rail"),
+        }
+    }
+
+    /// Its lower joint's place as its coordinate changes.
+    pub fn lower_joint(&self) -> LowerJoint {
+        match self {
+            LegKind::Ups(u) => LowerJoint {
+                origin_b_m: u.base_joint_b_m,
+                direction_b: Vector3::zeros(),
+                guide_m: 0.0,
+            },
+            LegKind::Pus(p) => LowerJoint {
+                origin_b_m: p.rail.start_b_m,
+                direction_b: p.rail.direction_b,
+                guide_m: p.rail.length_m,
+            },
+        }
+    }
+
+    /// The margin kept from its serial singularity [rad], for a kind that
+    /// has one inside its workspace.
+    pub fn serial_singularity_margin_rad(&self) -> Option<f64> {
+        match self {
+            LegKind::Ups(_) => None,
+            LegKind::Pus(p) => Some(p.singularity_margin_rad),
+        }
+    }
+
+    /// The box of platform-origin positions the leg could reach with its
+    /// coordinate in `range_m`, for the platform joint at `arm_b` [m] from
+    /// the origin in {B}.
+    pub fn reach_box(
+        &self,
+        range_m: [f64; 2],
+        arm_b: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        match self {
+            LegKind::Ups(u) => u.reach_box(range_m[1], arm_b),
+            LegKind::Pus(p) => p.reach_box(range_m, arm_b),
+        }
+    }
+
+    /// The coordinate that puts the platform joint at `joint_b_m` [m], or
+    /// `None` where the leg cannot put it there.
+    pub fn coordinate_at(&self, joint_b_m: &Vector3<f64>) -> Option<f64> {
+        match self {
+            LegKind::Ups(u) => u.coordinate_at(joint_b_m),
+            LegKind::Pus(p) => p.coordinate_at(joint_b_m),
+        }
+    }
+
+    /// The values of `t` where the platform joint on the line
+    /// `origin + arm_b + t·e_axis` crosses a limit of the leg that has a
+    /// closed form there (the coordinate's range, the serial margin, the
+    /// passive `cones` where the kind has them in closed form), pushed to
+    /// `out`.
+    pub fn line_crossings(
+        &self,
+        range_m: [f64; 2],
+        origin: &Vector3<f64>,
+        arm_b: &Vector3<f64>,
+        axis: usize,
+        cones: &[(Option<f64>, Vector3<f64>); 2],
+        out: &mut Vec<f64>,
+    ) {
+        match self {
+            LegKind::Ups(u) => u.line_crossings(range_m, origin, arm_b, axis, cones, out),
+            LegKind::Pus(p) => p.line_crossings(range_m, origin, arm_b, axis, out),
+        }
     }
 }
 

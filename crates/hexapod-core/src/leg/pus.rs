@@ -95,6 +95,72 @@ pub struct PusLeg {
     parameters: [f64; PARAMETERS],
 }
 
+/// What the workspace analysis asks of a PUS leg (`analysis/volume.rs`).
+impl PusLeg {
+    /// The box of platform-joint positions the leg could reach with its
+    /// slider in `range_m` (the rail's part from 0), moved by `-arm_b`.
+    pub fn reach_box(
+        &self,
+        range_m: [f64; 2],
+        arm_b: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let a = self.rail.start_b_m + self.rail.direction_b * range_m[0].max(0.0);
+        let b = self.rail.start_b_m + self.rail.direction_b * range_m[1];
+        let l = self.link_length_m;
+        (
+            a.inf(&b).add_scalar(-l) - arm_b,
+            a.sup(&b).add_scalar(l) - arm_b,
+        )
+    }
+
+    /// The slider position that puts the platform joint at `joint_b_m` on
+    /// the model's branch, or `None` where the link cannot reach it outside
+    /// the serial margin.
+    pub fn coordinate_at(&self, joint_b_m: &Vector3<f64>) -> Option<f64> {
+        let d = joint_b_m - self.rail.start_b_m;
+        let ad = self.rail.direction_b.dot(&d);
+        let l = self.link_length_m;
+        let k = ad * ad - d.norm_squared() + l * l;
+        (k >= (l * self.singularity_margin_rad.sin()).powi(2)).then(|| ad + self.branch * k.sqrt())
+    }
+
+    /// Where, along the line `origin + arm + t·e_axis` of platform-joint
+    /// positions, the link reaches its serial margin or its singularity
+    /// (`k(t) = (a·d)² − d·d + l²` at the margin and at 0) and the slider
+    /// `range_m`'s ends (`(q* − a·d)² = k(t)`): the values of `t`, pushed to
+    /// `out`. (The passive cones of a PUS leg have no closed form here.)
+    pub fn line_crossings(
+        &self,
+        range_m: [f64; 2],
+        origin: &Vector3<f64>,
+        arm_b: &Vector3<f64>,
+        axis: usize,
+        out: &mut Vec<f64>,
+    ) {
+        use crate::math::quadratic_roots as quadratic;
+        let k = axis;
+        // d(t) = x_i − A₀ = d0 + t·e
+        let d0 = origin + arm_b - self.rail.start_b_m;
+        let a = self.rail.direction_b;
+        let l = self.link_length_m;
+        // k(t) = (a·d)² − d·d + l² = ka t² + kb t + kc
+        let (ad0, ae) = (a.dot(&d0), a[k]);
+        let (ka, kb, kc) = (
+            ae * ae - 1.0,
+            2.0 * (ad0 * ae - d0[k]),
+            ad0 * ad0 - d0.dot(&d0) + l * l,
+        );
+        let margin = (l * self.singularity_margin_rad.sin()).powi(2);
+        quadratic(ka, kb, kc - margin, out);
+        quadratic(ka, kb, kc, out);
+        // q(t) = q* ⇔ (q* − a·d)² = k(t): (q* − ad0 − ae t)² − k(t) = 0
+        for qs in range_m {
+            let e = qs - ad0;
+            quadratic(ae * ae - ka, -2.0 * e * ae - kb, e * e - kc, out);
+        }
+    }
+}
+
 impl PusLeg {
     /// A PUS leg; its inertial parameters θ = [m_s, m_r, m_l, m_l c_l,
     /// m_l c_l² + I_c] are derived here once.

@@ -64,6 +64,58 @@ pub struct LegBody {
     pub transverse_inertia_kg_m2: f64,
 }
 
+/// What the workspace analysis asks of a UPS leg (`analysis/volume.rs`).
+impl UpsLeg {
+    /// The box of platform-joint positions the leg could reach with its
+    /// length at most `max_m`, moved by `-arm_b` (the platform origin's box).
+    pub fn reach_box(&self, max_m: f64, arm_b: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let c = self.base_joint_b_m - arm_b;
+        (c.add_scalar(-max_m), c.add_scalar(max_m))
+    }
+
+    /// The length that puts the platform joint at `joint_b_m` (always one).
+    pub fn coordinate_at(&self, joint_b_m: &Vector3<f64>) -> Option<f64> {
+        Some((joint_b_m - self.base_joint_b_m).norm())
+    }
+
+    /// Where, along the line `origin + arm + t·e_axis` of platform-joint
+    /// positions, the length reaches `range_m`'s ends (the stroke is a
+    /// shell, `|L|² = r²`) and the leg the edges of `cones` — each a half
+    /// angle (if any) about a unit axis at a joint (`n·L ≥ cos θ·|L|`):
+    /// the values of `t`, pushed to `out`.
+    pub fn line_crossings(
+        &self,
+        range_m: [f64; 2],
+        origin: &Vector3<f64>,
+        arm_b: &Vector3<f64>,
+        axis: usize,
+        cones: &[(Option<f64>, Vector3<f64>); 2],
+        out: &mut Vec<f64>,
+    ) {
+        let k = axis;
+        let l0 = origin + arm_b - self.base_joint_b_m;
+        let (le, l2) = (l0[k], l0.norm_squared());
+        for r in range_m {
+            let h = le * le - (l2 - r * r);
+            if h >= 0.0 {
+                out.push(-le - h.sqrt());
+                out.push(-le + h.sqrt());
+            }
+        }
+        for (cone, n) in cones {
+            let Some(theta) = cone else { continue };
+            let c2 = theta.cos().powi(2);
+            let nl = n.dot(&l0);
+            crate::math::quadratic_roots(
+                n[k] * n[k] - c2,
+                2.0 * (nl * n[k] - c2 * le),
+                nl * nl - c2 * l2,
+                out,
+            );
+        }
+    }
+}
+
 impl UpsLeg {
     /// A UPS leg; its six inertial parameters θ = [m₂, m₂c₂, m₂c₂² + I₂,
     /// m₁c₁² + I₁, m₁c₁, m_r] are derived here once.

@@ -41,3 +41,26 @@ pub fn wrap_angle(a: f64) -> f64 {
         w
     }
 }
+
+/// Real roots of `a y² + b y + c = 0`, pushed to `out` (the numerically
+/// stable pair; one root where `a` vanishes against `b` and `c`).
+pub fn quadratic_roots(a: f64, b: f64, c: f64, out: &mut Vec<f64>) {
+    if a.abs() < 1e-14 * (b.abs() + c.abs()).max(1e-300) {
+        if b != 0.0 {
+            out.push(-c / b);
+        }
+        return;
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return;
+    }
+    let s = disc.sqrt();
+    let q = -0.5 * (b + b.signum() * s);
+    if q != 0.0 {
+        out.push(q / a);
+        out.push(c / q);
+    } else {
+        out.push(0.0);
+    }
+}
