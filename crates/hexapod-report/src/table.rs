@@ -308,12 +308,12 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.summary.scenario,
             r.summary.controller,
-            num(c.perceived_force_rms_error_m_s2, 1.0, 3),
-            num(c.perceived_force_peak_error_m_s2, 1.0, 3),
-            num(c.perceived_rate_rms_error_rad_s, 1e3, 1),
-            num(c.correlation, 1.0, 3),
-            num(c.delay_s, 1.0, 2),
-            num(c.false_cue_time_s, 1.0, 2),
+            num(c.judgement.perceived_force_rms_error_m_s2, 1.0, 3),
+            num(c.judgement.perceived_force_peak_error_m_s2, 1.0, 3),
+            num(c.judgement.perceived_rate_rms_error_rad_s, 1e3, 1),
+            num(c.judgement.correlation, 1.0, 3),
+            num(c.judgement.delay_s, 1.0, 2),
+            num(c.judgement.false_cue_time_s, 1.0, 2),
             num(c.tilt_rate_max_rad_s, 180.0 / std::f64::consts::PI, 2),
             num(c.leg_margin_min_m, 1e3, 0),
             ms(c.solve_time_p99_s),
@@ -339,11 +339,14 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
     type Figure = fn(&CueingFigures) -> f64;
     const KEYS: [(Figure, &str); 3] = [
         (
-            |c| c.perceived_force_rms_error_m_s2,
+            |c| c.judgement.perceived_force_rms_error_m_s2,
             "perceived force RMS error",
         ),
-        (|c| c.perceived_force_peak_error_m_s2, "peak error"),
-        (|c| c.false_cue_time_s, "false-cue time"),
+        (
+            |c| c.judgement.perceived_force_peak_error_m_s2,
+            "peak error",
+        ),
+        (|c| c.judgement.false_cue_time_s, "false-cue time"),
     ];
     let figure = |scenario: &str, law: &str, key: Figure| {
         runs.iter()

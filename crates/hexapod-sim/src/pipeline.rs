@@ -70,31 +70,3 @@ pub fn run_entry(
         summary,
     })
 }
-
-/// Every entry of `scenario` in turn, in full detail, stopping before the
-/// next entry once `interrupt` is set; `progress(ticks)` counts the ticks
-/// done across the runs.
-pub fn run_scenario(
-    scenario: &Scenario,
-    progress: &mut dyn FnMut(u64),
-    interrupt: &AtomicBool,
-) -> Vec<Result<Run, ScenarioError>> {
-    let mut runs = Vec::new();
-    for entry in &scenario.controllers {
-        if interrupt.load(std::sync::atomic::Ordering::SeqCst) {
-            break;
-        }
-        let mut last = 0;
-        runs.push(run_entry(
-            scenario,
-            entry,
-            Detail::Full,
-            &mut |done, _| {
-                progress((done - last) as u64);
-                last = done;
-            },
-            interrupt,
-        ));
-    }
-    runs
-}

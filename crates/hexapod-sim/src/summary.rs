@@ -250,18 +250,9 @@ pub struct CueingFigures {
     pub law: String,
     /// Its rate [Hz].
     pub rate_hz: f64,
-    /// RMS of the perceived specific force's error [m/s²].
-    pub perceived_force_rms_error_m_s2: f64,
-    /// Its peak [m/s²].
-    pub perceived_force_peak_error_m_s2: f64,
-    /// RMS of the perceived angular velocity's error [rad/s].
-    pub perceived_rate_rms_error_rad_s: f64,
-    /// Correlation of the perceived forces, platform against vehicle [-].
-    pub correlation: f64,
-    /// The platform's perception's delay behind the vehicle's [s].
-    pub delay_s: f64,
-    /// Time during which the platform gives a cue the vehicle does not [s].
-    pub false_cue_time_s: f64,
+    /// The perceptions judged: errors, correlation, delay, false cues.
+    #[serde(flatten)]
+    pub judgement: hexapod_cueing::judge::Judgement,
     /// The largest tilt-coordination rate the law asked for [rad/s].
     pub tilt_rate_max_rad_s: f64,
     /// The closest any actuator came to its range's end [m].
@@ -806,12 +797,7 @@ fn cueing_figures(
     let value = CueingFigures {
         law: c.law.clone(),
         rate_hz: c.rate_hz,
-        perceived_force_rms_error_m_s2: j.perceived_force_rms_error_m_s2,
-        perceived_force_peak_error_m_s2: j.perceived_force_peak_error_m_s2,
-        perceived_rate_rms_error_rad_s: j.perceived_rate_rms_error_rad_s,
-        correlation: j.correlation,
-        delay_s: j.delay_s,
-        false_cue_time_s: j.false_cue_time_s,
+        judgement: j,
         tilt_rate_max_rad_s: log.tilt_rate_max_rad_s,
         leg_margin_min_m: margin,
         solve_time_p99_s: quantile(0.99),

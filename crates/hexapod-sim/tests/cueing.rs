@@ -186,25 +186,25 @@ fn a_cueing_scenario_is_judged_from_the_plants_motion() {
         }
     }
     let offline = judge(h, &vehicle, &platform);
-    let rms = f.perceived_force_rms_error_m_s2;
+    let rms = f.judgement.perceived_force_rms_error_m_s2;
     assert!(
         (rms - offline.perceived_force_rms_error_m_s2).abs() < 2e-3 * rms,
         "{rms} vs {offline:?}"
     );
-    assert!((f.correlation - offline.correlation).abs() < 1e-3);
+    assert!((f.judgement.correlation - offline.correlation).abs() < 1e-3);
     assert!(f.tilt_rate_max_rad_s <= 3f64.to_radians() + 1e-12);
     assert!(f.leg_margin_min_m > 0.01);
     for (key, value) in [
         (
             "perceived_force_peak_error_m_s2",
-            f.perceived_force_peak_error_m_s2,
+            f.judgement.perceived_force_peak_error_m_s2,
         ),
         (
             "perceived_rate_rms_error_rad_s",
-            f.perceived_rate_rms_error_rad_s,
+            f.judgement.perceived_rate_rms_error_rad_s,
         ),
-        ("delay_s", f.delay_s),
-        ("false_cue_time_s", f.false_cue_time_s),
+        ("delay_s", f.judgement.delay_s),
+        ("false_cue_time_s", f.judgement.false_cue_time_s),
         ("solve_time_p99_s", f.solve_time_p99_s.unwrap_or(f64::NAN)),
         ("solve_time_max_s", f.solve_time_max_s.unwrap_or(f64::NAN)),
     ] {
@@ -361,7 +361,7 @@ fn each_cueing_table_is_a_run_labelled_by_its_law() {
     assert!(w.summary.stopped.is_none() && m.summary.stopped.is_none());
     assert_eq!(common::cueing(m).fallbacks, 0);
     assert!(common::cueing(m).solve_time_max_s.is_some_and(|t| t > 0.0));
-    let delay = |r: &common::Run| common::cueing(r).delay_s;
+    let delay = |r: &common::Run| common::cueing(r).judgement.delay_s;
     assert!(delay(m) < delay(w), "{} vs {}", delay(m), delay(w));
 }
 
@@ -381,7 +381,7 @@ fn the_clairvoyant_reference_runs_as_a_scenario_law() {
         common::find(&runs, "clairvoyant"),
     );
     assert!(c.summary.stopped.is_none());
-    let rms = |r: &common::Run| common::cueing(r).perceived_force_rms_error_m_s2;
+    let rms = |r: &common::Run| common::cueing(r).judgement.perceived_force_rms_error_m_s2;
     assert!(rms(c) < 0.8 * rms(w), "{} vs {}", rms(c), rms(w));
     // the plan (of 3 s) takes longer than any step of playing it back
     let log = c.outcome.cueing.as_ref().unwrap();
