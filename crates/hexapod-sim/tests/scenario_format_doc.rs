@@ -19,7 +19,10 @@ enum Stop {
 
 impl fmt::Display for Stop {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{self:?}")
+        match self {
+            Stop::Fields(fields) => write!(f, "fields {fields:?}"),
+            Stop::Other(message) => f.write_str(message),
+        }
     }
 }
 
