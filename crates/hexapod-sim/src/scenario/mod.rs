@@ -2,10 +2,14 @@
 //! with its gains, rates, sensors, duration and seed. Read in two stages like
 //! the model: `file.rs` mirrors the TOML, `validate.rs` makes a [`Scenario`].
 
+mod controllers;
 pub(crate) mod cueing;
 mod error;
+mod faults;
 pub mod file;
 pub(crate) mod path;
+mod plant;
+mod reference_check;
 mod validate;
 
 use std::path::{Path, PathBuf};
