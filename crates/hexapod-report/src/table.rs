@@ -326,10 +326,10 @@ pub fn cueing(runs: &[RunReport]) -> Vec<String> {
 }
 
 /// The optimal washout, the MPC and the clairvoyant reference against the
-/// classical washout on each scenario that runs them (runs labelled
-/// `"optimal washout"`, `"mpc"`, `"clairvoyant"` and `"classical
-/// washout"`): the ratios of their perceived-force RMS and peak errors and
-/// of their false-cue times, and the means over the scenarios.
+/// classical washout on each scenario that runs them (the runs whose
+/// cueing law, `"cueing"`'s `law`, is each, whatever their labels): the
+/// ratios of their perceived-force RMS and peak errors and of their
+/// false-cue times, and the means over the scenarios.
 pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
     const LAWS: [(&str, &str); 3] = [
         ("optimal washout", "optimal"),
@@ -348,16 +348,18 @@ pub fn cueing_ratios(runs: &[RunReport]) -> Vec<String> {
         ),
         (|c| c.judgement.false_cue_time_s, "false-cue time"),
     ];
+    fn law_of(r: &RunReport) -> Option<&str> {
+        r.summary.cueing.as_ref().map(|c| c.law.as_str())
+    }
     let figure = |scenario: &str, law: &str, key: Figure| {
         runs.iter()
-            .find(|r| r.summary.scenario == scenario && r.summary.controller == law)
+            .find(|r| r.summary.scenario == scenario && law_of(r) == Some(law))
             .and_then(|r| r.summary.cueing.as_ref())
             .map(key)
     };
     let mut scenarios: Vec<&str> = Vec::new();
     for r in runs {
-        if LAWS.iter().any(|(l, _)| r.summary.controller == *l)
-            && r.summary.cueing.is_some()
+        if LAWS.iter().any(|(l, _)| law_of(r) == Some(*l))
             && !scenarios.contains(&r.summary.scenario.as_str())
         {
             scenarios.push(&r.summary.scenario);
