@@ -5,70 +5,27 @@
 //! the key inside the table; the scenario reader adds the file and the table's
 //! place in it.
 
-use std::fmt;
-use std::path::Path;
-
-use hexapod_core::input::InvalidInput;
 use hexapod_core::Model;
 use serde::de::DeserializeOwned;
+use std::fmt;
 
 use crate::controller::Controller;
 
 /// What is wrong with a controller's table. Keys are paths inside the table.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ConfigError {
-    /// A key is unknown, missing or of the wrong type.
-    #[error("key `{key}`: {message}")]
-    Parse {
-        /// The key path inside the table (empty for the table itself).
-        key: String,
-        /// What the reader said.
-        message: String,
-    },
-    /// A value is out of its range or does not fit with another.
-    #[error("key `{key}` = {value}: expected {expected}")]
-    Invalid {
-        /// The key path inside the table.
-        key: String,
-        /// The value found.
-        value: String,
-        /// What it must be.
-        expected: String,
-    },
-}
-
-impl InvalidInput for ConfigError {
-    fn invalid(_path: &Path, key: &str, value: String, expected: &str) -> Self {
-        ConfigError::Invalid {
-            key: key.to_string(),
-            value,
-            expected: expected.to_string(),
-        }
-    }
-
-    fn parse(_path: &Path, key: String, message: String) -> Self {
-        ConfigError::Parse { key, message }
-    }
-}
+pub use hexapod_core::input::TableError as ConfigError;
 
 /// Range checks whose errors are [`ConfigError`]s.
-pub type Checker = hexapod_core::input::Checker<'static, ConfigError>;
+pub type Checker = hexapod_core::input::TableChecker;
 
 /// A checker for a controller's table.
 pub fn checker() -> Checker {
-    Checker::new(Path::new(""))
+    hexapod_core::input::table_checker()
 }
 
 /// Read a controller's table into its raw struct `T`, with the key path of any
 /// error (the struct should `deny_unknown_fields`).
 pub fn read<T: DeserializeOwned>(table: &toml::Table) -> Result<T, ConfigError> {
-    serde_path_to_error::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
-        let key = e.path().to_string();
-        ConfigError::Parse {
-            key: if key == "." { String::new() } else { key },
-            message: e.inner().to_string(),
-        }
-    })
+    hexapod_core::input::read_table(table)
 }
 
 /// A value a controller needs and has no default for.

@@ -145,3 +145,71 @@ impl<'a, E: InvalidInput> Checker<'a, E> {
         Ok(Vector6::from(self.array(key, v)?))
     }
 }
+
+/// What is wrong with a table of settings that a part reads for itself (a
+/// controller's, a cueing law's): keys are paths inside the table; the file's
+/// reader adds the file and the table's place in it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableError {
+    /// A key is unknown, missing or of the wrong type.
+    #[error("key `{key}`: {message}")]
+    Parse {
+        /// The key path inside the table (empty for the table itself).
+        key: String,
+        /// What the reader said.
+        message: String,
+    },
+    /// A value is out of its range or does not fit with another.
+    #[error("key `{key}` = {value}: expected {expected}")]
+    Invalid {
+        /// The key path inside the table.
+        key: String,
+        /// The value found.
+        value: String,
+        /// What it must be.
+        expected: String,
+    },
+}
+
+impl TableError {
+    /// The key path inside the table.
+    pub fn key(&self) -> &str {
+        match self {
+            TableError::Parse { key, .. } | TableError::Invalid { key, .. } => key,
+        }
+    }
+}
+
+impl InvalidInput for TableError {
+    fn invalid(_path: &Path, key: &str, value: String, expected: &str) -> Self {
+        TableError::Invalid {
+            key: key.to_string(),
+            value,
+            expected: expected.to_string(),
+        }
+    }
+
+    fn parse(_path: &Path, key: String, message: String) -> Self {
+        TableError::Parse { key, message }
+    }
+}
+
+/// Range checks whose errors are [`TableError`]s.
+pub type TableChecker = Checker<'static, TableError>;
+
+/// A checker for a table of settings.
+pub fn table_checker() -> TableChecker {
+    Checker::new(Path::new(""))
+}
+
+/// Read a table of settings into its struct `T`, with the key path of any
+/// error (the struct should `deny_unknown_fields`).
+pub fn read_table<T: DeserializeOwned>(table: &toml::Table) -> Result<T, TableError> {
+    serde_path_to_error::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+        let key = e.path().to_string();
+        TableError::Parse {
+            key: if key == "." { String::new() } else { key },
+            message: e.inner().to_string(),
+        }
+    })
+}

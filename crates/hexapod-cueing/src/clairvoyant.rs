@@ -20,7 +20,7 @@ use nalgebra::{SVector, Vector3, Vector6};
 use super::cue::Cue;
 use super::evaluate::{evaluate_law, Case, Evaluation};
 use super::judge::perceive;
-use super::law::CueLaw;
+use super::law::{CueingLaw, LawConfig, LawSetup};
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::programme::{
@@ -370,7 +370,7 @@ impl ClairvoyantPlan {
     }
 }
 
-impl CueLaw for Replay {
+impl CueingLaw for Replay {
     fn cue(&mut self, _force_m_s2: &Vector3<f64>, _rate_rad_s: &Vector3<f64>) -> Cue {
         let a = &self.plan.accelerations;
         let block = (self.step / self.plan.steps_per_block).min(a.len() - 1);
@@ -407,7 +407,51 @@ pub fn evaluate_clairvoyant(
     let changes = plans.iter().map(|p| p.last_change).collect();
     let mut plans = plans.into_iter();
     let eval = evaluate_law(model, rate_hz, cases, || {
-        Box::new(plans.next().expect("a plan per case").replay(h)) as Box<dyn CueLaw>
+        Box::new(plans.next().expect("a plan per case").replay(h)) as Box<dyn CueingLaw>
     });
     Ok((eval, changes))
+}
+
+/// The reference's name in a scenario (`law = "clairvoyant"`).
+pub const LAW: &str = "clairvoyant";
+
+/// The clairvoyant reference's settings: none a scenario sets (the
+/// defaults of [`ClairvoyantParams`]), so its `[cueing]` table holds only
+/// the keys every law shares.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClairvoyantConfig {
+    /// The planner's settings.
+    #[serde(skip, default)]
+    pub params: ClairvoyantParams,
+}
+
+/// The clairvoyant reference's settings from a `[cueing]` table.
+pub fn config(
+    table: &toml::Table,
+    _step_s: f64,
+) -> Result<Box<dyn LawConfig>, hexapod_core::input::TableError> {
+    let c: ClairvoyantConfig = hexapod_core::input::read_table(table)?;
+    Ok(Box::new(c))
+}
+
+impl LawConfig for ClairvoyantConfig {
+    fn law(&self) -> &'static str {
+        LAW
+    }
+    /// The plan of the whole run, from the vehicle's motion at every knot.
+    fn build(&self, setup: &LawSetup) -> Result<Box<dyn CueingLaw>, crate::LawError> {
+        let h = setup.step_s;
+        let vehicle: Vec<VehicleMotion> = (0..=setup.steps)
+            .map(|k| setup.signal.at(k as f64 * h))
+            .collect();
+        let plan = plan(setup.model, &vehicle, h, &setup.head_m, &self.params)?;
+        Ok(Box::new(plan.replay(h)))
+    }
+    fn plans_ahead(&self) -> bool {
+        true
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
 }

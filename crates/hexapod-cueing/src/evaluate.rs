@@ -10,7 +10,7 @@ use hexapod_core::kinematics::inverse_position;
 use hexapod_core::{Model, Pose};
 
 use crate::judge::{delivered, judge, Judgement};
-use crate::law::CueLaw;
+use crate::law::CueingLaw;
 use crate::signal::Signal;
 use crate::washout::{ClassicalWashout, WashoutParams};
 
@@ -55,7 +55,7 @@ pub struct Evaluation {
 pub fn evaluate(model: &Model, params: &WashoutParams, rate_hz: f64, cases: &[Case]) -> Evaluation {
     let h = 1.0 / rate_hz;
     evaluate_law(model, rate_hz, cases, || {
-        Box::new(ClassicalWashout::new(*params, h)) as Box<dyn CueLaw>
+        Box::new(ClassicalWashout::new(*params, h)) as Box<dyn CueingLaw>
     })
 }
 
@@ -66,7 +66,7 @@ pub fn evaluate_law(
     model: &Model,
     rate_hz: f64,
     cases: &[Case],
-    mut make: impl FnMut() -> Box<dyn CueLaw>,
+    mut make: impl FnMut() -> Box<dyn CueingLaw>,
 ) -> Evaluation {
     let h = 1.0 / rate_hz;
     let mut data = model.make_data();
@@ -152,7 +152,7 @@ pub fn evaluate_mpc(
         Box::new(
             crate::mpc::MpcCueing::new(model, p, *fallback, 1.0 / rate_hz)
                 .expect("a valid MPC tuning"),
-        ) as Box<dyn CueLaw>
+        ) as Box<dyn CueingLaw>
     })
 }
 
@@ -184,7 +184,7 @@ pub fn evaluate_optimal(
     let h = 1.0 / rate_hz;
     match crate::optimal::OptimalWashout::new(*params, h) {
         Ok(law) => evaluate_law(model, rate_hz, cases, || {
-            Box::new(law.clone()) as Box<dyn CueLaw>
+            Box::new(law.clone()) as Box<dyn CueingLaw>
         }),
         Err(_) => Evaluation {
             objective: f64::INFINITY,

@@ -6,6 +6,7 @@
 //! (`docs/motion-cueing.md`).
 
 pub mod clairvoyant;
+mod config;
 pub mod cue;
 pub mod evaluate;
 pub mod judge;
@@ -17,6 +18,7 @@ pub mod perception;
 pub mod prediction;
 mod programme;
 pub mod qp;
+pub mod registry;
 pub mod riccati;
 pub mod safety;
 pub mod signal;

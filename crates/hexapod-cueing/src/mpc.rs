@@ -34,11 +34,15 @@
 
 use std::time::Instant;
 
+use hexapod_core::input::{read_table, table_checker, TableError};
 use hexapod_core::{Data, Model};
 use nalgebra::{SVector, Vector3, Vector6};
+use serde::Deserialize;
 
+use super::config::within;
 use super::cue::Cue;
 use super::judge::delivered_at;
+use super::law::{CueingLaw, LawConfig, LawSetup};
 use super::lti::Lti;
 use super::perception::{otolith, FORCE_THRESHOLD_M_S2, G_M_S2, RATE_THRESHOLD_DEG_S};
 use super::prediction::{Prediction, PredictionParams};
@@ -48,6 +52,7 @@ use super::programme::{
 };
 use super::qp::{solver, Qp, QpSolver, QpSolverKind};
 use super::washout::{ClassicalWashout, WashoutParams};
+use super::LawError;
 
 /// The most blocks a horizon may have.
 pub const MAX_BLOCKS: usize = 12;
@@ -75,7 +80,8 @@ const FALSE_ROWS: usize = 23;
 const FALSE_ROW: usize = 27;
 
 /// The MPC's tuning.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MpcParams {
     /// The horizon [s] (at least 2 s).
     pub horizon_s: f64,
@@ -113,9 +119,15 @@ pub struct MpcParams {
     pub false_cue_weight: f64,
     /// How fast the weights fade along the horizon (`exp(−t/τ)`) [s].
     pub horizon_decay_s: f64,
-    /// How the vehicle's force and rate over the horizon are predicted.
+    /// How the vehicle's force and rate over the horizon are predicted
+    /// (its keys sit beside the MPC's own: [`config`] reads them).
+    #[serde(skip)]
     pub prediction: PredictionParams,
-    /// Largest roll and pitch rate of the platform [rad/s].
+    /// Largest roll and pitch rate of the platform [rad/s] (the file gives °/s).
+    #[serde(
+        rename = "tilt_rate_limit_deg_s",
+        deserialize_with = "crate::config::degrees"
+    )]
     pub tilt_rate_limit_rad_s: f64,
     /// How far inside its stroke each actuator is kept [m].
     pub leg_margin_m: f64,
@@ -679,5 +691,162 @@ impl MpcCueing {
             before = v;
         }
         Some((self.plan[0], outcome.iterations))
+    }
+}
+
+/// The law's name in a scenario (`law = "mpc"`).
+pub const LAW: &str = "mpc";
+
+/// The MPC's settings: `[cueing.mpc]` (its own keys and its prediction's)
+/// and `[cueing.washout]`, the fall-back's.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MpcConfig {
+    /// The MPC's tuning.
+    pub mpc: MpcParams,
+    /// The fall-back washout's.
+    pub washout: WashoutParams,
+}
+
+/// The tables the MPC reads.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MpcTables {
+    #[serde(default)]
+    mpc: toml::Table,
+    #[serde(default)]
+    washout: WashoutParams,
+}
+
+/// The MPC's settings from its keys of a `[cueing]` table, for a law
+/// stepped every `step_s` seconds.
+pub fn config(table: &toml::Table, step_s: f64) -> Result<Box<dyn LawConfig>, TableError> {
+    let tables: MpcTables = read_table(table)?;
+    // the prediction's keys (its own struct's) apart from the MPC's
+    let prediction_keys = serde_aux::serde_introspection::serde_introspect::<PredictionParams>();
+    let (prediction, own): (toml::Table, toml::Table) = tables
+        .mpc
+        .into_iter()
+        .partition(|(k, _)| prediction_keys.contains(&k.as_str()));
+    let mut p: MpcParams = read_table(&own).map_err(|e| match e {
+        // the MPC's own keys are listed; the prediction's are keys too
+        TableError::Parse { key, message } if message.starts_with("unknown field") => within(
+            "mpc",
+            TableError::Parse {
+                key,
+                message: format!(
+                    "{}, or the prediction's `{}`",
+                    message.trim(),
+                    prediction_keys.join("`, `")
+                ),
+            },
+        ),
+        e => within("mpc", e),
+    })?;
+    p.prediction = read_table(&prediction).map_err(|e| within("mpc", e))?;
+    p.check(step_s).map_err(|e| within("mpc", e))?;
+    tables.washout.check("washout")?;
+    Ok(Box::new(MpcConfig {
+        mpc: p,
+        washout: tables.washout,
+    }))
+}
+
+impl MpcParams {
+    /// Every value in its range for a law stepped every `step_s` seconds;
+    /// errors name the key inside `[cueing.mpc]`.
+    pub fn check(&self, step_s: f64) -> Result<(), TableError> {
+        let ck = table_checker();
+        if !(2..=MAX_BLOCKS).contains(&self.blocks) {
+            return Err(ck.invalid(
+                "blocks",
+                self.blocks,
+                &format!("a whole number from 2 to {MAX_BLOCKS}"),
+            ));
+        }
+        ck.positive("horizon_s", self.horizon_s)?;
+        if self.horizon_s < 2.0 || self.horizon_s <= self.blocks as f64 * step_s {
+            return Err(ck.invalid(
+                "horizon_s",
+                self.horizon_s,
+                "at least 2 s, and longer than one step per block",
+            ));
+        }
+        let q = &self.prediction;
+        for (name, x) in [
+            ("force_scale", self.force_scale),
+            ("acceleration_weight", self.acceleration_weight),
+            ("horizon_decay_s", self.horizon_decay_s),
+            ("prediction_decay_s", q.decay_s),
+            ("jump_jerk_m_s3", q.jump_jerk_m_s3),
+            ("steady_hold_s", q.steady_hold_s),
+            ("oscillation_fit", q.oscillation_fit),
+            (
+                "tilt_rate_limit_deg_s",
+                self.tilt_rate_limit_rad_s.to_degrees(),
+            ),
+            ("leg_speed_max_m_s", self.leg_speed_max_m_s),
+            ("leg_brake_m_s2", self.leg_brake_m_s2),
+            ("slack_weight", self.slack_weight),
+        ] {
+            ck.positive(name, x)?;
+        }
+        for (name, x) in [
+            ("force_weight", self.force_weight),
+            ("rate_weight", self.rate_weight),
+            ("yaw_rate_weight", self.yaw_rate_weight),
+            ("position_weight", self.position_weight),
+            ("angle_weight", self.angle_weight),
+            ("velocity_weight", self.velocity_weight),
+            ("jerk_weight", self.jerk_weight),
+            ("false_cue_weight", self.false_cue_weight),
+            ("trend_horizon_s", q.trend_horizon_s),
+            ("trend_filter_s", q.trend_filter_s),
+            ("steady_jerk_m_s3", q.steady_jerk_m_s3),
+            ("oscillation_memory_s", q.oscillation_memory_s),
+            ("leg_margin_m", self.leg_margin_m),
+            ("time_budget_s", self.time_budget_s),
+            ("stale_plan_s", self.stale_plan_s),
+        ] {
+            ck.non_negative(name, x)?;
+        }
+        if !(1..=100_000).contains(&self.max_iterations) {
+            return Err(ck.invalid(
+                "max_iterations",
+                self.max_iterations,
+                "a whole number from 1 to 100000",
+            ));
+        }
+        if !self.solver.available() {
+            return Err(ck.invalid(
+                "solver",
+                format!("\"{}\"", self.solver.name()),
+                "a solver in this build (\"osqp\" needs hexapod built with the `osqp` feature)",
+            ));
+        }
+        // named here, by its key, before the MPC would refuse it
+        // (`MpcError::FalseCuesWithOsqp`)
+        if self.solver == QpSolverKind::Osqp && self.false_cue_weight > 0.0 {
+            return Err(ck.invalid(
+                "false_cue_weight",
+                self.false_cue_weight,
+                "0 with \"osqp\" (OSQP does not hold the false-cue price; use \"clarabel\" to price false cues)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl LawConfig for MpcConfig {
+    fn law(&self) -> &'static str {
+        LAW
+    }
+    fn build(&self, setup: &LawSetup) -> Result<Box<dyn CueingLaw>, LawError> {
+        Ok(Box::new(
+            MpcCueing::new(setup.model, self.mpc, self.washout, setup.step_s)?
+                .with_head(setup.head_m),
+        ))
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }

@@ -34,14 +34,21 @@
 
 use nalgebra::{DMatrix, SMatrix, SVector, Vector3};
 
+use hexapod_core::input::{read_table, table_checker, TableError};
+use serde::Deserialize;
+
 use super::cue::Cue;
+use super::law::{CueingLaw, LawConfig, LawSetup};
 use super::lti::companion;
 use super::perception::{canal, otolith, G_M_S2};
 use super::riccati::{lqr, spectral_radius, RiccatiError};
+use super::LawError;
 
 /// The optimal washout's tuning: the scales on the vehicle's motion and
-/// the weights of the cost (one set for every axis).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// the weights of the cost (one set for every axis), as `[cueing.optimal]`
+/// gives them (each key defaults to [`OptimalParams::default`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct OptimalParams {
     /// Factor on the vehicle's specific force (its departure from 1 g) [-].
     pub force_scale: f64,
@@ -63,7 +70,11 @@ pub struct OptimalParams {
     pub angular_rate_weight: f64,
     /// Bandwidth of the noise filter that models the vehicle's motion [rad/s].
     pub input_bandwidth_rad_s: f64,
-    /// The largest tilt rate [rad/s].
+    /// The largest tilt rate [rad/s] (the file gives °/s).
+    #[serde(
+        rename = "tilt_rate_limit_deg_s",
+        deserialize_with = "crate::config::degrees"
+    )]
     pub tilt_rate_limit_rad_s: f64,
 }
 
@@ -435,5 +446,66 @@ impl OptimalWashout {
         self.yaw.advance(&u, &a);
         crate::cue::to_origin(&mut cue, &self.head_m);
         cue
+    }
+}
+
+/// The law's name in a scenario (`law = "optimal washout"`).
+pub const LAW: &str = "optimal washout";
+
+/// The optimal washout's settings: `[cueing.optimal]`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimalConfig {
+    /// The weights; each key defaults to the shipped tuning.
+    #[serde(default)]
+    pub optimal: OptimalParams,
+}
+
+/// The optimal washout's settings from its keys of a `[cueing]` table, for
+/// a law stepped every `step_s` seconds: the regulator is computed now, so
+/// that a tuning without one is an error of the file, not of the run.
+pub fn config(table: &toml::Table, step_s: f64) -> Result<Box<dyn LawConfig>, TableError> {
+    let c: OptimalConfig = read_table(table)?;
+    let p = &c.optimal;
+    let ck = table_checker();
+    for (name, x) in [
+        ("force_scale", p.force_scale),
+        ("rate_scale", p.rate_scale),
+        ("force_weight", p.force_weight),
+        ("rate_weight", p.rate_weight),
+        ("position_weight", p.position_weight),
+        ("velocity_weight", p.velocity_weight),
+        ("angle_weight", p.angle_weight),
+        ("acceleration_weight", p.acceleration_weight),
+        ("angular_rate_weight", p.angular_rate_weight),
+        ("input_bandwidth_rad_s", p.input_bandwidth_rad_s),
+        (
+            "tilt_rate_limit_deg_s",
+            p.tilt_rate_limit_rad_s.to_degrees(),
+        ),
+    ] {
+        ck.positive(&format!("optimal.{name}"), x)?;
+    }
+    OptimalWashout::new(*p, step_s).map_err(|e| {
+        ck.invalid(
+            "optimal",
+            e.to_string(),
+            "weights whose regulator exists and is stable",
+        )
+    })?;
+    Ok(Box::new(c))
+}
+
+impl LawConfig for OptimalConfig {
+    fn law(&self) -> &'static str {
+        LAW
+    }
+    fn build(&self, setup: &LawSetup) -> Result<Box<dyn CueingLaw>, LawError> {
+        Ok(Box::new(
+            OptimalWashout::new(self.optimal, setup.step_s)?.with_head(setup.head_m),
+        ))
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }

@@ -16,11 +16,14 @@
 
 use nalgebra::Vector3;
 
-/// The prediction's tuning.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The prediction's tuning, as `[cueing.mpc]` gives it beside the MPC's own
+/// keys (each defaults to [`PredictionParams::default`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PredictionParams {
     /// Time constant of the predicted departure from rest decaying [s]
     /// (infinite: held).
+    #[serde(rename = "prediction_decay_s")]
     pub decay_s: f64,
     /// How far ahead the trend is extrapolated: the predicted change is
     /// `trend·T·(1 − e^(−t/T))`, at most `trend·T` [s] (0: no trend).

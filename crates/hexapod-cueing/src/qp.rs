@@ -6,8 +6,10 @@
 //! there; OSQP (ADMM with warm starts, C) comes with the `osqp` feature,
 //! since its build needs CMake. `docs/motion-cueing.md` has their times.
 
-/// The solvers hexapod can hand the programme to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The solvers hexapod can hand the programme to, by the name a scenario
+/// gives (`"clarabel"`, `"osqp"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum QpSolverKind {
     /// Clarabel's interior-point method.
     Clarabel,

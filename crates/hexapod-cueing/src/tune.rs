@@ -179,14 +179,14 @@ pub const WASHOUT_KNOBS: [Knob<WashoutParams>; 6] = [
     knob("force_scale", 0.05, 1.0, |p| &mut p.force_scale),
     knob("rate_scale", 0.05, 1.0, |p| &mut p.rate_scale),
     knob("translation_omega_rad_s", 0.2, 20.0, |p| {
-        &mut p.translation[0].omega_rad_s
+        &mut p.translation_omega_rad_s
     }),
     knob("translation_break_rad_s", 0.01, 5.0, |p| {
-        &mut p.translation_break_rad_s[0]
+        &mut p.translation_break_rad_s
     }),
-    knob("tilt_omega_rad_s", 0.2, 20.0, |p| &mut p.tilt.omega_rad_s),
+    knob("tilt_omega_rad_s", 0.2, 20.0, |p| &mut p.tilt_omega_rad_s),
     knob("rotation_omega_rad_s", 0.05, 20.0, |p| {
-        &mut p.rotation[0].omega_rad_s
+        &mut p.rotation_omega_rad_s
     }),
 ];
 
@@ -200,14 +200,7 @@ pub fn search(
     cases: &[Case],
     margin_m: f64,
 ) -> (WashoutParams, Evaluation, Vec<String>) {
-    // the knobs stand for all three axes: spread each one's value
-    let evaluate = |p: &WashoutParams| {
-        let mut p = *p;
-        p.translation = [p.translation[0]; 3];
-        p.translation_break_rad_s = [p.translation_break_rad_s[0]; 3];
-        p.rotation = [p.rotation[0]; 3];
-        evaluate(model, &p, rate_hz, cases)
-    };
+    let evaluate = |p: &WashoutParams| evaluate(model, p, rate_hz, cases);
     let judge = Judge {
         evaluate: &evaluate,
         score: &|e: &Evaluation| e.mean_force_rms_error_m_s2,
@@ -216,16 +209,13 @@ pub fn search(
         outside_price: f64::INFINITY,
     };
     let mut log = Vec::new();
-    let (mut best, eval) = coordinate_search(
+    let (best, eval) = coordinate_search(
         start,
         &WASHOUT_KNOBS,
         &[2.0, 1.4, 1.15, 1.05],
         &judge,
         &mut |line| log.push(line.to_string()),
     );
-    best.translation = [best.translation[0]; 3];
-    best.translation_break_rad_s = [best.translation_break_rad_s[0]; 3];
-    best.rotation = [best.rotation[0]; 3];
     (best, eval, log)
 }
 

@@ -20,9 +20,13 @@
 //! discretized exactly for inputs held over a step (`lti`). Allocates
 //! nothing per step.
 
+use hexapod_core::input::{read_table, table_checker, TableError};
 use nalgebra::{Rotation3, Vector3};
+use serde::Deserialize;
 
 use crate::cue::Cue;
+use crate::law::{CueingLaw, LawConfig, LawSetup};
+use crate::LawError;
 
 use super::lti::{Lti, TransferFunction};
 use super::perception::G_M_S2;
@@ -36,23 +40,87 @@ pub struct SecondOrder {
     pub zeta: f64,
 }
 
-/// The washout's tuning.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The washout's tuning, as `[cueing.washout]` gives it (each key defaults
+/// to [`WashoutParams::default`]); one section for all three axes of each
+/// channel.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct WashoutParams {
     /// Factor on the vehicle's specific force [-].
     pub force_scale: f64,
     /// Factor on the vehicle's angular velocity [-].
     pub rate_scale: f64,
-    /// The translational high-pass's second-order part, per axis x, y, z.
-    pub translation: [SecondOrder; 3],
-    /// The translational high-pass's first-order break ω_b [rad/s], per axis.
-    pub translation_break_rad_s: [f64; 3],
-    /// The tilt coordination's low-pass.
-    pub tilt: SecondOrder,
-    /// The largest tilt rate [rad/s].
+    /// The translational high-pass's second-order natural frequency ωₙ
+    /// [rad/s], every axis.
+    pub translation_omega_rad_s: f64,
+    /// Its damping ζ [-].
+    pub translation_zeta: f64,
+    /// The translational high-pass's first-order break ω_b [rad/s].
+    pub translation_break_rad_s: f64,
+    /// The tilt coordination's low-pass natural frequency [rad/s].
+    pub tilt_omega_rad_s: f64,
+    /// Its damping [-].
+    pub tilt_zeta: f64,
+    /// The largest tilt rate [rad/s] (the file gives °/s).
+    #[serde(
+        rename = "tilt_rate_limit_deg_s",
+        deserialize_with = "crate::config::degrees"
+    )]
     pub tilt_rate_limit_rad_s: f64,
-    /// The rotational high-pass, per axis roll, pitch, yaw.
-    pub rotation: [SecondOrder; 3],
+    /// The rotational high-pass's natural frequency [rad/s], every axis.
+    pub rotation_omega_rad_s: f64,
+    /// Its damping [-].
+    pub rotation_zeta: f64,
+}
+
+impl WashoutParams {
+    /// The translational high-pass's second-order part.
+    pub fn translation(&self) -> SecondOrder {
+        SecondOrder {
+            omega_rad_s: self.translation_omega_rad_s,
+            zeta: self.translation_zeta,
+        }
+    }
+
+    /// The tilt coordination's low-pass.
+    pub fn tilt(&self) -> SecondOrder {
+        SecondOrder {
+            omega_rad_s: self.tilt_omega_rad_s,
+            zeta: self.tilt_zeta,
+        }
+    }
+
+    /// The rotational high-pass.
+    pub fn rotation(&self) -> SecondOrder {
+        SecondOrder {
+            omega_rad_s: self.rotation_omega_rad_s,
+            zeta: self.rotation_zeta,
+        }
+    }
+
+    /// Every value in its range; `key` names the table (`washout`).
+    pub fn check(&self, key: &str) -> Result<(), TableError> {
+        let ck = table_checker();
+        let k = |name: &str| format!("{key}.{name}");
+        for (name, x) in [
+            ("force_scale", self.force_scale),
+            ("rate_scale", self.rate_scale),
+            ("translation_omega_rad_s", self.translation_omega_rad_s),
+            ("translation_zeta", self.translation_zeta),
+            ("translation_break_rad_s", self.translation_break_rad_s),
+            ("tilt_omega_rad_s", self.tilt_omega_rad_s),
+            ("tilt_zeta", self.tilt_zeta),
+            (
+                "tilt_rate_limit_deg_s",
+                self.tilt_rate_limit_rad_s.to_degrees(),
+            ),
+            ("rotation_omega_rad_s", self.rotation_omega_rad_s),
+            ("rotation_zeta", self.rotation_zeta),
+        ] {
+            ck.positive(&k(name), x)?;
+        }
+        Ok(())
+    }
 }
 
 /// A classical washout's textbook starting point (scales 0.5, translational
@@ -62,20 +130,14 @@ pub struct WashoutParams {
 pub const TEXTBOOK: WashoutParams = WashoutParams {
     force_scale: 0.5,
     rate_scale: 0.5,
-    translation: [SecondOrder {
-        omega_rad_s: 2.5,
-        zeta: 1.0,
-    }; 3],
-    translation_break_rad_s: [0.2; 3],
-    tilt: SecondOrder {
-        omega_rad_s: 2.0,
-        zeta: 1.0,
-    },
+    translation_omega_rad_s: 2.5,
+    translation_zeta: 1.0,
+    translation_break_rad_s: 0.2,
+    tilt_omega_rad_s: 2.0,
+    tilt_zeta: 1.0,
     tilt_rate_limit_rad_s: 3.0 * std::f64::consts::PI / 180.0,
-    rotation: [SecondOrder {
-        omega_rad_s: 1.0,
-        zeta: 1.0,
-    }; 3],
+    rotation_omega_rad_s: 1.0,
+    rotation_zeta: 1.0,
 };
 
 impl Default for WashoutParams {
@@ -86,20 +148,14 @@ impl Default for WashoutParams {
         Self {
             force_scale: 0.913,
             rate_scale: 0.05,
-            translation: [SecondOrder {
-                omega_rad_s: 20.0,
-                zeta: 1.0,
-            }; 3],
-            translation_break_rad_s: [0.01; 3],
-            tilt: SecondOrder {
-                omega_rad_s: 20.0,
-                zeta: 1.0,
-            },
+            translation_omega_rad_s: 20.0,
+            translation_zeta: 1.0,
+            translation_break_rad_s: 0.01,
+            tilt_omega_rad_s: 20.0,
+            tilt_zeta: 1.0,
             tilt_rate_limit_rad_s: 3f64.to_radians(),
-            rotation: [SecondOrder {
-                omega_rad_s: 20.0,
-                zeta: 1.0,
-            }; 3],
+            rotation_omega_rad_s: 20.0,
+            rotation_zeta: 1.0,
         }
     }
 }
@@ -149,14 +205,14 @@ impl ClassicalWashout {
     /// The washout with `params`, stepped every `h_s` seconds, at rest.
     pub fn new(params: WashoutParams, h_s: f64) -> Self {
         Self {
-            translation: std::array::from_fn(|k| {
+            translation: std::array::from_fn(|_| {
                 Lti::new(
-                    &high_pass_position(params.translation[k], params.translation_break_rad_s[k]),
+                    &high_pass_position(params.translation(), params.translation_break_rad_s),
                     h_s,
                 )
             }),
-            tilt_filters: std::array::from_fn(|_| Lti::new(&low_pass(params.tilt), h_s)),
-            rotation: std::array::from_fn(|k| Lti::new(&high_pass_angle(params.rotation[k]), h_s)),
+            tilt_filters: std::array::from_fn(|_| Lti::new(&low_pass(params.tilt()), h_s)),
+            rotation: std::array::from_fn(|_| Lti::new(&high_pass_angle(params.rotation()), h_s)),
             params,
             h_s,
             tilt_rad: [0.0; 2],
@@ -230,5 +286,38 @@ impl ClassicalWashout {
         crate::cue::to_origin(&mut cue, &self.head_m);
         self.last = cue;
         cue
+    }
+}
+
+/// The law's name in a scenario (`law = "classical washout"`).
+pub const LAW: &str = "classical washout";
+
+/// The classical washout's settings: `[cueing.washout]`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClassicalConfig {
+    /// The tuning; each key defaults to the shipped one.
+    #[serde(default)]
+    pub washout: WashoutParams,
+}
+
+/// The classical washout's settings from its keys of a `[cueing]` table.
+pub fn config(table: &toml::Table, _step_s: f64) -> Result<Box<dyn LawConfig>, TableError> {
+    let c: ClassicalConfig = read_table(table)?;
+    c.washout.check("washout")?;
+    Ok(Box::new(c))
+}
+
+impl LawConfig for ClassicalConfig {
+    fn law(&self) -> &'static str {
+        LAW
+    }
+    fn build(&self, setup: &LawSetup) -> Result<Box<dyn CueingLaw>, LawError> {
+        Ok(Box::new(
+            ClassicalWashout::new(self.washout, setup.step_s).with_head(setup.head_m),
+        ))
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }

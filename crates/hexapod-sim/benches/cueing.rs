@@ -7,7 +7,7 @@
 #![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hexapod_cueing::law::CueLaw;
+use hexapod_cueing::law::CueingLaw;
 use hexapod_cueing::mpc::{MpcCueing, MpcParams};
 use hexapod_cueing::optimal::{OptimalParams, OptimalWashout};
 use hexapod_cueing::washout::{ClassicalWashout, WashoutParams};
@@ -17,7 +17,7 @@ use std::hint::black_box;
 const H_S: f64 = 0.01;
 
 /// A law made fresh for each run.
-type Make<'a> = &'a dyn Fn() -> Box<dyn CueLaw>;
+type Make<'a> = &'a dyn Fn() -> Box<dyn CueingLaw>;
 
 fn bench(c: &mut Criterion) {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");

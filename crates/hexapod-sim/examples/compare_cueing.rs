@@ -12,7 +12,7 @@
 
 use hexapod_cueing::cue::Cue;
 use hexapod_cueing::evaluate::{evaluate, evaluate_law};
-use hexapod_cueing::law::CueLaw;
+use hexapod_cueing::law::CueingLaw;
 use hexapod_cueing::mpc::{MpcCueing, MpcParams};
 use hexapod_cueing::qp::QpSolverKind;
 use hexapod_cueing::tune::{Targets, SEARCH_ROOM};
@@ -35,7 +35,7 @@ struct Outages {
     times: std::rc::Rc<std::cell::RefCell<Vec<(f64, f64)>>>,
 }
 
-impl CueLaw for Outages {
+impl CueingLaw for Outages {
     fn cue(&mut self, force: &Vector3<f64>, rate: &Vector3<f64>) -> Cue {
         self.state = self
             .state
@@ -126,7 +126,7 @@ fn main() {
             left: 0,
             iterations: iterations.clone(),
             times: times.clone(),
-        }) as Box<dyn CueLaw>
+        }) as Box<dyn CueingLaw>
     });
     let mut ratios = Vec::new();
     let mut peaks = Vec::new();

@@ -175,7 +175,13 @@ fn a_cueing_scenario_is_judged_from_the_plants_motion() {
     let f = common::cueing(&run);
     // the law's cue judged without the platform
     let h = 1.0 / c.rate_hz;
-    let mut law = ClassicalWashout::new(c.washout, h);
+    let tuning = c
+        .config
+        .as_any()
+        .downcast_ref::<hexapod_cueing::washout::ClassicalConfig>()
+        .expect("the classical washout's settings")
+        .washout;
+    let mut law = ClassicalWashout::new(tuning, h);
     let (mut vehicle, mut platform) = (Vec::new(), Vec::new());
     for k in 0..(12.0 / h) as usize {
         let m = c.signal.at(k as f64 * h);
@@ -428,7 +434,12 @@ fn a_bad_second_cueing_table_is_named() {
     );
     let s = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .expect("the prediction's and the fall-back's keys are read");
-    let mpc = s.cueings[1].mpc.expect("the MPC's tuning");
+    let mpc = s.cueings[1]
+        .config
+        .as_any()
+        .downcast_ref::<hexapod_cueing::mpc::MpcConfig>()
+        .expect("the MPC's tuning")
+        .mpc;
     assert_eq!(
         (
             mpc.prediction.trend_horizon_s,
@@ -443,7 +454,16 @@ fn a_bad_second_cueing_table_is_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("cueing[1].head_m") && e.contains("3 m"), "{e}");
+    // a law's table under another law is no key of that law's
     let text = TWO_LAWS.replace("law = \"mpc\"", "law = \"classical washout\"");
+    let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("cueing[1].mpc") && e.contains("unknown field"),
+        "{e}"
+    );
+    let text = text.replace("[cueing.mpc]\ntime_budget_s = 10.0\n", "");
     let e = hexapod_sim::Scenario::from_toml_str(&text, common::scenario_path("inline-test.toml"))
         .unwrap_err()
         .to_string();

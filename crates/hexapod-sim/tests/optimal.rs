@@ -302,7 +302,13 @@ fn the_optimal_washout_runs_in_a_scenario_and_its_keys_are_checked() {
     assert_eq!(labels, ["classical washout", "optimal washout", "mpc"]);
     let run = s.for_run(&s.controllers[1]).unwrap();
     let spec = run.cueing.as_ref().unwrap();
-    assert_eq!(spec.optimal.unwrap().position_weight, 900.0);
+    let tuning = spec
+        .config
+        .as_any()
+        .downcast_ref::<hexapod_cueing::optimal::OptimalConfig>()
+        .expect("the optimal washout's settings")
+        .optimal;
+    assert_eq!(tuning.position_weight, 900.0);
     let runs = common::run_all(&s);
     let o = common::find(&runs, "optimal washout");
     assert!(o.summary.stopped.is_none());

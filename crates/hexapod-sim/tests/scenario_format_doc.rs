@@ -1,5 +1,5 @@
 //! `docs/scenario-format.md` against the scenario file's raw structs
-//! (`scenario/file.rs`): every key a struct reads is named in its section of
+//! (`scenario/file.rs`, and each cueing law's settings): every key a struct reads is named in its section of
 //! the page, and every key a section's tables list is read by one of the
 //! section's structs. The keys come from serde's own derive, so a field added
 //! or renamed without its row fails here.
@@ -7,6 +7,7 @@
 use std::collections::BTreeSet;
 use std::fmt;
 
+use hexapod_cueing::{clairvoyant, mpc, optimal, prediction, washout};
 use hexapod_sim::scenario::file::*;
 use serde::de::{self, DeserializeOwned, Visitor};
 
@@ -160,9 +161,14 @@ fn every_scenario_key_is_documented_and_every_documented_key_exists() {
             [
                 fields::<CueingFile>(),
                 fields::<CueSignalFile>(),
-                fields::<WashoutFile>(),
-                fields::<OptimalFile>(),
-                fields::<MpcFile>(),
+                // each law's own keys, read by the law
+                fields::<washout::ClassicalConfig>(),
+                fields::<washout::WashoutParams>(),
+                fields::<optimal::OptimalConfig>(),
+                fields::<optimal::OptimalParams>(),
+                fields::<mpc::MpcParams>(),
+                fields::<prediction::PredictionParams>(),
+                fields::<clairvoyant::ClairvoyantConfig>(),
             ]
             .concat(),
         ),

@@ -11,12 +11,8 @@
 use std::time::Instant;
 
 use hexapod_core::{Data, Model};
-use hexapod_cueing::clairvoyant::{self, ClairvoyantParams};
-use hexapod_cueing::law::CueLaw;
-use hexapod_cueing::mpc::MpcCueing;
-use hexapod_cueing::optimal::OptimalWashout;
+use hexapod_cueing::law::{CueingLaw, LawSetup};
 use hexapod_cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
-use hexapod_cueing::washout::ClassicalWashout;
 use hexapod_cueing::LawError;
 use nalgebra::{Vector3, Vector6};
 
@@ -63,36 +59,28 @@ impl CueingLog {
 }
 
 /// The law of `spec` made for `model`'s legs at the law's rate, not yet
-/// stepped; the clairvoyant reference plans the whole `duration_s` here
-/// (it knows the vehicle's motion), and says how long that took [s].
+/// stepped; a law that plans ahead (the clairvoyant reference) plans the
+/// whole `duration_s` here, and the time it took is returned beside [s].
 pub fn build_law(
     spec: &CueingSpec,
     model: &Model,
     duration_s: f64,
-) -> Result<(Box<dyn CueLaw>, f64), LawError> {
-    let h = 1.0 / spec.rate_hz;
-    Ok(match (spec.mpc, spec.optimal) {
-        (Some(p), _) => (
-            Box::new(MpcCueing::new(model, p, spec.washout, h)?.with_head(spec.head_m)),
-            0.0,
-        ),
-        (None, Some(p)) => (
-            Box::new(OptimalWashout::new(p, h)?.with_head(spec.head_m)),
-            0.0,
-        ),
-        (None, None) if spec.law == "clairvoyant" => {
-            let clock = Instant::now();
-            let steps = law_steps(spec, duration_s);
-            let vehicle: Vec<_> = (0..=steps).map(|k| spec.signal.at(k as f64 * h)).collect();
-            let params = ClairvoyantParams::default();
-            let plan = clairvoyant::plan(model, &vehicle, h, &spec.head_m, &params)?;
-            (Box::new(plan.replay(h)), clock.elapsed().as_secs_f64())
-        }
-        (None, None) => (
-            Box::new(ClassicalWashout::new(spec.washout, h).with_head(spec.head_m)),
-            0.0,
-        ),
-    })
+) -> Result<(Box<dyn CueingLaw>, f64), LawError> {
+    let setup = LawSetup {
+        model,
+        step_s: 1.0 / spec.rate_hz,
+        head_m: spec.head_m,
+        signal: &spec.signal,
+        steps: law_steps(spec, duration_s),
+    };
+    let clock = Instant::now();
+    let law = spec.config.build(&setup)?;
+    let planned_s = if spec.config.plans_ahead() {
+        clock.elapsed().as_secs_f64()
+    } else {
+        0.0
+    };
+    Ok((law, planned_s))
 }
 
 /// The law's steps over `duration_s` [s]: knots `0..=steps`.
@@ -104,7 +92,7 @@ fn law_steps(spec: &CueingSpec, duration_s: f64) -> usize {
 pub struct CueingSource<'a> {
     spec: &'a CueingSpec,
     model: &'a Model,
-    law: Box<dyn CueLaw>,
+    law: Box<dyn CueingLaw>,
     guard: SafetyLayer,
     data: Data,
     steps: usize,

@@ -7,32 +7,53 @@ use std::path::Path;
 use super::error::Ck;
 use super::file::CueingFile;
 use super::ScenarioError;
+use std::sync::Arc;
+
+use hexapod_core::input::TableError;
 use hexapod_cueing::evaluate::Case;
-use hexapod_cueing::mpc::{MpcParams, MAX_BLOCKS};
-use hexapod_cueing::optimal::{OptimalParams, OptimalWashout};
-use hexapod_cueing::qp::QpSolverKind;
+use hexapod_cueing::law::LawConfig;
+use hexapod_cueing::registry;
 use hexapod_cueing::signal::Signal;
-use hexapod_cueing::washout::{SecondOrder, WashoutParams};
 
-/// The laws there are, by the name a scenario gives (`"clairvoyant"` the
-/// reference that knows the vehicle's whole motion, planned before the run).
-pub const LAWS: [&str; 4] = ["classical washout", "optimal washout", "mpc", "clairvoyant"];
+/// A `[cueing]` table: the keys every law shares, and the law's own.
+pub(crate) struct CueingTable {
+    /// The key its errors name: `cueing`, or `cueing[k]` in a list.
+    pub key: String,
+    /// The keys every law shares.
+    pub shared: CueingFile,
+    /// The rest, the law's own.
+    pub tuning: toml::Table,
+}
 
-/// The `[cueing]` tables of a scenario, each with the key its errors name
-/// (`cueing`, or `cueing[k]` in a list).
-pub(crate) fn tables(
-    ck: &Ck,
-    value: &toml::Value,
-) -> Result<Vec<(String, CueingFile)>, ScenarioError> {
-    let read = |key: String, v: &toml::Value| -> Result<(String, CueingFile), ScenarioError> {
-        let c: CueingFile = v.clone().try_into().map_err(|e: toml::de::Error| {
+/// The `[cueing]` tables of a scenario.
+pub(crate) fn tables(ck: &Ck, value: &toml::Value) -> Result<Vec<CueingTable>, ScenarioError> {
+    let read = |key: String, v: &toml::Value| -> Result<CueingTable, ScenarioError> {
+        let shared: CueingFile = serde_path_to_error::deserialize(v.clone()).map_err(|e| {
+            let inner = e.path().to_string();
             ck.invalid(
-                &key,
-                e.message().trim(),
+                &if inner == "." {
+                    key.clone()
+                } else {
+                    format!("{key}.{inner}")
+                },
+                e.inner().message().trim(),
                 "a cueing table (`docs/scenario-format.md`)",
             )
         })?;
-        Ok((key, c))
+        let shared_keys = serde_aux::serde_introspection::serde_introspect::<CueingFile>();
+        let tuning = match v {
+            toml::Value::Table(t) => t
+                .iter()
+                .filter(|(k, _)| !shared_keys.contains(&k.as_str()))
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect(),
+            _ => toml::Table::new(),
+        };
+        Ok(CueingTable {
+            key,
+            shared,
+            tuning,
+        })
     };
     match value {
         toml::Value::Table(_) => Ok(vec![read("cueing".into(), value)?]),
@@ -49,33 +70,38 @@ pub(crate) fn tables(
     }
 }
 
-/// The law `c` describes, checked, not yet run; `key` names its table.
+/// The law `c` describes, checked, not yet run; `key` names its table. The
+/// keys every law shares are read here; the law reads its own
+/// (`hexapod_cueing::registry`).
 pub(crate) fn plan(
     ck: &Ck,
-    key: &str,
-    c: &CueingFile,
+    table: &CueingTable,
     scenario_path: &Path,
 ) -> Result<CueingSpec, ScenarioError> {
-    if !LAWS.contains(&c.law.as_str()) {
-        return Err(ck.invalid(
-            &format!("{key}.law"),
-            format!("\"{}\"", c.law),
-            &format!("one of {}", LAWS.map(|l| format!("\"{l}\"")).join(", ")),
-        ));
-    }
+    let (key, c) = (table.key.as_str(), &table.shared);
     let rate_hz = ck.positive(&format!("{key}.rate_hz"), c.rate_hz.unwrap_or(100.0))?;
+    let config = registry::configure(&c.law, &table.tuning, 1.0 / rate_hz).map_err(|e| {
+        let at = |inner: &str| {
+            if inner.is_empty() {
+                key.to_string()
+            } else {
+                format!("{key}.{inner}")
+            }
+        };
+        match e {
+            TableError::Parse { key, message } => ScenarioError::Parse {
+                path: ck.path().to_path_buf(),
+                key: at(&key),
+                message: message.trim().to_string(),
+            },
+            TableError::Invalid {
+                key,
+                value,
+                expected,
+            } => ck.invalid(&at(&key), value, &expected),
+        }
+    })?;
     let signal = signal(ck, key, c, scenario_path)?;
-    let washout = washout(ck, key, c)?;
-    let mpc = if c.law == "mpc" {
-        Some(mpc(ck, key, c, rate_hz)?)
-    } else {
-        None
-    };
-    let optimal = if c.law == "optimal washout" {
-        Some(optimal(ck, key, c, rate_hz)?)
-    } else {
-        None
-    };
     let head_m = match c.head_m {
         Some(h) => {
             let v = ck.vector3(&format!("{key}.head_m"), h)?;
@@ -93,177 +119,11 @@ pub(crate) fn plan(
     Ok(CueingSpec {
         label: c.label.clone().unwrap_or_else(|| c.law.clone()),
         head_m,
-        law: c.law.clone(),
+        law: config.law(),
         rate_hz,
         signal,
-        washout,
-        mpc,
-        optimal,
+        config,
     })
-}
-
-fn mpc(ck: &Ck, key: &str, c: &CueingFile, rate_hz: f64) -> Result<MpcParams, ScenarioError> {
-    let f = &c.mpc;
-    let mut p = MpcParams::default();
-    let k = |name: &str| format!("{key}.mpc.{name}");
-    let pos = |name: &str, v: Option<f64>, default: f64| match v {
-        Some(v) => ck.positive(&k(name), v),
-        None => Ok(default),
-    };
-    let non_neg = |name: &str, v: Option<f64>, default: f64| match v {
-        Some(v) => ck.non_negative(&k(name), v),
-        None => Ok(default),
-    };
-    p.horizon_s = pos("horizon_s", f.horizon_s, p.horizon_s)?;
-    if let Some(b) = f.blocks {
-        if !(2..=MAX_BLOCKS as i64).contains(&b) {
-            return Err(ck.invalid(
-                &k("blocks"),
-                b,
-                &format!("a whole number from 2 to {MAX_BLOCKS}"),
-            ));
-        }
-        p.blocks = b as usize;
-    }
-    if p.horizon_s < 2.0 || p.horizon_s <= p.blocks as f64 / rate_hz {
-        return Err(ck.invalid(
-            &k("horizon_s"),
-            p.horizon_s,
-            "at least 2 s, and longer than one step per block",
-        ));
-    }
-    p.force_scale = pos("force_scale", f.force_scale, p.force_scale)?;
-    p.force_weight = non_neg("force_weight", f.force_weight, p.force_weight)?;
-    p.rate_weight = non_neg("rate_weight", f.rate_weight, p.rate_weight)?;
-    p.yaw_rate_weight = non_neg("yaw_rate_weight", f.yaw_rate_weight, p.yaw_rate_weight)?;
-    p.position_weight = non_neg("position_weight", f.position_weight, p.position_weight)?;
-    p.angle_weight = non_neg("angle_weight", f.angle_weight, p.angle_weight)?;
-    p.velocity_weight = non_neg("velocity_weight", f.velocity_weight, p.velocity_weight)?;
-    p.acceleration_weight = pos(
-        "acceleration_weight",
-        f.acceleration_weight,
-        p.acceleration_weight,
-    )?;
-    p.jerk_weight = non_neg("jerk_weight", f.jerk_weight, p.jerk_weight)?;
-    p.false_cue_weight = non_neg("false_cue_weight", f.false_cue_weight, p.false_cue_weight)?;
-    p.horizon_decay_s = pos("horizon_decay_s", f.horizon_decay_s, p.horizon_decay_s)?;
-    let q = &mut p.prediction;
-    q.decay_s = pos("prediction_decay_s", f.prediction_decay_s, q.decay_s)?;
-    q.trend_horizon_s = non_neg("trend_horizon_s", f.trend_horizon_s, q.trend_horizon_s)?;
-    q.trend_filter_s = non_neg("trend_filter_s", f.trend_filter_s, q.trend_filter_s)?;
-    q.jump_jerk_m_s3 = pos("jump_jerk_m_s3", f.jump_jerk_m_s3, q.jump_jerk_m_s3)?;
-    q.steady_jerk_m_s3 = non_neg("steady_jerk_m_s3", f.steady_jerk_m_s3, q.steady_jerk_m_s3)?;
-    q.steady_hold_s = pos("steady_hold_s", f.steady_hold_s, q.steady_hold_s)?;
-    q.oscillation_memory_s = non_neg(
-        "oscillation_memory_s",
-        f.oscillation_memory_s,
-        q.oscillation_memory_s,
-    )?;
-    q.oscillation_fit = pos("oscillation_fit", f.oscillation_fit, q.oscillation_fit)?;
-    p.tilt_rate_limit_rad_s = pos(
-        "tilt_rate_limit_deg_s",
-        f.tilt_rate_limit_deg_s,
-        p.tilt_rate_limit_rad_s.to_degrees(),
-    )?
-    .to_radians();
-    p.leg_margin_m = non_neg("leg_margin_m", f.leg_margin_m, p.leg_margin_m)?;
-    p.leg_speed_max_m_s = pos(
-        "leg_speed_max_m_s",
-        f.leg_speed_max_m_s,
-        p.leg_speed_max_m_s,
-    )?;
-    p.leg_brake_m_s2 = pos("leg_brake_m_s2", f.leg_brake_m_s2, p.leg_brake_m_s2)?;
-    p.slack_weight = pos("slack_weight", f.slack_weight, p.slack_weight)?;
-    if let Some(n) = f.max_iterations {
-        if !(1..=100_000).contains(&n) {
-            return Err(ck.invalid(&k("max_iterations"), n, "a whole number from 1 to 100000"));
-        }
-        p.max_iterations = n as u32;
-    }
-    p.time_budget_s = non_neg("time_budget_s", f.time_budget_s, p.time_budget_s)?;
-    p.stale_plan_s = non_neg("stale_plan_s", f.stale_plan_s, p.stale_plan_s)?;
-    if let Some(name) = &f.solver {
-        p.solver = match name.as_str() {
-            "clarabel" => QpSolverKind::Clarabel,
-            "osqp" => QpSolverKind::Osqp,
-            other => {
-                return Err(ck.invalid(
-                    &k("solver"),
-                    format!("\"{other}\""),
-                    "\"clarabel\" or \"osqp\"",
-                ))
-            }
-        };
-        if !p.solver.available() {
-            return Err(ck.invalid(
-                &k("solver"),
-                format!("\"{name}\""),
-                "a solver in this build (\"osqp\" needs hexapod built with the `osqp` feature)",
-            ));
-        }
-    }
-    // named here, by its key, before the MPC would refuse it
-    // (`MpcError::FalseCuesWithOsqp`)
-    if p.solver == QpSolverKind::Osqp && p.false_cue_weight > 0.0 {
-        return Err(ck.invalid(
-            &k("false_cue_weight"),
-            p.false_cue_weight,
-            "0 with \"osqp\" (OSQP does not hold the false-cue price; use \"clarabel\" to price false cues)",
-        ));
-    }
-    Ok(p)
-}
-
-fn optimal(
-    ck: &Ck,
-    key: &str,
-    c: &CueingFile,
-    rate_hz: f64,
-) -> Result<OptimalParams, ScenarioError> {
-    let f = &c.optimal;
-    let mut p = OptimalParams::default();
-    let pos = |name: &str, v: Option<f64>, default: f64| match v {
-        Some(v) => ck.positive(&format!("{key}.optimal.{name}"), v),
-        None => Ok(default),
-    };
-    p.force_scale = pos("force_scale", f.force_scale, p.force_scale)?;
-    p.rate_scale = pos("rate_scale", f.rate_scale, p.rate_scale)?;
-    p.force_weight = pos("force_weight", f.force_weight, p.force_weight)?;
-    p.rate_weight = pos("rate_weight", f.rate_weight, p.rate_weight)?;
-    p.position_weight = pos("position_weight", f.position_weight, p.position_weight)?;
-    p.velocity_weight = pos("velocity_weight", f.velocity_weight, p.velocity_weight)?;
-    p.angle_weight = pos("angle_weight", f.angle_weight, p.angle_weight)?;
-    p.acceleration_weight = pos(
-        "acceleration_weight",
-        f.acceleration_weight,
-        p.acceleration_weight,
-    )?;
-    p.angular_rate_weight = pos(
-        "angular_rate_weight",
-        f.angular_rate_weight,
-        p.angular_rate_weight,
-    )?;
-    p.input_bandwidth_rad_s = pos(
-        "input_bandwidth_rad_s",
-        f.input_bandwidth_rad_s,
-        p.input_bandwidth_rad_s,
-    )?;
-    p.tilt_rate_limit_rad_s = pos(
-        "tilt_rate_limit_deg_s",
-        f.tilt_rate_limit_deg_s,
-        p.tilt_rate_limit_rad_s.to_degrees(),
-    )?
-    .to_radians();
-    // the filters are computed now, so that a tuning without them is an
-    // error of the file rather than of the run
-    OptimalWashout::new(p, 1.0 / rate_hz).map_err(|e| {
-        ck.invalid(
-            &format!("{key}.optimal"),
-            e.to_string(),
-            "weights whose regulator exists and is stable",
-        )
-    })?;
-    Ok(p)
 }
 
 fn signal(
@@ -363,73 +223,24 @@ fn signal(
     })
 }
 
-fn washout(ck: &Ck, key: &str, c: &CueingFile) -> Result<WashoutParams, ScenarioError> {
-    let w = &c.washout;
-    let mut p = WashoutParams::default();
-    let pos = |name: &str, v: Option<f64>, default: f64| -> Result<f64, ScenarioError> {
-        match v {
-            Some(v) => ck.positive(&format!("{key}.washout.{name}"), v),
-            None => Ok(default),
-        }
-    };
-    p.force_scale = pos("force_scale", w.force_scale, p.force_scale)?;
-    p.rate_scale = pos("rate_scale", w.rate_scale, p.rate_scale)?;
-    // a second-order section: `<name>_omega_rad_s` and `<name>_zeta`
-    let section = |name: &str, omega: Option<f64>, zeta: Option<f64>, d: SecondOrder| {
-        Ok::<_, ScenarioError>(SecondOrder {
-            omega_rad_s: pos(&format!("{name}_omega_rad_s"), omega, d.omega_rad_s)?,
-            zeta: pos(&format!("{name}_zeta"), zeta, d.zeta)?,
-        })
-    };
-    p.translation = [section(
-        "translation",
-        w.translation_omega_rad_s,
-        w.translation_zeta,
-        p.translation[0],
-    )?; 3];
-    p.translation_break_rad_s = [pos(
-        "translation_break_rad_s",
-        w.translation_break_rad_s,
-        p.translation_break_rad_s[0],
-    )?; 3];
-    p.tilt = section("tilt", w.tilt_omega_rad_s, w.tilt_zeta, p.tilt)?;
-    p.tilt_rate_limit_rad_s = pos(
-        "tilt_rate_limit_deg_s",
-        w.tilt_rate_limit_deg_s,
-        p.tilt_rate_limit_rad_s.to_degrees(),
-    )?
-    .to_radians();
-    p.rotation = [section(
-        "rotation",
-        w.rotation_omega_rad_s,
-        w.rotation_zeta,
-        p.rotation[0],
-    )?; 3];
-    Ok(p)
-}
-
 /// A scenario's cueing: the vehicle's motion and the law, checked; the
 /// law runs in the loop (`reference::CueingSource`), what it did is the
 /// run's (`Outcome::cueing`).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct CueingSpec {
     /// The run's name (the `label` key, else the law's).
     pub label: String,
     /// The law's name, as the scenario gives it (`"classical washout"`,
-    /// `"optimal washout"`, `"mpc"`, `"clairvoyant"`).
-    pub law: String,
+    /// `"optimal washout"`, `"mpc"`, `"clairvoyant"`: `hexapod_cueing::registry`).
+    pub law: &'static str,
     /// Its rate [Hz].
     pub rate_hz: f64,
     /// The vehicle's motion at the head.
     pub signal: Signal,
     /// The pilot's head in {P} [m] (where the motion is felt).
     pub head_m: nalgebra::Vector3<f64>,
-    /// The washout's tuning (the MPC's fall-back too).
-    pub washout: WashoutParams,
-    /// The MPC's tuning, for the law `"mpc"`.
-    pub mpc: Option<MpcParams>,
-    /// The optimal washout's tuning, for the law `"optimal washout"`.
-    pub optimal: Option<OptimalParams>,
+    /// The law's settings, which build it for a run.
+    pub config: Arc<dyn LawConfig>,
 }
 
 /// Every `cueing-*.toml` of folder `dir`, read, in the order of their names.

@@ -135,11 +135,13 @@ pub struct RatesFile {
 }
 
 /// `[cueing]`: the vehicle's motion at the pilot's head and the law that
-/// turns it into the platform's reference (`docs/motion-cueing.md`).
+/// turns it into the platform's reference (`docs/motion-cueing.md`): the
+/// keys every law shares; the rest of the table is the law's own, read by
+/// the law (`hexapod_cueing::registry`).
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct CueingFile {
-    /// The law: `"classical washout"`, `"optimal washout"` or `"mpc"`.
+    /// The law: `"classical washout"`, `"optimal washout"`, `"mpc"` or
+    /// `"clairvoyant"`.
     pub law: String,
     /// The run's name when a scenario lists several laws; default the law.
     pub label: Option<String>,
@@ -149,111 +151,6 @@ pub struct CueingFile {
     pub rate_hz: Option<f64>,
     /// The vehicle's motion.
     pub signal: CueSignalFile,
-    /// The classical washout's tuning (the MPC's fall-back too); each key
-    /// defaults to the law's.
-    #[serde(default)]
-    pub washout: WashoutFile,
-    /// The MPC's tuning; each key defaults to the law's.
-    #[serde(default)]
-    pub mpc: MpcFile,
-    /// The optimal washout's tuning; each key defaults to the law's.
-    #[serde(default)]
-    pub optimal: OptimalFile,
-}
-
-/// `[cueing.optimal]` (`docs/motion-cueing.md`): the weights of the
-/// optimal washout's cost.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OptimalFile {
-    /// Factor on the specific force's departure from 1 g [-].
-    pub force_scale: Option<f64>,
-    /// Factor on the angular velocity [-].
-    pub rate_scale: Option<f64>,
-    /// Weight of the perceived specific-force error [1/(m/s²)²].
-    pub force_weight: Option<f64>,
-    /// Weight of the perceived angular-velocity error [1/(rad/s)²].
-    pub rate_weight: Option<f64>,
-    /// Weight of the displacement [1/m²].
-    pub position_weight: Option<f64>,
-    /// Weight of the velocity [1/(m/s)²].
-    pub velocity_weight: Option<f64>,
-    /// Weight of the attitude [1/rad²].
-    pub angle_weight: Option<f64>,
-    /// Weight of the acceleration [1/(m/s²)²].
-    pub acceleration_weight: Option<f64>,
-    /// Weight of the angular velocity [1/(rad/s)²].
-    pub angular_rate_weight: Option<f64>,
-    /// Bandwidth of the vehicle-motion model [rad/s].
-    pub input_bandwidth_rad_s: Option<f64>,
-    /// Largest tilt rate [deg/s]; default 3.
-    pub tilt_rate_limit_deg_s: Option<f64>,
-}
-
-/// `[cueing.mpc]` (`docs/motion-cueing.md`).
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MpcFile {
-    /// Horizon [s], at least 2.
-    pub horizon_s: Option<f64>,
-    /// Blocks over the horizon, 2 to 12.
-    pub blocks: Option<i64>,
-    /// Factor on the specific force's departure from 1 g [-].
-    pub force_scale: Option<f64>,
-    /// Weight of the perceived-force error.
-    pub force_weight: Option<f64>,
-    /// Weight of the perceived roll- and pitch-rate error.
-    pub rate_weight: Option<f64>,
-    /// Weight of the perceived yaw-rate error.
-    pub yaw_rate_weight: Option<f64>,
-    /// Weight of the displacement [1/m²].
-    pub position_weight: Option<f64>,
-    /// Weight of the attitude [1/rad²].
-    pub angle_weight: Option<f64>,
-    /// Weight of the velocity.
-    pub velocity_weight: Option<f64>,
-    /// Weight of the acceleration.
-    pub acceleration_weight: Option<f64>,
-    /// Weight of the acceleration's change from block to block.
-    pub jerk_weight: Option<f64>,
-    /// Cost of a perceived surge or sway force pointing the wrong way.
-    pub false_cue_weight: Option<f64>,
-    /// How fast the weights fade along the horizon [s].
-    pub horizon_decay_s: Option<f64>,
-    /// Time constant of the predicted vehicle motion's decay to rest [s].
-    pub prediction_decay_s: Option<f64>,
-    /// How far ahead the force's trend is extrapolated [s].
-    pub trend_horizon_s: Option<f64>,
-    /// Time constant of the filter on the force's rate of change [s].
-    pub trend_filter_s: Option<f64>,
-    /// A faster change over one step is a jump, not a trend [m/s³].
-    pub jump_jerk_m_s3: Option<f64>,
-    /// Below this rate of change the force is steady [m/s³].
-    pub steady_jerk_m_s3: Option<f64>,
-    /// After being steady this long the force is predicted held [s].
-    pub steady_hold_s: Option<f64>,
-    /// Memory of the oscillation fit [s] (0: none).
-    pub oscillation_memory_s: Option<f64>,
-    /// Largest unexplained share for the oscillation fit to be used [-].
-    pub oscillation_fit: Option<f64>,
-    /// Largest roll and pitch rate [deg/s].
-    pub tilt_rate_limit_deg_s: Option<f64>,
-    /// Actuators kept this far inside their strokes [m].
-    pub leg_margin_m: Option<f64>,
-    /// Largest actuator speed [m/s].
-    pub leg_speed_max_m_s: Option<f64>,
-    /// Deceleration each actuator can always brake at [m/s²].
-    pub leg_brake_m_s2: Option<f64>,
-    /// Price of the slack.
-    pub slack_weight: Option<f64>,
-    /// Most iterations of a solve.
-    pub max_iterations: Option<i64>,
-    /// The longest a step may take before its solve is given up [s].
-    pub time_budget_s: Option<f64>,
-    /// How long a plan may still be followed after its solve [s].
-    pub stale_plan_s: Option<f64>,
-    /// `"clarabel"` or `"osqp"` (a build with the `osqp` feature).
-    pub solver: Option<String>,
 }
 
 /// `[cueing.signal]`.
@@ -277,32 +174,6 @@ pub struct CueSignalFile {
     pub terms: Option<Vec<[f64; 3]>>,
     /// CSV: the file, relative to the scenario.
     pub file: Option<String>,
-}
-
-/// `[cueing.washout]`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WashoutFile {
-    /// Factor on the specific force's departure from 1 g [-].
-    pub force_scale: Option<f64>,
-    /// Factor on the angular velocity [-].
-    pub rate_scale: Option<f64>,
-    /// Translational high-pass natural frequency [rad/s], every axis.
-    pub translation_omega_rad_s: Option<f64>,
-    /// Its damping [-].
-    pub translation_zeta: Option<f64>,
-    /// Its first-order break [rad/s].
-    pub translation_break_rad_s: Option<f64>,
-    /// Tilt low-pass natural frequency [rad/s].
-    pub tilt_omega_rad_s: Option<f64>,
-    /// Its damping [-].
-    pub tilt_zeta: Option<f64>,
-    /// Largest tilt rate [deg/s]; default 3.
-    pub tilt_rate_limit_deg_s: Option<f64>,
-    /// Rotational high-pass natural frequency [rad/s], every axis.
-    pub rotation_omega_rad_s: Option<f64>,
-    /// Its damping [-].
-    pub rotation_zeta: Option<f64>,
 }
 
 /// `[trajectory]`: a base pose plus terms.

@@ -99,8 +99,9 @@ pub(super) fn validate(
         (Some(t), None) => (trajectory(&ck, t, &model)?, None, Vec::new()),
         (None, Some(c)) => {
             let mut plans = Vec::new();
-            for (key, table) in super::cueing::tables(&ck, c)? {
-                let plan = super::cueing::plan(&ck, &key, &table, path)?;
+            for table in super::cueing::tables(&ck, c)? {
+                let key = &table.key;
+                let plan = super::cueing::plan(&ck, &table, path)?;
                 if let Some(other) = plans.iter().find(|p: &&crate::scenario::CueingSpec| {
                     p.label == plan.label || super::slug(&p.label) == super::slug(&plan.label)
                 }) {
@@ -119,7 +120,7 @@ pub(super) fn validate(
             // is refused now (the clairvoyant reference's plan of the whole
             // run is made when its run starts); each runs in its run's loop
             for (i, plan) in plans.iter().enumerate() {
-                if plan.law != "clairvoyant" {
+                if !plan.config.plans_ahead() {
                     crate::reference::build_law(plan, &model, duration_s).map_err(|e| {
                         ck.invalid(&format!("cueing[{i}]"), e.to_string(), "a law that can run")
                     })?;

@@ -76,7 +76,7 @@ pub(super) fn cueing_figures(
             .copied()
     };
     let value = CueingFigures {
-        law: c.law.clone(),
+        law: c.law.to_string(),
         rate_hz: c.rate_hz,
         judgement: j,
         tilt_rate_max_rad_s: log.tilt_rate_max_rad_s,
