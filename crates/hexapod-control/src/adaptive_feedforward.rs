@@ -36,9 +36,8 @@ use hexapod_core::dynamics::regressor::{
 };
 use hexapod_core::dynamics::DynamicsError;
 use hexapod_core::kinematics::inverse_position;
-use hexapod_core::leg::LegKind;
 use hexapod_core::math::sign;
-use hexapod_core::{Data, Model, Pose, TaskVector, LEGS};
+use hexapod_core::{Data, JointColumn, Model, Pose, TaskVector, LEGS};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::Deserialize;
 
@@ -174,11 +173,15 @@ pub fn effective_parameters(model: &Model) -> Option<Params> {
         plat[4], plat[7], plat[8], plat[7], plat[5], plat[9], plat[8], plat[9], plat[6],
     );
     for (i, leg) in model.legs().iter().enumerate() {
-        let LegKind::Pus(pus) = &leg.kind else {
-            return None;
-        };
-        let [ms, mr, ml, beta, j] = *<&[f64; 5]>::try_from(pus.parameters()).ok()?;
-        let l = pus.link_length_m;
+        let sl = leg.kind.slider_link()?;
+        let (ms, mr, ml, beta, j) = (
+            sl.slider_mass_kg,
+            sl.reflected_mass_kg,
+            sl.link_mass_kg,
+            sl.link_first_moment_kg_m,
+            sl.link_inertia_kg_m2,
+        );
+        let l = sl.link_length_m;
         let end = beta / l;
         p[0] += (ms + mr + ml - end) / LEGS as f64;
         p[DI_BAR] += (j - beta * l) / LEGS as f64;
@@ -611,10 +614,10 @@ impl Controller for AdaptiveFeedforward {
     fn figures(&self, run: &dyn RunRecord) -> Vec<(String, serde_json::Value)> {
         let t = run.column("time_s").unwrap_or_default();
         let q: Vec<Vec<f64>> = (1..=LEGS)
-            .map(|i| run.column(&format!("q_leg{i}_m")).unwrap_or_default())
+            .map(|i| run.joint(JointColumn::Position, i).unwrap_or_default())
             .collect();
         let qr: Vec<Vec<f64>> = (1..=LEGS)
-            .map(|i| run.column(&format!("q_ref_leg{i}_m")).unwrap_or_default())
+            .map(|i| run.joint(JointColumn::Reference, i).unwrap_or_default())
             .collect();
         // RMS over the six sliders of the true q − q_d on [from, to)
         let rms = |from: f64, to: f64| -> Option<f64> {

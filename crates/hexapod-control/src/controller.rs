@@ -195,6 +195,12 @@ pub struct Estimate {
 pub trait RunRecord {
     /// The values of a recorded column, one per control tick, or `None`.
     fn column(&self, name: &str) -> Option<Vec<f64>>;
+    /// The values of joint column `c` of leg `leg` (1-based), named with
+    /// the unit of the plant's legs' coordinate.
+    fn joint(&self, c: hexapod_core::JointColumn, leg: usize) -> Option<Vec<f64>> {
+        let unit = self.plant_at(0.0).legs()[0].kind.coordinate_unit();
+        self.column(&c.name(leg, unit))
+    }
     /// The control period [s].
     fn period_s(&self) -> f64;
     /// The simulated time covered [s].

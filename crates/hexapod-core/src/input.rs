@@ -172,6 +172,33 @@ pub enum TableError {
 }
 
 impl TableError {
+    /// The same error with its key inside table `table` (`mpc.horizon_s`
+    /// for `horizon_s` inside `mpc`; `mpc` for the table itself).
+    pub fn within(self, table: &str) -> Self {
+        let inner = |key: String| {
+            if key.is_empty() {
+                table.to_string()
+            } else {
+                format!("{table}.{key}")
+            }
+        };
+        match self {
+            TableError::Parse { key, message } => TableError::Parse {
+                key: inner(key),
+                message,
+            },
+            TableError::Invalid {
+                key,
+                value,
+                expected,
+            } => TableError::Invalid {
+                key: inner(key),
+                value,
+                expected,
+            },
+        }
+    }
+
     /// The key path inside the table.
     pub fn key(&self) -> &str {
         match self {

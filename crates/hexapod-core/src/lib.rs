@@ -45,6 +45,6 @@ pub mod pose;
 pub use data::Data;
 pub use dynamics::{DynamicsError, FrictionMode};
 pub use kinematics::IkError;
-pub use leg::{LegData, LegError, LegKind};
+pub use leg::{JointColumn, LegData, LegError, LegKind};
 pub use model::{Belief, Model, ModelError, LEGS};
 pub use pose::{Pose, TaskVector};

@@ -39,7 +39,6 @@ use hexapod_core::{Data, Model};
 use nalgebra::{SVector, Vector3, Vector6};
 use serde::Deserialize;
 
-use super::config::within;
 use super::cue::Cue;
 use super::judge::delivered_at;
 use super::law::{CueingLaw, LawConfig, LawSetup};
@@ -729,8 +728,7 @@ pub fn config(table: &toml::Table, step_s: f64) -> Result<Box<dyn LawConfig>, Ta
         .partition(|(k, _)| prediction_keys.contains(&k.as_str()));
     let mut p: MpcParams = read_table(&own).map_err(|e| match e {
         // the MPC's own keys are listed; the prediction's are keys too
-        TableError::Parse { key, message } if message.starts_with("unknown field") => within(
-            "mpc",
+        TableError::Parse { key, message } if message.starts_with("unknown field") => {
             TableError::Parse {
                 key,
                 message: format!(
@@ -738,12 +736,13 @@ pub fn config(table: &toml::Table, step_s: f64) -> Result<Box<dyn LawConfig>, Ta
                     message.trim(),
                     prediction_keys.join("`, `")
                 ),
-            },
-        ),
-        e => within("mpc", e),
+            }
+            .within("mpc")
+        }
+        e => e.within("mpc"),
     })?;
-    p.prediction = read_table(&prediction).map_err(|e| within("mpc", e))?;
-    p.check(step_s).map_err(|e| within("mpc", e))?;
+    p.prediction = read_table(&prediction).map_err(|e| e.within("mpc"))?;
+    p.check(step_s).map_err(|e| e.within("mpc"))?;
     tables.washout.check("washout")?;
     Ok(Box::new(MpcConfig {
         mpc: p,

@@ -96,7 +96,12 @@ pub fn write(model: &Model, sink: &MemorySink, id: &str, path: &Path) -> Result<
         .collect();
     let axes = ["x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"];
     let pose: Vec<Vec<f64>> = axes.iter().map(|a| col(a)).collect();
-    let q: Vec<Vec<f64>> = (1..=6).map(|i| col(&format!("q_leg{i}_m"))).collect();
+    let q: Vec<Vec<f64>> = (1..=6)
+        .map(|i| {
+            sink.joint(hexapod_core::JointColumn::Position, i)
+                .unwrap_or_default()
+        })
+        .collect();
     let f: Vec<Vec<f64>> = (1..=6).map(|i| col(&format!("force_leg{i}_n"))).collect();
     let mut s = String::new();
     let rows = |data: &[Vec<f64>], digits: usize| -> String {

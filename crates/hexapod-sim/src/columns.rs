@@ -3,6 +3,7 @@
 //! summary, the report, tests — find a column by its name and never by its
 //! place.
 
+use hexapod_core::JointColumn;
 use nalgebra::Vector6;
 
 /// Names of the pose coordinates, with units, as they appear in columns.
@@ -45,32 +46,43 @@ pub struct Tick<'a> {
 /// The groups of standard columns, in order: how each is named, from which
 /// field of a [`Tick`] its values come.
 type Values = for<'a> fn(&'a Tick<'a>) -> &'a [f64];
-type Name = fn(usize) -> String;
+/// A column's name from its index in the group and the unit of the legs'
+/// coordinate.
+type Name = fn(usize, &str) -> String;
 
 const GROUPS: [(Name, Values); 10] = [
-    (|i| format!("ref_{}", AXES[i]), |t| t.reference.as_slice()),
-    (|i| AXES[i].to_string(), |t| t.actual.as_slice()),
-    (|i| format!("err_{}", AXES[i]), |t| t.error.as_slice()),
-    (|i| format!("meas_{}", AXES[i]), |t| t.measured.as_slice()),
-    (|i| format!("q_leg{}_m", i + 1), |t| t.q_m.as_slice()),
     (
-        |i| format!("q_ref_leg{}_m", i + 1),
+        |i, _| format!("ref_{}", AXES[i]),
+        |t| t.reference.as_slice(),
+    ),
+    (|i, _| AXES[i].to_string(), |t| t.actual.as_slice()),
+    (|i, _| format!("err_{}", AXES[i]), |t| t.error.as_slice()),
+    (
+        |i, _| format!("meas_{}", AXES[i]),
+        |t| t.measured.as_slice(),
+    ),
+    (
+        |i, unit| JointColumn::Position.name(i + 1, unit),
+        |t| t.q_m.as_slice(),
+    ),
+    (
+        |i, unit| JointColumn::Reference.name(i + 1, unit),
         |t| t.q_ref_m.as_slice(),
     ),
     (
-        |i| format!("qd_ref_leg{}_m_s", i + 1),
+        |i, unit| JointColumn::ReferenceRate.name(i + 1, unit),
         |t| t.qd_ref_m_s.as_slice(),
     ),
     (
-        |i| format!("force_cmd_leg{}_n", i + 1),
+        |i, _| format!("force_cmd_leg{}_n", i + 1),
         |t| t.command_n.as_slice(),
     ),
     (
-        |i| format!("force_leg{}_n", i + 1),
+        |i, _| format!("force_leg{}_n", i + 1),
         |t| t.applied_n.as_slice(),
     ),
     (
-        |i| format!("wrench_cmd_{}", WRENCH[i]),
+        |i, _| format!("wrench_cmd_{}", WRENCH[i]),
         |t| t.wrench.as_slice(),
     ),
 ];
@@ -85,11 +97,12 @@ impl Columns {
     /// Number of standard columns (time and every group), before the signals.
     pub const STANDARD: usize = 1 + 6 * GROUPS.len();
 
-    /// The columns of a run whose controller exposes `signals`.
-    pub fn new(signals: &[String]) -> Self {
+    /// The columns of a run whose controller exposes `signals`, on legs
+    /// whose coordinate has unit `coordinate_unit` (`"m"`).
+    pub fn new(signals: &[String], coordinate_unit: &str) -> Self {
         let mut names = vec!["time_s".to_string()];
         for (name, _) in GROUPS {
-            names.extend((0..6).map(name));
+            names.extend((0..6).map(|i| name(i, coordinate_unit)));
         }
         names.extend(signals.iter().cloned());
         Self { names }
@@ -158,7 +171,7 @@ mod tests {
             wrench: &w,
             signals: &signals,
         };
-        let cols = Columns::new(&["s1".to_string(), "s2".to_string()]);
+        let cols = Columns::new(&["s1".to_string(), "s2".to_string()], "m");
         let mut row = vec![0.0; cols.names().len()];
         cols.fill(&tick, &mut row);
         let at = |n: &str| row[cols.index(n).unwrap()];
@@ -175,5 +188,32 @@ mod tests {
         assert_eq!(at("wrench_cmd_mz_n_m"), 75.0);
         assert_eq!(at("s2"), 2.5);
         assert_eq!(cols.signals(), ["s1", "s2"]);
+    }
+
+    /// The joint columns carry the unit of the legs' coordinate: a rotary
+    /// leg's run would record `q_leg3_rad` and `qd_ref_leg3_rad_s`, and the
+    /// readers find them by leg whatever the unit.
+    #[test]
+    fn joint_columns_carry_the_coordinates_unit() {
+        use crate::record::{MemorySink, Sink};
+        for unit in ["m", "rad"] {
+            let cols = Columns::new(&[], unit);
+            let names = cols.names();
+            assert!(names.contains(&format!("q_leg3_{unit}")));
+            assert!(names.contains(&format!("q_ref_leg3_{unit}")));
+            assert!(names.contains(&format!("qd_ref_leg3_{unit}_s")));
+            let mut sink = MemorySink::with_capacity(1);
+            sink.begin(names).unwrap();
+            let row: Vec<f64> = (0..names.len()).map(|k| k as f64).collect();
+            sink.record(&row).unwrap();
+            for (c, name) in [
+                (JointColumn::Position, format!("q_leg3_{unit}")),
+                (JointColumn::Reference, format!("q_ref_leg3_{unit}")),
+                (JointColumn::ReferenceRate, format!("qd_ref_leg3_{unit}_s")),
+            ] {
+                assert_eq!(sink.joint(c, 3), sink.column(&name), "{name}");
+                assert!(sink.joint(c, 3).is_some());
+            }
+        }
     }
 }

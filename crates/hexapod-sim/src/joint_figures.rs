@@ -5,6 +5,7 @@
 //! strays (their Fig. 9). Both read the recorded columns by name over the
 //! scenario's evaluation window.
 
+use hexapod_core::JointColumn;
 use serde::Serialize;
 
 use crate::record::MemorySink;
@@ -87,9 +88,13 @@ pub fn joint_tracking(sink: &MemorySink, window_s: (f64, f64)) -> Option<JointTr
     let (mut sum, mut n, mut max, mut peak, mut reversals) = (0.0, 0usize, 0.0_f64, 0.0_f64, 0);
     let mut reversal_times_s: [Vec<f64>; 6] = Default::default();
     for (i, times) in reversal_times_s.iter_mut().enumerate() {
-        let q = col(sink, &format!("q_leg{}_m", i + 1));
-        let qr = col(sink, &format!("q_ref_leg{}_m", i + 1));
-        let qdr = col(sink, &format!("qd_ref_leg{}_m_s", i + 1));
+        let q = sink.joint(JointColumn::Position, i + 1).unwrap_or_default();
+        let qr = sink
+            .joint(JointColumn::Reference, i + 1)
+            .unwrap_or_default();
+        let qdr = sink
+            .joint(JointColumn::ReferenceRate, i + 1)
+            .unwrap_or_default();
         let e = |k: usize| q[k] - qr[k];
         for k in rows.clone() {
             sum += e(k) * e(k);

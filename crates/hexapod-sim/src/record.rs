@@ -113,6 +113,15 @@ impl MemorySink {
         let n = self.columns.len();
         Some(self.data.iter().skip(c).step_by(n).copied().collect())
     }
+
+    /// The values of joint column `c` of leg `leg` (1-based), whatever the
+    /// unit of the legs' coordinate its name carries, or `None`.
+    pub fn joint(&self, c: hexapod_core::JointColumn, leg: usize) -> Option<Vec<f64>> {
+        let stem = c.stem(leg);
+        let k = self.columns.iter().position(|n| n.starts_with(&stem))?;
+        let n = self.columns.len();
+        Some(self.data.iter().skip(k).step_by(n).copied().collect())
+    }
 }
 
 impl Sink for MemorySink {

@@ -359,7 +359,7 @@ impl<'s, 'm> Loop<'s, 'm> {
         mid: MidReference,
     ) -> Self {
         let model = settings.model;
-        let columns = Columns::new(signal_names);
+        let columns = Columns::new(signal_names, model.legs()[0].kind.coordinate_unit());
         Self {
             settings,
             initial_state: machine.state(),

@@ -17,7 +17,6 @@ use std::fmt::Write;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::kinematics::inverse_position;
-use crate::leg::LegKind;
 use crate::model::Model;
 
 /// Inertia given to the axes a body has none about (a slender leg's own
@@ -31,23 +30,23 @@ pub const NEGLIGIBLE_INERTIA_KG_M2: f64 = 1e-12;
 /// is about the relative error of MuJoCo's own (soft) solution.
 pub const LOOP_IMPEDANCE: f64 = 0.9999;
 
-fn v3(v: &Vector3<f64>) -> String {
+pub(crate) fn v3(v: &Vector3<f64>) -> String {
     format!("{} {} {}", num(v.x), num(v.y), num(v.z))
 }
 
 /// A number as MJCF takes it, every digit kept (shortest round trip).
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     let x = x + 0.0; // no −0
     format!("{x:?}")
 }
 
-fn quat(q: &UnitQuaternion<f64>) -> String {
+pub(crate) fn quat(q: &UnitQuaternion<f64>) -> String {
     let q = q.into_inner();
     format!("{} {} {} {}", num(q.w), num(q.i), num(q.j), num(q.k))
 }
 
 /// The rotation that turns z onto `u`.
-fn z_onto(u: &Vector3<f64>) -> UnitQuaternion<f64> {
+pub(crate) fn z_onto(u: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::rotation_between(&Vector3::z(), u).unwrap_or_else(|| {
         // u = −z: half a turn about x
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
@@ -56,7 +55,7 @@ fn z_onto(u: &Vector3<f64>) -> UnitQuaternion<f64> {
 
 /// The actuated slide joint `legN_q` along the body's z, its coordinate
 /// hexapod's `q`, with a comment on the friction it leaves out.
-fn slide_joint(
+pub(crate) fn slide_joint(
     w: &mut String,
     indent: &str,
     n: usize,
@@ -80,7 +79,7 @@ fn slide_joint(
 }
 
 /// The universal joint: hinges about the body's x, then its turned y.
-fn universal_joint(w: &mut String, indent: &str, n: usize) {
+pub(crate) fn universal_joint(w: &mut String, indent: &str, n: usize) {
     let _ = writeln!(
         w,
         "{indent}<joint name=\"leg{n}_u1\" type=\"hinge\" axis=\"1 0 0\"/>"
@@ -93,7 +92,7 @@ fn universal_joint(w: &mut String, indent: &str, n: usize) {
 
 /// A slender body's inertia: centre `com_z_m` along its z, `transverse`
 /// about the axes across it, none to speak of about its own.
-fn slender_inertial(
+pub(crate) fn slender_inertial(
     w: &mut String,
     indent: &str,
     com_z_m: f64,
@@ -219,126 +218,7 @@ pub fn mjcf(model: &Model) -> Result<String, MjcfError> {
     for (k, leg) in legs.iter().enumerate() {
         let n = k + 1;
         let a_home = home.position_m + rotation * leg.platform_joint_p_m;
-        let min = leg.range.min_m;
-        match &leg.kind {
-            LegKind::Ups(ups) => {
-                let b = ups.base_joint_b_m;
-                let u = (a_home - b).normalize();
-                let (lo, up) = (&ups.lower, &ups.upper);
-                let _ = writeln!(w, "    <!-- leg {n} (UPS): lower body turning about the base joint, upper body sliding in it -->");
-                let _ = writeln!(
-                    w,
-                    "    <body name=\"leg{n}_lower\" pos=\"{}\" quat=\"{}\">",
-                    v3(&b),
-                    quat(&z_onto(&u))
-                );
-                universal_joint(w, "      ", n);
-                slender_inertial(
-                    w,
-                    "      ",
-                    lo.com_from_joint_m,
-                    lo.mass_kg,
-                    lo.transverse_inertia_kg_m2,
-                );
-                let _ = writeln!(
-                    w,
-                    "      <geom type=\"capsule\" fromto=\"0 0 0 0 0 {}\" size=\"0.03\"/>",
-                    num(min)
-                );
-                let _ = writeln!(w, "      <body name=\"leg{n}_upper\">");
-                slide_joint(
-                    w,
-                    "        ",
-                    n,
-                    leg,
-                    ups.reflected_mass_kg,
-                    "the leg length q",
-                );
-                slender_inertial(
-                    w,
-                    "        ",
-                    -up.com_from_joint_m,
-                    up.mass_kg,
-                    up.transverse_inertia_kg_m2,
-                );
-                let _ = writeln!(w, "        <geom type=\"capsule\" fromto=\"0 0 {} 0 0 0\" size=\"0.02\" rgba=\"0.8 0.5 0.2 1\"/>", num(-min * 0.6));
-                let _ = writeln!(w, "        <site name=\"leg{n}_end\" size=\"0.02\"/>");
-                let _ = writeln!(w, "      </body>");
-                let _ = writeln!(w, "    </body>");
-                keyframe.extend([0.0, 0.0, q_home[k]]);
-            }
-            LegKind::Pus(pus) => {
-                let rail = &pus.rail;
-                let a = rail.direction_b;
-                let slider_frame = z_onto(&a);
-                let slider_home = rail.start_b_m + a * q_home[k];
-                let u = (a_home - slider_home) / pus.link_length_m;
-                let link_frame = slider_frame.inverse() * z_onto(&u);
-                let link = &pus.link;
-                let _ = writeln!(
-                    w,
-                    "    <!-- leg {n} (PUS): slider on its rail, link on a universal joint -->"
-                );
-                let _ = writeln!(
-                    w,
-                    "    <geom type=\"capsule\" fromto=\"{} {}\" size=\"0.01\" rgba=\"0.4 0.4 0.4 1\"/>",
-                    v3(&rail.start_b_m),
-                    v3(&(rail.start_b_m + a * rail.length_m))
-                );
-                let _ = writeln!(
-                    w,
-                    "    <body name=\"leg{n}_slider\" pos=\"{}\" quat=\"{}\">",
-                    v3(&rail.start_b_m),
-                    quat(&slider_frame)
-                );
-                slide_joint(
-                    w,
-                    "      ",
-                    n,
-                    leg,
-                    pus.reflected_mass_kg,
-                    "the slider position q from the rail's start",
-                );
-                let _ = writeln!(
-                    w,
-                    "      <inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
-                    num(pus.slider_mass_kg),
-                    num(NEGLIGIBLE_INERTIA_KG_M2),
-                    num(NEGLIGIBLE_INERTIA_KG_M2),
-                    num(NEGLIGIBLE_INERTIA_KG_M2)
-                );
-                let _ = writeln!(
-                    w,
-                    "      <geom type=\"box\" size=\"0.03 0.03 0.03\" rgba=\"0.8 0.5 0.2 1\"/>"
-                );
-                let _ = writeln!(
-                    w,
-                    "      <body name=\"leg{n}_link\" quat=\"{}\">",
-                    quat(&link_frame)
-                );
-                universal_joint(w, "        ", n);
-                slender_inertial(
-                    w,
-                    "        ",
-                    link.com_from_slider_joint_m,
-                    link.mass_kg,
-                    link.transverse_inertia_kg_m2,
-                );
-                let _ = writeln!(
-                    w,
-                    "        <geom type=\"capsule\" fromto=\"0 0 0 0 0 {}\" size=\"0.015\"/>",
-                    num(pus.link_length_m)
-                );
-                let _ = writeln!(
-                    w,
-                    "        <site name=\"leg{n}_end\" pos=\"0 0 {}\" size=\"0.02\"/>",
-                    num(pus.link_length_m)
-                );
-                let _ = writeln!(w, "      </body>");
-                let _ = writeln!(w, "    </body>");
-                keyframe.extend([q_home[k], 0.0, 0.0]);
-            }
-        }
+        keyframe.extend(leg.kind.write_mjcf_chain(w, n, leg, &a_home, q_home[k]));
     }
     let _ = writeln!(w, "  </worldbody>");
     let _ = writeln!(w, "  <equality>");
@@ -418,10 +298,8 @@ mod tests {
             assert_eq!(qpos.len(), 7 + 18, "{name}");
             let mut data = model.make_data();
             let q = *inverse_position(&model, &mut data, model.home()).unwrap();
-            let slides: Vec<f64> = match model.legs()[0].kind {
-                LegKind::Ups(_) => (0..6).map(|k| qpos[7 + 3 * k + 2]).collect(),
-                LegKind::Pus(_) => (0..6).map(|k| qpos[7 + 3 * k]).collect(),
-            };
+            let slide = model.legs()[0].kind.mjcf_slide_index();
+            let slides: Vec<f64> = (0..6).map(|k| qpos[7 + 3 * k + slide]).collect();
             assert_eq!(slides, q.as_slice().to_vec(), "{name}");
             assert_eq!(xml.matches("<body name=\"platform\"").count(), 1);
         }

@@ -22,6 +22,7 @@
 //! dispatches on [`LegKind`]; each kind lives in its own file and knows nothing
 //! of the model around it (the drive enters as a reflected mass).
 
+mod mjcf;
 pub mod pus;
 pub mod ups;
 
@@ -322,10 +323,81 @@ impl LowerJoint {
     }
 }
 
+/// A run's recorded joint-space columns, one per leg, each named with the
+/// unit of the leg's coordinate ([`LegKind::coordinate_unit`]): `q_leg3_m`,
+/// and a rotary leg's would be `q_leg3_rad`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointColumn {
+    /// The true coordinate `q`.
+    Position,
+    /// The reference `q_d`.
+    Reference,
+    /// The reference's rate `q̇_d`.
+    ReferenceRate,
+}
+
+impl JointColumn {
+    /// What the names of this column start with, for leg `leg` (1-based):
+    /// the name without its unit.
+    pub fn stem(self, leg: usize) -> String {
+        match self {
+            JointColumn::Position => format!("q_leg{leg}_"),
+            JointColumn::Reference => format!("q_ref_leg{leg}_"),
+            JointColumn::ReferenceRate => format!("qd_ref_leg{leg}_"),
+        }
+    }
+
+    /// The column's name for leg `leg` (1-based) of coordinate unit `unit`.
+    pub fn name(self, leg: usize, unit: &str) -> String {
+        match self {
+            JointColumn::ReferenceRate => format!("{}{unit}_s", self.stem(leg)),
+            _ => format!("{}{unit}", self.stem(leg)),
+        }
+    }
+}
+
+/// The inertia of a leg whose drive moves a slider that carries a link of
+/// constant length to the platform, as a law written for such legs reads it
+/// (Honegger, Codourey & Burdet's linear form of the Hexaglide).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SliderLink {
+    /// The slider's mass [kg].
+    pub slider_mass_kg: f64,
+    /// The drive's mass reflected onto the slider [kg].
+    pub reflected_mass_kg: f64,
+    /// The link's mass [kg].
+    pub link_mass_kg: f64,
+    /// The link's first moment about the slider joint along the link [kg·m].
+    pub link_first_moment_kg_m: f64,
+    /// The link's transverse inertia about the slider joint [kg·m²].
+    pub link_inertia_kg_m2: f64,
+    /// The link's length [m].
+    pub link_length_m: f64,
+}
+
 /// What the rest of hexapod asks of a kind of leg beyond its kinematics and
 /// dynamics — names, the lower joint, the workspace's pieces — answered here
 /// so that nothing outside `leg/` and `model/` matches on the kind.
 impl LegKind {
+    /// The slider and link of a leg made of them (a PUS leg), `None` for a
+    /// leg of another make.
+    pub fn slider_link(&self) -> Option<SliderLink> {
+        match self {
+            LegKind::Pus(pus) => {
+                let [ms, mr, ml, beta, j] = *<&[f64; 5]>::try_from(pus.parameters()).ok()?;
+                Some(SliderLink {
+                    slider_mass_kg: ms,
+                    reflected_mass_kg: mr,
+                    link_mass_kg: ml,
+                    link_first_moment_kg_m: beta,
+                    link_inertia_kg_m2: j,
+                    link_length_m: pus.link_length_m,
+                })
+            }
+            LegKind::Ups(_) => None,
+        }
+    }
+
     /// The kind's key in model files: `"ups"` or `"pus"`.
     pub fn name(&self) -> &'static str {
         match self {

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use hexapod_core::JointColumn;
 use hexapod_sim::{MemorySink, Summary};
 use plotters::prelude::*;
 
@@ -21,9 +22,12 @@ pub fn joints(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool,
                 vec![
                     (
                         "desired".to_string(),
-                        column(sink, &format!("q_ref_leg{i}_m")),
+                        sink.joint(JointColumn::Reference, i).unwrap_or_default(),
                     ),
-                    ("actual".to_string(), column(sink, &format!("q_leg{i}_m"))),
+                    (
+                        "actual".to_string(),
+                        sink.joint(JointColumn::Position, i).unwrap_or_default(),
+                    ),
                 ],
             )
         })
@@ -63,16 +67,18 @@ pub fn joint_errors(
         )
         .map_err(|e| err(path, e))?;
     for (i, area) in root.split_evenly((2, cols)).iter().enumerate() {
-        let q = column(sink, &format!("q_leg{}_m", i + 1));
-        let qr = column(sink, &format!("q_ref_leg{}_m", i + 1));
+        let q = sink.joint(JointColumn::Position, i + 1).unwrap_or_default();
+        let qr = sink
+            .joint(JointColumn::Reference, i + 1)
+            .unwrap_or_default();
         let e: Vec<f64> = q.iter().zip(&qr).map(|(a, b)| a - b).collect();
-        let reversals: Vec<f64> = hexapod_sim::joint_figures::sign_changes(&column(
-            sink,
-            &format!("qd_ref_leg{}_m_s", i + 1),
-        ))
-        .into_iter()
-        .filter_map(|k| t.get(k).copied())
-        .collect();
+        let qdr = sink
+            .joint(JointColumn::ReferenceRate, i + 1)
+            .unwrap_or_default();
+        let reversals: Vec<f64> = hexapod_sim::joint_figures::sign_changes(&qdr)
+            .into_iter()
+            .filter_map(|k| t.get(k).copied())
+            .collect();
         let um: Vec<f64> = e.iter().map(|x| x * 1e6).collect();
         panel(
             area,
@@ -102,8 +108,8 @@ pub fn phases(sink: &MemorySink, path: &Path, summary: &Summary) -> Result<bool,
     let t = column(sink, "time_s");
     let errors: Vec<Vec<f64>> = (1..=6)
         .map(|i| {
-            let q = column(sink, &format!("q_leg{i}_m"));
-            let r = column(sink, &format!("q_ref_leg{i}_m"));
+            let q = sink.joint(JointColumn::Position, i).unwrap_or_default();
+            let r = sink.joint(JointColumn::Reference, i).unwrap_or_default();
             q.iter().zip(&r).map(|(a, b)| (a - b) * 1e6).collect()
         })
         .collect();

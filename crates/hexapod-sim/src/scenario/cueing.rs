@@ -80,26 +80,19 @@ pub(crate) fn plan(
 ) -> Result<CueingSpec, ScenarioError> {
     let (key, c) = (table.key.as_str(), &table.shared);
     let rate_hz = ck.positive(&format!("{key}.rate_hz"), c.rate_hz.unwrap_or(100.0))?;
-    let config = registry::configure(&c.law, &table.tuning, 1.0 / rate_hz).map_err(|e| {
-        let at = |inner: &str| {
-            if inner.is_empty() {
-                key.to_string()
-            } else {
-                format!("{key}.{inner}")
-            }
-        };
-        match e {
-            TableError::Parse { key, message } => ScenarioError::Parse {
-                path: ck.path().to_path_buf(),
-                key: at(&key),
-                message: message.trim().to_string(),
-            },
-            TableError::Invalid {
-                key,
-                value,
-                expected,
-            } => ck.invalid(&at(&key), value, &expected),
-        }
+    let config = registry::configure(&c.law, &table.tuning, 1.0 / rate_hz).map_err(|e| match e
+        .within(key)
+    {
+        TableError::Parse { key, message } => ScenarioError::Parse {
+            path: ck.path().to_path_buf(),
+            key,
+            message: message.trim().to_string(),
+        },
+        TableError::Invalid {
+            key,
+            value,
+            expected,
+        } => ck.invalid(&key, value, &expected),
     })?;
     let signal = signal(ck, key, c, scenario_path)?;
     let head_m = match c.head_m {

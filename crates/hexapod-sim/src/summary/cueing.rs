@@ -64,7 +64,10 @@ pub(super) fn cueing_figures(
     let j = judge_perceived(step, &series.vehicle, &series.platform);
     let mut margin = f64::INFINITY;
     for (i, leg) in scenario.model.legs().iter().enumerate() {
-        for q in col(&format!("q_leg{}_m", i + 1)) {
+        for q in sink
+            .joint(hexapod_core::JointColumn::Position, i + 1)
+            .unwrap_or_default()
+        {
             margin = margin.min(leg.range.margin_m(q));
         }
     }

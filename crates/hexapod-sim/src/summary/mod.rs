@@ -422,7 +422,10 @@ impl Summary {
     fn faults_figure(&self, scenario: &Scenario, sink: &MemorySink) -> FaultsFigure {
         let t = sink.column("time_s").unwrap_or_default();
         let q: Vec<Vec<f64>> = (1..=6)
-            .map(|i| sink.column(&format!("q_leg{i}_m")).unwrap_or_default())
+            .map(|i| {
+                sink.joint(hexapod_core::JointColumn::Position, i)
+                    .unwrap_or_default()
+            })
             .collect();
         let n = t.len();
         let mut margin = f64::INFINITY;
