@@ -90,8 +90,7 @@ pub fn simulate_runs<'py>(
                     Detail::Full,
                     &mut |_, _| {},
                     &AtomicBool::new(false),
-                )
-                .map_err(|e| e.to_string())?;
+                );
                 let summary = &run.summary;
                 let sink = run.records;
                 let text = serde_json::to_string(summary).expect("a summary serialises");

@@ -25,7 +25,7 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     for name in ["cueing-lateral-step", "cueing-sine-1hz"] {
         let s = Scenario::load(format!("{dir}{name}.toml")).unwrap();
-        let signal = s.cueing.as_ref().unwrap().signal.clone();
+        let signal = s.cueings[0].signal.clone();
         let steps = (s.duration_s / H_S).ceil() as usize;
         let inputs: Vec<_> = (0..steps).map(|k| signal.at(k as f64 * H_S)).collect();
         let model = &s.model;

@@ -61,14 +61,14 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let mut ctl = entry.build(&s.model);
                 let mut sink = MemorySink::with_capacity(s.ticks());
-                run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {}).ticks
+                run(&s, entry, ctl.as_mut(), &mut sink, &mut |_, _| {}).ticks
             })
         });
 
         // one more run to show where the time goes
         let mut ctl = entry.build(&s.model);
         let mut sink = MemorySink::with_capacity(s.ticks());
-        let out = run(&s, ctl.as_mut(), &mut sink, &mut |_, _| {});
+        let out = run(&s, entry, ctl.as_mut(), &mut sink, &mut |_, _| {});
         let steps = (out.ticks * s.substeps) as f64;
         println!(
             "{name}: loop {:.4} s, {:.0} RK4 steps/s ({:.2} µs a step, the tick's work shared); \

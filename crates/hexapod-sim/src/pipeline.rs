@@ -9,7 +9,7 @@ use std::sync::atomic::AtomicBool;
 
 use crate::record::MemorySink;
 use crate::run::{run_until, Outcome};
-use crate::scenario::{ControllerEntry, Scenario, ScenarioError};
+use crate::scenario::{ControllerEntry, Scenario};
 use crate::summary::Summary;
 
 /// How much of the summary a run computes.
@@ -38,22 +38,21 @@ pub struct Run {
 
 /// Run `entry` of `scenario` to its end, or until `interrupt` is set
 /// (`Outcome::stop` then says so and what was recorded is kept).
-/// `progress(done, total)` follows the ticks. An error only where the
-/// run's own scenario cannot be made (another cueing law's reference that
-/// does not hold).
+/// `progress(done, total)` follows the ticks. A run that goes wrong
+/// (its cueing law cannot be made, a leg out of stroke) stops with its
+/// reason in `Outcome::stop`.
 pub fn run_entry(
     scenario: &Scenario,
     entry: &ControllerEntry,
     detail: Detail,
     progress: &mut dyn FnMut(usize, usize),
     interrupt: &AtomicBool,
-) -> Result<Run, ScenarioError> {
-    let run_scenario = scenario.for_run(entry)?;
-    let scenario = &*run_scenario;
+) -> Run {
     let mut controller = entry.build(&scenario.model);
     let mut records = MemorySink::with_capacity(scenario.ticks());
     let outcome = run_until(
         scenario,
+        entry,
         controller.as_mut(),
         &mut records,
         progress,
@@ -63,10 +62,10 @@ pub fn run_entry(
     if detail == Detail::Full {
         summary.add_extras(scenario, controller.as_ref(), &records);
     }
-    Ok(Run {
+    Run {
         label: entry.label.clone(),
         outcome,
         records,
         summary,
-    })
+    }
 }

@@ -20,7 +20,7 @@ use crate::machine::{Machine, SimulatedMachine};
 use crate::plant::PlantState;
 use crate::record::Sink;
 use crate::reference::{CueingLog, ReferenceSource, ScenarioSource};
-use crate::scenario::{Limits, Scenario};
+use crate::scenario::{ControllerEntry, Limits, Scenario};
 use crate::supervisor::{Supervisor, SupervisorSpec};
 
 pub use crate::stop::StopReason;
@@ -151,16 +151,20 @@ fn lap(clock: &mut Instant) -> f64 {
     dt
 }
 
-/// Run `scenario` with `controller`, handing every tick's row to `sink`.
-/// `progress(done, total)` is called about a hundred times.
+/// Run `entry` of `scenario` (its reference: the scenario's trajectory or
+/// the entry's cueing law) with `controller`, built from the entry,
+/// handing every tick's row to `sink`. `progress(done, total)` is called
+/// about a hundred times.
 pub fn run(
     scenario: &Scenario,
+    entry: &ControllerEntry,
     controller: &mut dyn Controller,
     sink: &mut dyn Sink,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Outcome {
     run_until(
         scenario,
+        entry,
         controller,
         sink,
         progress,
@@ -172,12 +176,13 @@ pub fn run(
 /// sets it) with [`StopReason::Interrupted`]; what was recorded is kept.
 pub fn run_until(
     scenario: &Scenario,
+    entry: &ControllerEntry,
     controller: &mut dyn Controller,
     sink: &mut dyn Sink,
     progress: &mut dyn FnMut(usize, usize),
     stop_flag: &AtomicBool,
 ) -> Outcome {
-    let mut reference = match ScenarioSource::new(scenario) {
+    let mut reference = match ScenarioSource::new(scenario, entry.cueing.as_ref()) {
         Ok(source) => source,
         Err(e) => {
             let reason = StopReason::SourceFailed {

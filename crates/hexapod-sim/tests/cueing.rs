@@ -168,7 +168,7 @@ natural_frequency_hz = 15.0
 #[test]
 fn a_cueing_scenario_is_judged_from_the_plants_motion() {
     let s = common::inline(STEP);
-    let c = s.cueing.as_ref().unwrap();
+    let c = &s.cueings[0];
     let run = common::run_labelled(&s, "classical washout");
     assert!(run.summary.stopped.is_none());
     assert!(run.summary.tracking.max_position_error_m < 1e-6);
@@ -353,9 +353,12 @@ fn each_cueing_table_is_a_run_labelled_by_its_law() {
     let s = common::inline(TWO_LAWS);
     let labels: Vec<&str> = s.controllers.iter().map(|e| e.label.as_str()).collect();
     assert_eq!(labels, ["classical washout", "mpc"]);
-    assert_eq!(s.cueing.as_ref().unwrap().law, "classical washout");
-    let mpc = s.for_run(&s.controllers[1]).unwrap();
-    assert_eq!(mpc.cueing.as_ref().unwrap().law, "mpc");
+    let laws: Vec<&str> = s
+        .controllers
+        .iter()
+        .map(|e| e.cueing.as_ref().unwrap().law)
+        .collect();
+    assert_eq!(laws, ["classical washout", "mpc"]);
     let runs = common::run_all(&s);
     let (w, m) = (
         common::find(&runs, "classical washout"),
@@ -497,7 +500,7 @@ fn osqp_is_refused_with_false_cues_priced() {
 fn the_law_in_the_loop_makes_the_knots_it_makes_on_its_own() {
     use hexapod_cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
     let s = common::inline(STEP);
-    let spec = s.cueing.as_ref().unwrap();
+    let spec = &s.cueings[0];
     let run = common::run_labelled(&s, "classical washout");
     let log = run.outcome.cueing.as_ref().unwrap();
     let (mut law, _) = hexapod_sim::reference::build_law(spec, &s.model, s.duration_s).unwrap();

@@ -31,7 +31,7 @@ fn exercise(text: &str) {
         for e in &s.controllers {
             let mut c = e.build(&s.model);
             let mut sink = MemorySink::with_capacity(s.ticks());
-            let _ = run(&s, c.as_mut(), &mut sink, &mut |_, _| {});
+            let _ = run(&s, e, c.as_mut(), &mut sink, &mut |_, _| {});
         }
     }
 }

@@ -106,7 +106,7 @@ fn the_loop_allocates_only_at_setup() {
             let mut c = s.controller().build(&s.model);
             let mut sink = MemorySink::with_capacity(s.ticks());
             count(|| {
-                run(s, c.as_mut(), &mut sink, &mut |_, _| {});
+                run(s, s.controller(), c.as_mut(), &mut sink, &mut |_, _| {});
             })
         };
         allocations(&short);

@@ -300,8 +300,7 @@ fn the_optimal_washout_runs_in_a_scenario_and_its_keys_are_checked() {
     let s = common::inline(THREE_LAWS);
     let labels: Vec<&str> = s.controllers.iter().map(|e| e.label.as_str()).collect();
     assert_eq!(labels, ["classical washout", "optimal washout", "mpc"]);
-    let run = s.for_run(&s.controllers[1]).unwrap();
-    let spec = run.cueing.as_ref().unwrap();
+    let spec = s.controllers[1].cueing.as_ref().unwrap();
     let tuning = spec
         .config
         .as_any()

@@ -46,7 +46,7 @@ fn energy_is_conserved_on_uncontrolled_motion_with_friction_off() {
     let forces = TaskVector::new(160.0, 120.0, 134.0, 150.0, 110.0, 134.0);
     let mut c = ConstantForces(forces);
     let mut sink = hexapod_sim::MemorySink::default();
-    let out = run(&s, &mut c, &mut sink, &mut |_, _| {});
+    let out = run(&s, s.controller(), &mut c, &mut sink, &mut |_, _| {});
     assert!(out.stop.is_none(), "{:?}", out.stop);
     let mut plant = s.plant();
     let e0 = plant.energy_j(&out.initial_state).unwrap();
@@ -89,7 +89,7 @@ fn leaving_the_stroke_stops_the_run_and_leaves_a_partial_csv() {
     let path = dir.join("timeseries.csv");
     let mut sink = CsvSink::create(&path).unwrap();
     let mut c = s.controller().build(&s.model);
-    let out = run(&s, c.as_mut(), &mut sink, &mut |_, _| {});
+    let out = run(&s, s.controller(), c.as_mut(), &mut sink, &mut |_, _| {});
     drop(sink);
     let Some(StopReason::JointOutOfRange { q_m, time_s, .. }) = out.stop.clone() else {
         panic!("expected a range stop, got {:?}", out.stop);
@@ -128,7 +128,7 @@ fn push_hexaslide(forces: [f64; 6]) -> (hexapod_sim::Outcome, hexapod_sim::Memor
     );
     let mut c = ConstantForces(TaskVector::from(forces));
     let mut sink = hexapod_sim::MemorySink::default();
-    let out = run(&s, &mut c, &mut sink, &mut |_, _| {});
+    let out = run(&s, s.controller(), &mut c, &mut sink, &mut |_, _| {});
     (out, sink)
 }
 

@@ -66,7 +66,7 @@ pub fn write_runs(
                 last = done;
             },
             interrupt,
-        )?;
+        );
         let report = write_run(
             &dir,
             &folder,

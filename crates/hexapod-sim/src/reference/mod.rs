@@ -12,7 +12,7 @@ pub use cueing::{build_law, CueingLog, CueingSource};
 
 use hexapod_cueing::LawError;
 
-use crate::scenario::Scenario;
+use crate::scenario::{CueingSpec, Scenario};
 use crate::trajectory::{Sample, Trajectory};
 
 /// A source of the reference pose.
@@ -55,15 +55,16 @@ impl ReferenceSource for TrajectorySource<'_> {
 pub enum ScenarioSource<'a> {
     /// A `[trajectory]`.
     Trajectory(TrajectorySource<'a>),
-    /// A `[cueing]` law (the run's, after `Scenario::for_run`).
+    /// A `[cueing]` law (the run's: `ControllerEntry::cueing`).
     Cueing(Box<CueingSource<'a>>),
 }
 
 impl<'a> ScenarioSource<'a> {
-    /// The source of `scenario`'s run; an error where its law cannot be
+    /// The source of a run of `scenario` whose reference `cueing` makes
+    /// (none: the scenario's trajectory); an error where the law cannot be
     /// made (the clairvoyant reference's plan failing, say).
-    pub fn new(scenario: &'a Scenario) -> Result<Self, LawError> {
-        Ok(match &scenario.cueing {
+    pub fn new(scenario: &'a Scenario, cueing: Option<&'a CueingSpec>) -> Result<Self, LawError> {
+        Ok(match cueing {
             Some(spec) => Self::Cueing(Box::new(CueingSource::new(
                 spec,
                 &scenario.model,

@@ -106,7 +106,7 @@ pub(super) fn controller(
     })
 }
 
-/// A controller's `[belief]`: factors in [0, 10] on what its model holds.
+/// A controller's `[belief]`, read with the line its errors name.
 fn belief(
     path: &Path,
     text: &str,
@@ -130,19 +130,5 @@ fn belief(
                     .join(" ")
             ),
         })?;
-    let ck = Ck::new(path);
-    let factor = |name: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
-        let k = format!("{key}.belief.{name}");
-        let x = ck.non_negative(&k, v.unwrap_or(1.0))?;
-        if x > 10.0 {
-            return Err(ck.invalid(&k, x, "a factor from 0 to 10"));
-        }
-        Ok(x)
-    };
-    Ok(hexapod_core::Belief {
-        mass_scale: factor("mass_scale", raw.mass_scale)?,
-        com_scale: factor("com_scale", raw.com_scale)?,
-        inertia_scale: factor("inertia_scale", raw.inertia_scale)?,
-        legs_scale: factor("legs_scale", raw.legs_scale)?,
-    })
+    raw.check(&Ck::new(path), key)
 }

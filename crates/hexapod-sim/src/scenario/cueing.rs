@@ -4,8 +4,9 @@
 
 use std::path::Path;
 
+use serde::Deserialize;
+
 use super::error::Ck;
-use super::file::CueingFile;
 use super::ScenarioError;
 use std::sync::Arc;
 
@@ -14,6 +15,56 @@ use hexapod_cueing::evaluate::Case;
 use hexapod_cueing::law::LawConfig;
 use hexapod_cueing::registry;
 use hexapod_cueing::signal::Signal;
+
+/// `[cueing]`: the vehicle's motion at the pilot's head and the law that
+/// turns it into the platform's reference (`docs/motion-cueing.md`): the
+/// keys every law shares; the rest of the table is the law's own, read by
+/// the law (`hexapod_cueing::registry`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct CueingFile {
+    /// The law: `"classical washout"`, `"optimal washout"`, `"mpc"` or
+    /// `"clairvoyant"`.
+    pub law: String,
+    /// The run's name when a scenario lists several laws; none: the law.
+    pub label: Option<String>,
+    /// The pilot's head in {P} [m]; default the {P} origin.
+    #[serde(default)]
+    pub head_m: [f64; 3],
+    /// The law's rate [Hz]; default 100.
+    #[serde(default = "default_rate_hz")]
+    pub rate_hz: f64,
+    /// The vehicle's motion.
+    pub signal: CueSignalFile,
+}
+
+/// 100 Hz: hexapod's choice, ten control ticks a cue at the default
+/// 1 kHz loop.
+fn default_rate_hz() -> f64 {
+    100.0
+}
+
+/// `[cueing.signal]`: each kind with its own keys.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CueSignalFile {
+    /// `"step"`, `"trapezoid"`, `"sines"`, `"takeoff"`, `"coordinated-turn"`,
+    /// `"lane-change"`, `"braking"` or `"csv"`.
+    pub kind: String,
+    /// Step: `"x"` (surge) or `"y"` (sway); none: `"x"`.
+    pub axis: Option<String>,
+    /// Step and trapezoid: its size [m/s²].
+    pub amplitude_m_s2: Option<f64>,
+    /// When it starts [s] (every kind but sines and csv).
+    pub start_s: Option<f64>,
+    /// Trapezoid: rise and fall [s].
+    pub ramp_s: Option<f64>,
+    /// Trapezoid: hold [s].
+    pub hold_s: Option<f64>,
+    /// Sines: `[amplitude m/s², frequency Hz, phase rad]` each.
+    pub terms: Option<Vec<[f64; 3]>>,
+    /// CSV: the file, relative to the scenario.
+    pub file: Option<String>,
+}
 
 /// A `[cueing]` table: the keys every law shares, and the law's own.
 pub(crate) struct CueingTable {
@@ -79,7 +130,7 @@ pub(crate) fn plan(
     scenario_path: &Path,
 ) -> Result<CueingSpec, ScenarioError> {
     let (key, c) = (table.key.as_str(), &table.shared);
-    let rate_hz = ck.positive(&format!("{key}.rate_hz"), c.rate_hz.unwrap_or(100.0))?;
+    let rate_hz = ck.positive(&format!("{key}.rate_hz"), c.rate_hz)?;
     let config = registry::configure(&c.law, &table.tuning, 1.0 / rate_hz).map_err(|e| match e
         .within(key)
     {
@@ -95,20 +146,14 @@ pub(crate) fn plan(
         } => ck.invalid(&key, value, &expected),
     })?;
     let signal = signal(ck, key, c, scenario_path)?;
-    let head_m = match c.head_m {
-        Some(h) => {
-            let v = ck.vector3(&format!("{key}.head_m"), h)?;
-            if v.norm() > 3.0 {
-                return Err(ck.invalid(
-                    &format!("{key}.head_m"),
-                    format!("{h:?}"),
-                    "the head within 3 m of the platform's origin",
-                ));
-            }
-            v
-        }
-        None => nalgebra::Vector3::zeros(),
-    };
+    let head_m = ck.vector3(&format!("{key}.head_m"), c.head_m)?;
+    if head_m.norm() > 3.0 {
+        return Err(ck.invalid(
+            &format!("{key}.head_m"),
+            format!("{:?}", c.head_m),
+            "the head within 3 m of the platform's origin",
+        ));
+    }
     Ok(CueingSpec {
         label: c.label.clone().unwrap_or_else(|| c.law.clone()),
         head_m,
@@ -262,7 +307,7 @@ pub fn shipped_cases(scenarios: &[super::Scenario]) -> Vec<Case> {
     scenarios
         .iter()
         .filter_map(|s| {
-            s.cueing.as_ref().map(|c| Case {
+            s.cueings.first().map(|c| Case {
                 name: s.name.clone(),
                 signal: c.signal.clone(),
                 duration_s: s.duration_s,

@@ -5,11 +5,10 @@
 mod controllers;
 pub(crate) mod cueing;
 mod error;
-mod faults;
 pub mod file;
 pub(crate) mod path;
-mod plant;
 mod reference_check;
+mod section;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -29,9 +28,10 @@ use crate::plant::{Plant, WrenchEvent};
 use crate::sensor::SensorSpec;
 use crate::trajectory::Trajectory;
 
-/// One controller of a scenario: what it is (its validated configuration,
-/// from `hexapod_control::registry`), what it believes the mechanism is, and
-/// the name its run goes by.
+/// One run of a scenario: its controller (the validated configuration,
+/// from `hexapod_control::registry`), what the controller believes the
+/// mechanism is, the law that makes the run's reference where a cueing law
+/// does, and the name the run goes by.
 #[derive(Debug, Clone)]
 pub struct ControllerEntry {
     /// Name of the run in outputs (the `label` key, else the controller's name).
@@ -40,9 +40,10 @@ pub struct ControllerEntry {
     pub config: Arc<dyn ControllerConfig>,
     /// How the model the controller believes in differs from the scenario's.
     pub belief: Belief,
-    /// Which of the scenario's cueing laws makes this run's reference
-    /// (`Scenario::cueings`); `None` for one law or none.
-    pub cueing: Option<usize>,
+    /// The cueing law that makes this run's reference, stepped in the
+    /// run's loop (one of `Scenario::cueings`); `None`: the scenario's
+    /// trajectory.
+    pub cueing: Option<CueingSpec>,
 }
 
 impl ControllerEntry {
@@ -120,15 +121,15 @@ pub struct Scenario {
     /// RK4 steps per control period.
     pub substeps: usize,
     /// The reference of a `[trajectory]` scenario; for a `[cueing]` one,
-    /// home at rest (its law makes the reference in the loop, and the run's
-    /// `Outcome::cueing` holds what it made).
+    /// home at rest (each run's law makes its reference in the loop, and
+    /// the run's `Outcome::cueing` holds what it made).
     pub trajectory: Trajectory,
-    /// The cueing law that makes the reference, for `[cueing]` scenarios
-    /// (the first law, or the run's after [`Scenario::for_run`]).
-    pub cueing: Option<crate::scenario::CueingSpec>,
-    /// Every cueing law the scenario lists, not yet run (a run each).
-    pub cueings: Vec<crate::scenario::CueingSpec>,
-    /// The controllers to run, each on its own copy of the plant.
+    /// Every cueing law the scenario lists, in its order (empty for a
+    /// `[trajectory]` scenario); each run names its own in
+    /// `ControllerEntry::cueing`.
+    pub cueings: Vec<CueingSpec>,
+    /// The runs: each controller on its own copy of the plant (for several
+    /// cueing laws, each controller under each law).
     pub controllers: Vec<ControllerEntry>,
     /// Whether the report compares this scenario's runs side by side.
     pub comparison: bool,
@@ -212,22 +213,6 @@ impl Scenario {
             message: e.to_string(),
         })?;
         Self::from_toml_str(&text, path)
-    }
-
-    /// The scenario as the run of `entry` sees it: for a run of another
-    /// cueing law than the first, that law (it runs in the run's loop).
-    pub fn for_run(
-        &self,
-        entry: &ControllerEntry,
-    ) -> Result<std::borrow::Cow<'_, Scenario>, ScenarioError> {
-        match entry.cueing {
-            Some(i) if i > 0 && i < self.cueings.len() => {
-                let mut s = self.clone();
-                s.cueing = Some(self.cueings[i].clone());
-                Ok(std::borrow::Cow::Owned(s))
-            }
-            _ => Ok(std::borrow::Cow::Borrowed(self)),
-        }
     }
 
     /// The first (often the only) controller.

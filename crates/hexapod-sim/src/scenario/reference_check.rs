@@ -1,6 +1,5 @@
-//! `[trajectory]` read, and the run's reference checked: reachable by every
-//! leg, inside the ranges, clear of parallel singularities, its start one
-//! the plant can hold.
+//! The run's reference checked: reachable by every leg, inside the ranges,
+//! clear of parallel singularities, its start one the plant can hold.
 
 use hexapod_core::dynamics;
 use hexapod_core::kinematics::{inverse_position, out_of_range};
@@ -8,9 +7,8 @@ use hexapod_core::Model;
 use nalgebra::Vector6;
 
 use super::error::Ck;
-use super::file::TrajectoryFile;
 use super::ScenarioError;
-use crate::trajectory::{Component, Plane, Trajectory, Window};
+use crate::trajectory::Trajectory;
 
 /// Time step at which the reference is checked against the joint ranges [s].
 const RANGE_CHECK_STEP_S: f64 = 1e-3;
@@ -19,106 +17,6 @@ const RANGE_CHECK_STEP_S: f64 = 1e-3;
 /// longer than 1000 s, every `duration/RANGE_CHECK_SAMPLES`), so that the
 /// check stays within about a second; the loop checks every step anyway.
 const RANGE_CHECK_SAMPLES: f64 = 1e6;
-
-/// `[trajectory]`: the base pose and the sum of its terms.
-pub(super) fn trajectory(
-    ck: &Ck,
-    t: &TrajectoryFile,
-    model: &Model,
-) -> Result<Trajectory, ScenarioError> {
-    let home = model.home();
-    let p = match t.base_position_m {
-        Some(p) => ck.array("trajectory.base_position_m", p)?,
-        None => home.position_m.into(),
-    };
-    let rpy = match t.base_rpy_deg {
-        Some(r) => ck.array("trajectory.base_rpy_deg", r)?.map(f64::to_radians),
-        None => home.rpy_rad().into(),
-    };
-    let mut components = Vec::new();
-    for (k, s) in t.sine.iter().enumerate() {
-        let key = format!("trajectory.sine[{k}]");
-        let window = match (s.start_s, s.end_s, s.ramp_s) {
-            (None, None, None) => None,
-            (Some(start), Some(end), ramp) => {
-                let start_s = ck.non_negative(&format!("{key}.start_s"), start)?;
-                let end_s = ck.positive(&format!("{key}.end_s"), end)?;
-                let ramp_s = ck.non_negative(&format!("{key}.ramp_s"), ramp.unwrap_or(0.0))?;
-                if end_s <= start_s || 2.0 * ramp_s > end_s - start_s {
-                    return Err(ck.invalid(
-                        &format!("{key}.end_s"),
-                        end_s,
-                        &format!(
-                            "an end after start_s = {start_s} s by at least twice ramp_s = {ramp_s} s"
-                        ),
-                    ));
-                }
-                Some(Window {
-                    start_s,
-                    end_s,
-                    ramp_s,
-                })
-            }
-            _ => {
-                return Err(ck.invalid(
-                    &format!("{key}.start_s"),
-                    "one of start_s, end_s alone or ramp_s without them",
-                    "both start_s and end_s (and optionally ramp_s), or none of them",
-                ))
-            }
-        };
-        components.push(Component::Sine {
-            amplitude: ck.vector6(&format!("{key}.amplitude"), s.amplitude)?,
-            period_s: ck.positive(&format!("{key}.period_s"), s.period_s)?,
-            phase_rad: ck
-                .vector6(&format!("{key}.phase_deg"), s.phase_deg.unwrap_or([0.0; 6]))?
-                .map(f64::to_radians),
-            window,
-        });
-    }
-    for (k, c) in t.circle.iter().enumerate() {
-        let key = format!("trajectory.circle[{k}]");
-        let plane = match c.plane.as_deref().unwrap_or("xy") {
-            "xy" => Plane::Xy,
-            "xz" => Plane::Xz,
-            "yz" => Plane::Yz,
-            other => {
-                return Err(ck.invalid(
-                    &format!("{key}.plane"),
-                    format!("\"{other}\""),
-                    "\"xy\", \"xz\" or \"yz\"",
-                ))
-            }
-        };
-        components.push(Component::Circle {
-            radius_m: ck.positive(&format!("{key}.radius_m"), c.radius_m)?,
-            period_s: ck.positive(&format!("{key}.period_s"), c.period_s)?,
-            plane,
-            phase_rad: ck
-                .finite(&format!("{key}.phase_deg"), c.phase_deg.unwrap_or(0.0))?
-                .to_radians(),
-            start_s: ck.non_negative(&format!("{key}.start_s"), c.start_s.unwrap_or(0.0))?,
-            ramp_s: ck.non_negative(&format!("{key}.ramp_s"), c.ramp_s.unwrap_or(0.0))?,
-        });
-    }
-    for (k, s) in t.step.iter().enumerate() {
-        let key = format!("trajectory.step[{k}]");
-        components.push(Component::Step {
-            offset: ck.vector6(&format!("{key}.offset"), s.offset)?,
-            start_s: ck.non_negative(&format!("{key}.start_s"), s.start_s)?,
-            duration_s: ck.positive(&format!("{key}.duration_s"), s.duration_s)?,
-        });
-    }
-    for (k, c) in t.constant.iter().enumerate() {
-        components.push(Component::Constant {
-            offset: ck.vector6(&format!("trajectory.constant[{k}].offset"), c.offset)?,
-        });
-    }
-    Ok(Trajectory {
-        base: Vector6::new(p[0], p[1], p[2], rpy[0], rpy[1], rpy[2]),
-        components,
-    })
-}
 
 /// The reference must be reachable by every leg, keep every joint inside
 /// its range, stay clear of parallel singularities and (where the model

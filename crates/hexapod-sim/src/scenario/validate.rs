@@ -4,29 +4,16 @@
 use std::path::Path;
 
 use hexapod_core::input::parse_toml;
-use hexapod_core::model::JointFriction;
 use hexapod_core::Model;
 use nalgebra::Vector6;
 
 use super::controllers::controller;
 use super::error::Ck;
-use super::faults::{faults, supervisor};
 use super::file::ScenarioFile;
-use super::plant::{payloads, sensors};
-use super::reference_check::{check_reference_in_range, check_start, trajectory};
-use super::{ControllerEntry, Limits, Scenario, ScenarioError};
-use crate::actuator::ActuatorModel;
-use crate::friction::PlantFriction;
-use crate::plant::WrenchEvent;
+use super::reference_check::{check_reference_in_range, check_start};
+use super::section::faults;
+use super::{ControllerEntry, Scenario, ScenarioError};
 use crate::trajectory::Trajectory;
-
-/// The most memory a run's recording may take [bytes]: every tick's row is
-/// kept until the run ends.
-const MAX_RECORDING_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
-
-/// Columns a row holds beyond the standard ones, at most, for the estimate
-/// (a controller's signals).
-const SIGNAL_COLUMNS_ESTIMATE: usize = 64;
 
 pub(super) fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioError> {
     parse_toml(text, path)
@@ -69,34 +56,10 @@ pub(super) fn validate(
     })?;
 
     let duration_s = ck.positive("duration_s", file.duration_s)?;
-    let control_hz = ck.positive("rates.control_hz", file.rates.control_hz.unwrap_or(1000.0))?;
-    let substeps = file.rates.substeps.unwrap_or(1);
-    if !(1..=1000).contains(&substeps) {
-        return Err(ck.invalid("rates.substeps", substeps, "a whole number from 1 to 1000"));
-    }
-    if (duration_s * control_hz).round() < 1.0 {
-        return Err(ck.invalid("duration_s", duration_s, "at least one control period"));
-    }
-    // every row is kept until the run ends: bound the run before it starts
-    let ticks = (duration_s * control_hz).round();
-    let row_bytes = (8 * (crate::columns::Columns::STANDARD + SIGNAL_COLUMNS_ESTIMATE)) as f64;
-    if ticks * row_bytes > MAX_RECORDING_BYTES {
-        return Err(ck.invalid(
-            "duration_s",
-            format!(
-                "{duration_s} s at rates.control_hz = {control_hz} Hz, {ticks:.3e} ticks needing about {:.1} GB to record",
-                ticks * row_bytes / 1e9
-            ),
-            &format!(
-                "a run of at most {:.3e} ticks (duration_s × control_hz), whose recording fits in {:.1} GB",
-                (MAX_RECORDING_BYTES / row_bytes).floor(),
-                MAX_RECORDING_BYTES / 1e9
-            ),
-        ));
-    }
+    let (control_hz, substeps) = file.rates.check(&ck, duration_s)?;
 
-    let (trajectory, cueing, cueings) = match (&file.trajectory, &file.cueing) {
-        (Some(t), None) => (trajectory(&ck, t, &model)?, None, Vec::new()),
+    let (trajectory, cueings) = match (&file.trajectory, &file.cueing) {
+        (Some(t), None) => (t.check(&ck, &model)?, Vec::new()),
         (None, Some(c)) => {
             let mut plans = Vec::new();
             for table in super::cueing::tables(&ck, c)? {
@@ -133,7 +96,7 @@ pub(super) fn validate(
                 base: Vector6::new(p.x, p.y, p.z, rpy.x, rpy.y, rpy.z),
                 components: Vec::new(),
             };
-            (at_home, Some(plans[0].clone()), plans)
+            (at_home, plans)
         }
         (Some(_), Some(_)) => {
             return Err(ck.invalid(
@@ -194,156 +157,38 @@ pub(super) fn validate(
         }
         controllers.push(entry);
     }
-    // several cueing laws: a run for each law and controller
-    if cueings.len() > 1 {
+    // a cueing scenario: a run for each law and controller, named by the
+    // law where there are several laws
+    if !cueings.is_empty() {
+        let several_laws = cueings.len() > 1;
         let several = controllers.len() > 1;
         controllers = cueings
             .iter()
-            .enumerate()
-            .flat_map(|(i, c)| {
+            .flat_map(|c| {
                 controllers.iter().map(move |e| ControllerEntry {
-                    label: if several {
-                        format!("{} / {}", c.label, e.label)
-                    } else {
-                        c.label.clone()
+                    label: match (several_laws, several) {
+                        (false, _) => e.label.clone(),
+                        (true, false) => c.label.clone(),
+                        (true, true) => format!("{} / {}", c.label, e.label),
                     },
-                    cueing: Some(i),
+                    cueing: Some(c.clone()),
                     ..e.clone()
                 })
             })
             .collect();
     }
-    let plant_phases = payloads(&ck, file, &model)?;
-
-    // friction: the model's law, each coefficient replaceable
-    let fr = &file.plant.friction;
-    let mut joints = [JointFriction {
-        coulomb_n: 0.0,
-        static_n: 0.0,
-        stribeck_velocity_m_s: 1.0,
-        viscous_n_s_m: 0.0,
-        smoothing_m_s: 0.0,
-    }; 6];
-    let scale = ck.non_negative("plant.friction.scale", fr.scale.unwrap_or(1.0))?;
-    for (joint, leg) in joints.iter_mut().zip(model.legs()) {
-        let m = leg.friction;
-        let coulomb_n = ck.non_negative(
-            "plant.friction.coulomb_n",
-            fr.coulomb_n.unwrap_or(m.coulomb_n),
-        )?;
-        // a Coulomb force given without a static one keeps the model's rise
-        let static_default = m.static_n - m.coulomb_n + coulomb_n;
-        *joint = JointFriction {
-            coulomb_n,
-            static_n: ck.non_negative(
-                "plant.friction.static_n",
-                fr.static_n.unwrap_or(static_default),
-            )?,
-            stribeck_velocity_m_s: ck.positive(
-                "plant.friction.stribeck_velocity_m_s",
-                fr.stribeck_velocity_m_s.unwrap_or(m.stribeck_velocity_m_s),
-            )?,
-            viscous_n_s_m: ck.non_negative(
-                "plant.friction.viscous_n_s_m",
-                fr.viscous_n_s_m.unwrap_or(m.viscous_n_s_m),
-            )?,
-            smoothing_m_s: ck.non_negative(
-                "plant.friction.smoothing_m_s",
-                fr.smoothing_m_s.unwrap_or(m.smoothing_m_s),
-            )?,
-        };
-        joint.coulomb_n *= scale;
-        joint.static_n *= scale;
-        joint.viscous_n_s_m *= scale;
-    }
-    let drift_amplitude = ck.non_negative(
-        "plant.friction.drift_amplitude",
-        fr.drift_amplitude.unwrap_or(0.0),
-    )?;
-    if drift_amplitude >= 1.0 {
-        return Err(ck.invalid(
-            "plant.friction.drift_amplitude",
-            drift_amplitude,
-            "a fraction below 1",
-        ));
-    }
-    let friction = PlantFriction {
-        joints,
-        drift_amplitude,
-        drift_period_s: ck.positive(
-            "plant.friction.drift_period_s",
-            fr.drift_period_s.unwrap_or(1.0),
-        )?,
-    };
-
-    // actuators
-    let limited = file.plant.actuator.force_limit.unwrap_or(true);
-    let actuator = ActuatorModel {
-        limit_n: Vector6::from_fn(|i, _| {
-            if limited {
-                model.legs()[i].drive.peak_force_n()
-            } else {
-                f64::INFINITY
-            }
-        }),
-        lag_s: ck.non_negative(
-            "plant.actuator.lag_s",
-            file.plant.actuator.lag_s.unwrap_or(0.0),
-        )?,
-    };
-
-    // wrenches
-    let mut wrenches = Vec::new();
-    for (k, w) in file.plant.wrench.iter().enumerate() {
-        let key = format!("plant.wrench[{k}]");
-        let f = ck.array(&format!("{key}.force_n"), w.force_n.unwrap_or([0.0; 3]))?;
-        let m = ck.array(
-            &format!("{key}.moment_n_m"),
-            w.moment_n_m.unwrap_or([0.0; 3]),
-        )?;
-        wrenches.push(WrenchEvent {
-            start_s: ck.non_negative(&format!("{key}.start_s"), w.start_s)?,
-            duration_s: ck.positive(&format!("{key}.duration_s"), w.duration_s)?,
-            wrench: Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2]),
-        });
-    }
-
-    let sensors = sensors(&ck, file)?;
-    let initial_offset = ck.vector6("initial.offset", file.initial.offset.unwrap_or([0.0; 6]))?;
+    // each section checked by its own reader (`section/`)
+    let plant_phases = file.plant.payloads(&ck, &model)?;
+    let friction = file.plant.friction.check(&ck, &model)?;
+    let actuator = file.plant.actuator.check(&ck, &model)?;
+    let wrenches = file.plant.wrenches(&ck)?;
+    let sensors = file.sensors.check(&ck)?;
+    let initial_offset = file.initial.check(&ck)?;
     check_start(&ck, &plant_phases[0].1, &trajectory, &initial_offset)?;
-    let limits = Limits {
-        max_position_error_m: file
-            .limits
-            .max_position_error_m
-            .map(|x| ck.positive("limits.max_position_error_m", x))
-            .transpose()?,
-        max_orientation_error_rad: file
-            .limits
-            .max_orientation_error_rad
-            .map(|x| ck.positive("limits.max_orientation_error_rad", x))
-            .transpose()?,
-        max_force_n: file
-            .limits
-            .max_force_n
-            .map(|x| ck.positive("limits.max_force_n", x))
-            .transpose()?,
-    };
-
-    let from_s = ck.non_negative("evaluation.from_s", file.evaluation.from_s.unwrap_or(0.0))?;
-    let to_s = ck.positive(
-        "evaluation.to_s",
-        file.evaluation.to_s.unwrap_or(duration_s),
-    )?;
-    if from_s >= to_s || to_s > duration_s {
-        return Err(ck.invalid(
-            "evaluation",
-            format!("[{from_s}, {to_s}) s"),
-            &format!("a window with from_s < to_s ≤ duration_s = {duration_s} s"),
-        ));
-    }
-
-    let faults = faults(&ck, file, duration_s)?;
-    let supervisor = supervisor(&ck, file)?;
+    let limits = file.limits.check(&ck)?;
+    let evaluation_s = file.evaluation.check(&ck, duration_s)?;
+    let faults = faults::faults(&ck, &file.faults, duration_s)?;
+    let supervisor = file.supervisor.as_ref().map(|s| s.check(&ck)).transpose()?;
 
     Ok(Scenario {
         name,
@@ -353,9 +198,8 @@ pub(super) fn validate(
         duration_s,
         seed: file.seed,
         control_hz,
-        substeps: substeps as usize,
+        substeps,
         trajectory,
-        cueing,
         cueings,
         controllers,
         comparison: file.comparison,
@@ -365,9 +209,9 @@ pub(super) fn validate(
         wrenches,
         sensors,
         initial_offset,
-        initial_at_rest: file.initial.at_rest.unwrap_or(false),
+        initial_at_rest: file.initial.at_rest,
         limits,
-        evaluation_s: (from_s, to_s),
+        evaluation_s,
         faults,
         supervisor,
     })

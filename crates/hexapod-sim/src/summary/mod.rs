@@ -152,6 +152,9 @@ pub struct Summary {
     /// What the run's cueing law did (its figures and the reference it made).
     #[serde(skip)]
     pub cueing_log: Option<crate::reference::CueingLog>,
+    /// The law that made the run's reference (`ControllerEntry::cueing`).
+    #[serde(skip)]
+    pub cueing_spec: Option<crate::scenario::CueingSpec>,
 }
 
 fn rms_max(v: &[f64]) -> (f64, f64) {
@@ -408,7 +411,7 @@ impl Summary {
                 }
             });
         }
-        if let (Some(c), Some(log)) = (&scenario.cueing, &self.cueing_log) {
+        if let (Some(c), Some(log)) = (&self.cueing_spec, &self.cueing_log) {
             let (figures, series) = cueing::cueing_figures(scenario, c, log, sink);
             self.cueing = Some(figures);
             self.cueing_series = Some(series);
@@ -578,6 +581,7 @@ impl Summary {
             trip: outcome.trip.clone(),
             cueing_series: None,
             cueing_log: outcome.cueing.clone(),
+            cueing_spec: entry.cueing.clone(),
         }
     }
 }

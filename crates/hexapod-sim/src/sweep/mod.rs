@@ -370,22 +370,7 @@ impl Sweep {
         };
         let mut rows = Vec::new();
         for entry in &scenario.controllers {
-            let run = match run_entry(&scenario, entry, Detail::Basic, &mut |_, _| {}, interrupt) {
-                Ok(run) => run,
-                Err(e) => {
-                    rows.push(Row {
-                        draw: k,
-                        seed,
-                        controller: entry.label.clone(),
-                        values: values.clone(),
-                        figures: vec![None; FIGURES.len()],
-                        stop_kind: Some("invalid draw".into()),
-                        stopped: Some(e.to_string()),
-                        stopped_at_s: Some(0.0),
-                    });
-                    continue;
-                }
-            };
+            let run = run_entry(&scenario, entry, Detail::Basic, &mut |_, _| {}, interrupt);
             let (outcome, summary) = (&run.outcome, &run.summary);
             if matches!(outcome.stop, Some(StopReason::Interrupted { .. })) {
                 return None;

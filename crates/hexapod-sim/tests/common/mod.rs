@@ -31,7 +31,7 @@ pub fn inline(text: &str) -> Scenario {
 pub fn simulate(s: &Scenario) -> (Outcome, MemorySink) {
     let mut c = s.controller().build(&s.model);
     let mut sink = MemorySink::with_capacity(s.ticks());
-    let out = run(s, c.as_mut(), &mut sink, &mut |_, _| {});
+    let out = run(s, s.controller(), c.as_mut(), &mut sink, &mut |_, _| {});
     (out, sink)
 }
 
@@ -54,7 +54,6 @@ fn run_entry_of(s: &Scenario, e: &hexapod_sim::ControllerEntry) -> Run {
         &mut |_, _| {},
         &std::sync::atomic::AtomicBool::new(false),
     )
-    .expect("the run's reference")
 }
 
 pub fn find<'a>(runs: &'a [(String, Run)], label: &str) -> &'a Run {

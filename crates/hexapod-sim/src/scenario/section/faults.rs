@@ -1,20 +1,45 @@
-//! `[[faults]]` and `[supervisor]`: what goes wrong during the run and what
-//! stands between the controller and the drives.
+//! `[[faults]]`: what goes wrong during the run, each kind with its own keys.
 
-use super::error::Ck;
-use super::file::ScenarioFile;
-use super::ScenarioError;
+use serde::Deserialize;
+
 use crate::fault::{Fault, FaultKind};
-use crate::supervisor::{Reaction, SupervisorSpec};
+use crate::scenario::error::Ck;
+use crate::scenario::ScenarioError;
+
+/// `[[faults]]`: the keys a kind does not use are refused with it.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultFile {
+    /// `"encoder-freeze"`, `"encoder-jump"`, `"encoder-dropout"`,
+    /// `"noise-burst"`, `"drive-loss"`, `"drive-saturation"`, `"command-delay"`.
+    pub kind: String,
+    /// The leg, 1-based (encoder and drive faults).
+    pub leg: Option<i64>,
+    /// From when [s].
+    pub at_s: f64,
+    /// For how long [s]; none: to the end.
+    pub duration_s: Option<f64>,
+    /// `"encoder-jump"`: the offset [m].
+    pub offset_m: Option<f64>,
+    /// `"noise-burst"`: the standard deviation [m].
+    pub noise_m: Option<f64>,
+    /// `"drive-loss"`: the share of the force delivered [-]; none: 0 (the
+    /// drive gives nothing).
+    pub fraction: Option<f64>,
+    /// `"drive-saturation"`: the force limit [N].
+    pub limit_n: Option<f64>,
+    /// `"command-delay"`: the delay [s].
+    pub delay_s: Option<f64>,
+}
 
 /// `[[faults]]`: each kind with its own keys, legs 1-based in the file.
-pub(super) fn faults(
+pub(in crate::scenario) fn faults(
     ck: &Ck,
-    file: &ScenarioFile,
+    faults: &[FaultFile],
     duration_s: f64,
 ) -> Result<Vec<Fault>, ScenarioError> {
     let mut out = Vec::new();
-    for (k, f) in file.faults.iter().enumerate() {
+    for (k, f) in faults.iter().enumerate() {
         let key = format!("faults[{k}]");
         let from_s = ck.non_negative(&format!("{key}.at_s"), f.at_s)?;
         if from_s >= duration_s {
@@ -115,64 +140,4 @@ pub(super) fn faults(
         out.push(Fault { kind, from_s, to_s });
     }
     Ok(out)
-}
-
-/// `[supervisor]`.
-pub(super) fn supervisor(
-    ck: &Ck,
-    file: &ScenarioFile,
-) -> Result<Option<SupervisorSpec>, ScenarioError> {
-    let Some(s) = &file.supervisor else {
-        return Ok(None);
-    };
-    let reaction = match s.reaction.as_str() {
-        "hold" => Reaction::Hold,
-        "home" => Reaction::Home,
-        "cut" => Reaction::Cut,
-        other => {
-            return Err(ck.invalid(
-                "supervisor.reaction",
-                format!("\"{other}\""),
-                "\"hold\", \"home\" or \"cut\"",
-            ))
-        }
-    };
-    let loop_key = |name: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
-        match (reaction, v) {
-            (Reaction::Cut, None) => Ok(0.0),
-            (Reaction::Cut, Some(_)) => Err(ck.invalid(
-                &format!("supervisor.{name}"),
-                "given",
-                "only with reaction = \"hold\" or \"home\"",
-            )),
-            (_, Some(x)) => ck.positive(&format!("supervisor.{name}"), x),
-            (_, None) => Err(ck.invalid(
-                &format!("supervisor.{name}"),
-                "missing",
-                "a value: holding or going home closes a loop on the joints",
-            )),
-        }
-    };
-    Ok(Some(SupervisorSpec {
-        soft_margin_m: ck
-            .non_negative("supervisor.soft_margin_m", s.soft_margin_m.unwrap_or(0.02))?,
-        braking_m_s2: ck.positive("supervisor.braking_m_s2", s.braking_m_s2.unwrap_or(5.0))?,
-        max_joint_speed_m_s: s
-            .max_joint_speed_m_s
-            .map(|v| ck.positive("supervisor.max_joint_speed_m_s", v))
-            .transpose()?,
-        max_force_rate_n_s: s
-            .max_force_rate_n_s
-            .map(|v| ck.positive("supervisor.max_force_rate_n_s", v))
-            .transpose()?,
-        max_following_error_m: s
-            .max_following_error_m
-            .map(|v| ck.positive("supervisor.max_following_error_m", v))
-            .transpose()?,
-        watchdog: s.watchdog.unwrap_or(true),
-        reaction,
-        stiffness_n_m: loop_key("stiffness_n_m", s.stiffness_n_m)?,
-        damping_n_s_m: loop_key("damping_n_s_m", s.damping_n_s_m)?,
-        home_time_s: ck.positive("supervisor.home_time_s", s.home_time_s.unwrap_or(3.0))?,
-    }))
 }
