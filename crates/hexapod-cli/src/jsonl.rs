@@ -43,10 +43,16 @@ where
                 e.valid_up_to() + 1
             )),
             Ok(line) if line.trim().is_empty() => continue,
-            Ok(line) => parse::<I>(line)
-                .map_err(|e| anyhow::anyhow!("line {n}: {e}"))
-                .and_then(|input| handle(input).map_err(|e| anyhow::anyhow!("line {n}: {e:#}")))
-                .and_then(|out| finite_json(&out).map_err(|e| anyhow::anyhow!("line {n}: {e}"))),
+            // a byte-order mark before the first line (Windows editors
+            // write one) is not part of the JSON
+            Ok(line) => parse::<I>(if n == 1 {
+                line.trim_start_matches('\u{feff}')
+            } else {
+                line
+            })
+            .map_err(|e| anyhow::anyhow!("line {n}: {e}"))
+            .and_then(|input| handle(input).map_err(|e| anyhow::anyhow!("line {n}: {e:#}")))
+            .and_then(|out| finite_json(&out).map_err(|e| anyhow::anyhow!("line {n}: {e}"))),
         };
         let text = match result {
             Ok(json) => json,
@@ -68,8 +74,27 @@ where
 /// One line as the command's input: JSON, an object, of the command's
 /// shape; the error names the key and the shape expected.
 fn parse<I: DeserializeOwned>(line: &str) -> anyhow::Result<I> {
-    let value: serde_json::Value =
-        serde_json::from_str(line).map_err(|e| anyhow::anyhow!("not JSON: {e}"))?;
+    let mut reader = serde_json::Deserializer::from_str(line);
+    let value = match serde_path_to_error::deserialize::<_, Strict>(&mut reader) {
+        Ok(Strict(value)) => value,
+        Err(e) => {
+            let key = e.path().to_string();
+            let inner = e.into_inner();
+            match inner.to_string().strip_prefix(TWICE) {
+                Some(rest) => {
+                    let name = rest.split(" at line ").next().unwrap_or(rest);
+                    let full = if key == "." {
+                        name.to_string()
+                    } else {
+                        format!("{key}.{name}")
+                    };
+                    anyhow::bail!("key \"{full}\" given twice (each key once: which one is meant?)")
+                }
+                None => anyhow::bail!("not JSON: {inner}"),
+            }
+        }
+    };
+    reader.end().map_err(|e| anyhow::anyhow!("not JSON: {e}"))?;
     let kind = match &value {
         serde_json::Value::Object(_) => None,
         serde_json::Value::Array(_) => Some("an array"),
@@ -90,6 +115,75 @@ fn parse<I: DeserializeOwned>(line: &str) -> anyhow::Result<I> {
             anyhow::anyhow!("key \"{key}\": {message}")
         }
     })
+}
+
+/// What [`Strict`] says of a repeated key, before its name.
+const TWICE: &str = "repeated key ";
+
+/// A JSON value read with every object's keys checked for repeats:
+/// `serde_json` keeps the last of a repeated key, silently.
+struct Strict(serde_json::Value);
+
+impl<'de> serde::Deserialize<'de> for Strict {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(StrictVisitor)
+    }
+}
+
+struct StrictVisitor;
+
+impl<'de> serde::de::Visitor<'de> for StrictVisitor {
+    type Value = Strict;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, v: bool) -> Result<Strict, E> {
+        Ok(Strict(v.into()))
+    }
+
+    fn visit_i64<E>(self, v: i64) -> Result<Strict, E> {
+        Ok(Strict(v.into()))
+    }
+
+    fn visit_u64<E>(self, v: u64) -> Result<Strict, E> {
+        Ok(Strict(v.into()))
+    }
+
+    fn visit_f64<E>(self, v: f64) -> Result<Strict, E> {
+        Ok(Strict(
+            serde_json::Number::from_f64(v).map_or(serde_json::Value::Null, Into::into),
+        ))
+    }
+
+    fn visit_str<E>(self, v: &str) -> Result<Strict, E> {
+        Ok(Strict(v.into()))
+    }
+
+    fn visit_unit<E>(self) -> Result<Strict, E> {
+        Ok(Strict(serde_json::Value::Null))
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Strict, A::Error> {
+        let mut out = Vec::new();
+        while let Some(Strict(v)) = seq.next_element()? {
+            out.push(v);
+        }
+        Ok(Strict(out.into()))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Strict, A::Error> {
+        let mut out = serde_json::Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if out.contains_key(&key) {
+                return Err(serde::de::Error::custom(format!("{TWICE}{key}")));
+            }
+            let Strict(v) = map.next_value()?;
+            out.insert(key, v);
+        }
+        Ok(Strict(out.into()))
+    }
 }
 
 /// serde's words for a wrong array length, as a person says them.

@@ -40,6 +40,24 @@ fn on_interrupt() {
     );
 }
 
+/// The error and its causes, each said once: a library error that prints
+/// its cause in its own message (`cannot read 'x': No such file…`) is not
+/// followed by that cause again.
+fn causes(err: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // without a handler (another one installed, say) Ctrl-C simply ends the program
@@ -68,7 +86,7 @@ fn main() -> ExitCode {
         // the reader closed our output: it has what it wanted
         Err(err) if output::is_closed_pipe(&err) => ExitCode::from(output::CLOSED_PIPE_STATUS),
         Err(err) => {
-            output::warn(format_args!("hexapod: error: {err:#}"));
+            output::warn(format_args!("hexapod: error: {}", causes(&err)));
             ExitCode::from(1)
         }
     }

@@ -318,3 +318,170 @@ fn an_interrupted_run_keeps_what_it_has_and_says_so() {
     assert!(!out_dir.join("timeseries.csv.gz.part").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A JSON line that gives a key twice is refused naming the key (at any
+/// depth), and a byte-order mark before the first line is not JSON's.
+#[test]
+fn repeated_keys_are_refused_and_a_byte_order_mark_is_accepted() {
+    let twice = "{\"position\":[0,0,1.2],\"rpy\":[0,0,0],\"position\":[0,0,1.1]}\n";
+    let out = hexapod(&["ik", MODEL], twice.as_bytes());
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("key \\\"position\\\" given twice"), "{text}");
+    let nested = "{\"joints\":[1.3,1.3,1.3,1.3,1.3,1.3],\"guess\":{\"position\":[0,0,1.2],\"position\":[0,0,1.1],\"rpy\":[0,0,0]}}\n";
+    let out = hexapod(&["fk", MODEL], nested.as_bytes());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("key \\\"guess.position\\\" given twice"),
+        "{text}"
+    );
+    let mut bom = "\u{feff}".as_bytes().to_vec();
+    bom.extend_from_slice(b"{\"position\":[0,0,1.2],\"rpy\":[0,0,0]}\n");
+    let out = hexapod(&["ik", MODEL], &bom);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+/// Every numeric option is held to the plausible range of its quantity, and
+/// a result that overflows is an error, never `null` with success: for
+/// options drawn over the whole range of f64.
+#[test]
+fn numeric_options_that_overflow_are_refused_by_name() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, TestRunner};
+    let wild = (-300.0..300.0f64, any::<bool>()).prop_map(|(e, neg)| {
+        if neg {
+            -(10f64.powf(e))
+        } else {
+            10f64.powf(e)
+        }
+    });
+    let option = prop_oneof![
+        Just(("--acceleration", 6)),
+        Just(("--velocity", 6)),
+        Just(("--velocity-box", 6)),
+        Just(("--at", 3)),
+        Just(("--rpy-deg", 3)),
+    ];
+    let mut runner = TestRunner::new(Config {
+        cases: 64,
+        ..Config::default()
+    });
+    runner
+        .run(
+            &(option, proptest::collection::vec(wild, 6)),
+            |((flag, n), values)| {
+                let list = values[..n]
+                    .iter()
+                    .map(|x| format!("{x:e}"))
+                    .collect::<Vec<_>>()
+                    .join(",");
+                let arg = format!("{flag}={list}");
+                let out = hexapod(&["sizing", MODEL, &arg, "--json"], b"");
+                let stdout = String::from_utf8_lossy(&out.stdout);
+                let stderr = String::from_utf8_lossy(&out.stderr);
+                if out.status.success() {
+                    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+                    let peaks = v["peak_force_n"].as_array().unwrap();
+                    prop_assert!(
+                        peaks.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)),
+                        "{arg}: {stdout}"
+                    );
+                } else {
+                    prop_assert!(
+                        stderr.contains(flag)
+                            || stderr.contains("not feasible")
+                            || stderr.contains("overflow"),
+                        "{arg}: {stderr}"
+                    );
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+    // a direction whose norm overflows is still a direction
+    let out = hexapod(
+        &["workspace", MODEL, "--direction=1e300,1e300,0", "--json"],
+        b"",
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["parallel_singularity_along"]["direction"][0]
+        .as_f64()
+        .is_some_and(|d| (d - 0.5f64.sqrt()).abs() < 1e-12));
+    // a tolerance that would take hours is refused with the time it would take
+    let out = hexapod(&["workspace", MODEL, "--volume-tolerance=1e-14"], b"");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("would take about"),
+        "{stderr}"
+    );
+}
+
+/// An output is written whole under its name only where the name is free
+/// or a regular file: a link, a folder or a device is refused and left as
+/// it was, a named pipe is written into, and no `.part` stays behind.
+#[cfg(unix)]
+#[test]
+fn outputs_never_replace_what_is_not_a_regular_file() {
+    let dir = scratch("targets");
+    let kept = dir.join("kept.xml");
+    std::fs::write(&kept, "keep").unwrap();
+    let link = dir.join("link.xml");
+    std::os::unix::fs::symlink(&kept, &link).unwrap();
+    let folder = dir.join("folder.xml");
+    std::fs::create_dir(&folder).unwrap();
+    for target in [&link, &folder] {
+        let out = hexapod(
+            &["export", "mjcf", MODEL, "--out", &target.to_string_lossy()],
+            b"",
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains("link.xml") || stderr.contains("folder.xml"),
+            "{stderr}"
+        );
+    }
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(folder.is_dir());
+    assert_eq!(std::fs::read_to_string(&kept).unwrap(), "keep");
+    let out = hexapod(&["export", "mjcf", MODEL, "--out", "/dev/null"], b"");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("character device"));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".part"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // a regular file is replaced whole
+    let out = hexapod(
+        &["export", "mjcf", MODEL, "--out", &kept.to_string_lossy()],
+        b"",
+    );
+    assert!(out.status.success());
+    assert!(std::fs::read_to_string(&kept).unwrap().contains("<mujoco"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An error's cause is said once.
+#[test]
+fn an_error_says_its_cause_once() {
+    let out = hexapod(&["check", "/no/such/model.toml"], b"");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        stderr.matches("No such file or directory").count(),
+        1,
+        "{stderr}"
+    );
+}

@@ -38,12 +38,15 @@ fn one_line(message: &str) -> String {
     out
 }
 
-/// The largest magnitude a value of the key's unit may have, by the key's
-/// suffix (an index like `[2]` ignored), and the unit.
+/// The largest magnitude a value of the key's unit may have, by the suffix
+/// of the path's last name (an index like `[2]` ignored), and the unit.
 pub fn plausible_bound(key: &str) -> Option<(f64, &'static str)> {
-    let key = key.split('[').next().unwrap_or(key);
+    // the last name of the path, without its index: `faults[0].noise_m`
+    // and `sensors.encoder_noise_m` are the same quantity
+    let last = key.rsplit('.').next().unwrap_or(key);
+    let key = last.split('[').next().unwrap_or(last);
     // longest suffixes first
-    const BOUNDS: [(&str, f64, &str); 11] = [
+    const BOUNDS: [(&str, f64, &str); 13] = [
         ("_kg_m2", 1e7, "kg·m²"),
         ("_n_s_m", 1e9, "N·s/m"),
         ("_m_s2", 1e4, "m/s²"),
@@ -54,6 +57,8 @@ pub fn plausible_bound(key: &str) -> Option<(f64, &'static str)> {
         ("_hz", 1e7, "Hz"),
         ("_m", 1e3, "m"),
         ("_n", 1e8, "N"),
+        ("_rad_s2", 1e6, "rad/s²"),
+        ("_rad_s", 1e4, "rad/s"),
         ("_s", 1e9, "s"),
     ];
     BOUNDS

@@ -316,3 +316,17 @@ fn passive_limits_are_checked() {
     );
     expect("passive_unknown_key", &["link_radius_mm"]);
 }
+
+/// A PUS leg that repeats another — the same rail and the same platform
+/// joint — is named as a UPS one is, not left to the singular home pose it
+/// makes.
+#[test]
+fn repeated_pus_leg_is_rejected() {
+    expect(
+        "repeated_pus_leg",
+        &[
+            "key `legs`",
+            "legs 1 and 2 with the same rail and platform joint",
+        ],
+    );
+}

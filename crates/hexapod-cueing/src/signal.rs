@@ -158,13 +158,44 @@ impl Signal {
         let (mut time_s, mut motion) = (Vec::new(), Vec::new());
         for (k, line) in lines {
             let n = k + 1;
-            let v: Vec<f64> = line
-                .split(',')
-                .map(|x| x.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
-                .collect::<Option<Vec<_>>>()
-                .ok_or_else(|| bad(n, format!("`{line}`: expected seven finite numbers")))?;
-            if v.len() != 7 {
-                return Err(bad(n, format!("{} values: expected seven", v.len())));
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            if cells.len() != 7 {
+                return Err(bad(n, format!("{} values: expected seven", cells.len())));
+            }
+            let mut v = [0.0; 7];
+            for (c, cell) in cells.iter().enumerate() {
+                let column = CSV_HEADER[c];
+                let x = cell
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        bad(
+                            n,
+                            format!(
+                                "column {} (`{column}`) = `{cell}`: expected a finite number",
+                                c + 1
+                            ),
+                        )
+                    })?;
+                // the same plausible range as the keys of the unit
+                let unit_key = match c {
+                    0 => "_s",
+                    1..=3 => "_m_s2",
+                    _ => "_rad_s",
+                };
+                if let Some((bound, unit)) = hexapod_core::input::plausible_bound(unit_key) {
+                    if x.abs() > bound {
+                        return Err(bad(
+                            n,
+                            format!(
+                                "column {} (`{column}`) = {x:e}: expected a plausible value, at most {bound:e} {unit} in magnitude",
+                                c + 1
+                            ),
+                        ));
+                    }
+                }
+                v[c] = x;
             }
             if let Some(&last) = time_s.last() {
                 if v[0] <= last {

@@ -7,6 +7,7 @@ pub mod claims;
 pub mod design;
 pub mod html;
 pub mod markdown;
+pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod replay;
@@ -58,24 +59,40 @@ pub enum ReportError {
     },
 }
 
-/// Write `bytes` to `path` whole or not at all: into `<path>.part`, then
-/// renamed, so that an interrupted write never leaves a truncated file under
-/// the real name.
+/// Write `bytes` to `path` whole or not at all, never replacing what is
+/// not a regular file (`output`).
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
-    let part = part_path(path);
-    std::fs::write(&part, bytes)
-        .and_then(|()| std::fs::rename(&part, path))
-        .map_err(|source| ReportError::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+    output::write(path, bytes).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
-/// Where a file is written before it is renamed to `path`.
-pub fn part_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".part");
-    path.with_file_name(name)
+pub use output::part_path;
+
+/// Run `draw`, a writer that takes a path (a plotting backend), for the
+/// output `path`: it writes the `.part` (or the pipe), which is renamed
+/// when `draw` succeeds and removed when it fails or writes nothing.
+pub(crate) fn drawn_to<T>(
+    path: &Path,
+    draw: impl FnOnce(&Path) -> Result<T, ReportError>,
+) -> Result<T, ReportError> {
+    let io = |source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let target = output::target(path).map_err(io)?;
+    match draw(target.write_path()) {
+        Ok(value) if target.write_path().exists() => {
+            target.commit().map_err(io)?;
+            Ok(value)
+        }
+        Ok(value) => Ok(value),
+        Err(e) => {
+            target.abandon();
+            Err(e)
+        }
+    }
 }
 
 /// One run as the report shows it.

@@ -37,11 +37,32 @@ pub fn write(sink: &MemorySink, path: &Path, resolution: Resolution) -> Result<(
         path: path.to_path_buf(),
         source,
     };
-    // written beside and renamed when whole
-    let part = crate::part_path(path);
-    let file = File::create(&part).map_err(io)?;
-    let mut out = GzEncoder::new(BufWriter::new(file), Compression::default());
-    writeln!(out, "{}", sink.columns().join(",")).map_err(io)?;
+    // written beside and renamed when whole (`output`)
+    let target = crate::output::target(path).map_err(io)?;
+    let written = (|| {
+        let file = target.open()?;
+        write_rows(
+            sink,
+            GzEncoder::new(BufWriter::new(file), Compression::default()),
+            resolution,
+        )
+    })();
+    match written {
+        Ok(()) => target.commit().map_err(io),
+        Err(e) => {
+            target.abandon();
+            Err(io(e))
+        }
+    }
+}
+
+/// The CSV of `sink`'s rows at `resolution`, gzipped into `out`.
+fn write_rows(
+    sink: &MemorySink,
+    mut out: GzEncoder<BufWriter<File>>,
+    resolution: Resolution,
+) -> std::io::Result<()> {
+    writeln!(out, "{}", sink.columns().join(","))?;
     let rows = sink.rows();
     let step = match resolution {
         Resolution::Full => 1,
@@ -63,10 +84,9 @@ pub fn write(sink: &MemorySink, path: &Path, resolution: Resolution) -> Result<(
             }
         }
         line.push('\n');
-        out.write_all(line.as_bytes()).map_err(io)?;
+        out.write_all(line.as_bytes())?;
     }
-    out.finish().map_err(io)?.flush().map_err(io)?;
-    std::fs::rename(&part, path).map_err(io)
+    out.finish()?.flush()
 }
 
 #[cfg(test)]

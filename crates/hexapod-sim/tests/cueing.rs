@@ -53,7 +53,13 @@ fn bad_csv_files_name_the_line_and_what_was_expected() {
     assert!(m.contains("line 3") && m.contains("50 Hz or faster"), "{m}");
     let m = msg("bad-value.csv");
     assert!(
-        m.contains("line 3") && m.contains("seven finite numbers"),
+        m.contains("line 3") && m.contains("expected a finite number"),
+        "{m}"
+    );
+    // a value past its unit's plausible range: its row and its column
+    let m = msg("bad-implausible.csv");
+    assert!(
+        m.contains("line 4") && m.contains("column 3 (`f_y`) = 3e5") && m.contains("1e4 m/s²"),
         "{m}"
     );
     let m = msg("bad-header.csv");

@@ -8,7 +8,7 @@ mod mutate;
 use hexapod_sim::{run, MemorySink, Scenario};
 use proptest::prelude::*;
 
-const SCENARIOS: [&str; 8] = [
+const SCENARIOS: [&str; 11] = [
     "flight-sim-computed-torque-sine",
     "wu-gu-identification",
     "iqbal-bhatti-model-error",
@@ -17,6 +17,10 @@ const SCENARIOS: [&str; 8] = [
     "sliding-laws-drive-lag",
     "faults-encoder-dropout",
     "faults-drive-failure",
+    // the cueing path: every law, on a step, a take-off and a trapezoid
+    "cueing-lateral-step",
+    "cueing-takeoff",
+    "cueing-trapezoid",
 ];
 
 fn path(name: &str) -> String {
@@ -24,8 +28,10 @@ fn path(name: &str) -> String {
 }
 
 /// Read the text as a scenario beside the shipped ones; run 50 ticks of
-/// each of its controllers on it.
+/// each of its runs on it.
 fn exercise(text: &str) {
+    // the sweep reader too, where the text has a [sweep]
+    let _ = hexapod_sim::sweep::Sweep::from_toml_str(text, path("fuzzed"));
     if let Ok(mut s) = Scenario::from_toml_str(text, path("fuzzed")) {
         s.duration_s = s.duration_s.min(50.0 / s.control_hz);
         for e in &s.controllers {
@@ -40,8 +46,13 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: mutate::cases(), ..ProptestConfig::default() })]
 
     #[test]
-    fn damaged_scenario_files_never_panic(k in 0..SCENARIOS.len(), edits in mutate::edits()) {
-        let text = std::fs::read_to_string(path(SCENARIOS[k])).unwrap();
+    fn damaged_scenario_files_never_panic(k in 0..SCENARIOS.len() + 1, edits in mutate::edits()) {
+        // the shipped scenarios and the sweep
+        let file = match SCENARIOS.get(k) {
+            Some(name) => path(name),
+            None => format!("{}/../../sweeps/stewart-payload-robustness.toml", env!("CARGO_MANIFEST_DIR")),
+        };
+        let text = std::fs::read_to_string(file).unwrap();
         let damaged = mutate::apply(&text, &edits);
         let outcome = std::panic::catch_unwind(|| exercise(&damaged));
         prop_assert!(outcome.is_ok(), "panic on:\n{damaged}");
@@ -61,6 +72,82 @@ fn kept_crashes_stay_fixed() {
                 "{}",
                 p.display()
             );
+        }
+    }
+}
+
+/// A magnitude from 1e-300 to 1e300, log-uniform, of either sign: finite
+/// numbers each accepted alone whose products and quotients overflow.
+fn wild() -> impl Strategy<Value = f64> {
+    (-300.0..300.0f64, any::<bool>()).prop_map(|(e, neg)| {
+        let x = 10f64.powf(e);
+        if neg {
+            -x
+        } else {
+            x
+        }
+    })
+}
+
+/// A reference of sines, a circle and a step whose numbers are each finite
+/// and drawn over the whole range of f64.
+fn wild_trajectory() -> impl Strategy<Value = String> {
+    (
+        proptest::array::uniform6(wild()),
+        wild(),
+        wild(),
+        wild(),
+        proptest::array::uniform6(wild()),
+        wild(),
+    )
+        .prop_map(|(amp, period, radius, circle_period, offset, duration)| {
+            let list = |v: [f64; 6]| {
+                v.iter()
+                    .map(|x| format!("{x:e}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            format!(
+                "model = \"../models/flight-sim-6-3.toml\"\nduration_s = 0.05\n\
+                 [[trajectory.sine]]\namplitude = [{}]\nperiod_s = {:e}\n\
+                 [[trajectory.circle]]\nradius_m = {:e}\nperiod_s = {:e}\n\
+                 [[trajectory.step]]\noffset = [{}]\nstart_s = 0.01\nduration_s = {:e}\n\
+                 [controller]\nkind = \"computed-torque\"\nnatural_frequency_hz = 15.0\n",
+                list(amp),
+                period.abs(),
+                radius.abs(),
+                circle_period.abs(),
+                list(offset),
+                duration.abs()
+            )
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: (mutate::cases() / 20).max(300), ..ProptestConfig::default() })]
+
+    /// A reference the reader accepts is finite, with its rate and
+    /// acceleration, at every control tick, and its run starts without a
+    /// panic; the reader refuses the rest by a key of `[trajectory]`.
+    #[test]
+    fn references_that_overflow_are_refused_by_the_reader(text in wild_trajectory()) {
+        let read = std::panic::catch_unwind(|| Scenario::from_toml_str(&text, path("fuzzed")));
+        prop_assert!(read.is_ok(), "the reader panicked on:\n{text}");
+        match read.unwrap() {
+            Err(e) => {
+                let message = e.to_string();
+                prop_assert!(message.contains("key `trajectory"), "{message}");
+            }
+            Ok(s) => {
+                for k in 0..=s.ticks() {
+                    let (x, v, a) = s.trajectory.evaluate(k as f64 * s.period_s());
+                    prop_assert!(
+                        x.iter().chain(v.iter()).chain(a.iter()).all(|c| c.is_finite()),
+                        "accepted a reference not finite at tick {k}:\n{text}"
+                    );
+                }
+                prop_assert!(std::panic::catch_unwind(|| exercise(&text)).is_ok(), "{text}");
+            }
         }
     }
 }

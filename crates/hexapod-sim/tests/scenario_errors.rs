@@ -263,3 +263,104 @@ fn a_reference_past_a_joint_cone_is_refused() {
         ],
     );
 }
+
+/// A scenario of the good file's model, sine and controller with `extra`
+/// added, which must be refused: its error.
+fn refused(extra: &str) -> String {
+    let text = format!(
+        "model = \"../../../../models/flight-sim-6-3.toml\"\nduration_s = 2.0\n\
+         [[trajectory.sine]]\namplitude = [0.1, 0.1, 0.1, 0.2, 0.2, 0.2]\nperiod_s = 1.0\n\
+         [controller]\nkind = \"computed-torque\"\nnatural_frequency_hz = 15.0\n{extra}"
+    );
+    Scenario::from_toml_str(&text, data("inline.toml"))
+        .expect_err(extra)
+        .to_string()
+}
+
+/// Settings are checked against the machine they act on, with the
+/// machine's value in the message.
+#[test]
+fn settings_inconsistent_with_the_machine_are_refused() {
+    // the flight simulator's strokes are [0.95, 1.6] m: half of 0.65 m
+    let err = refused("[supervisor]\nreaction = \"cut\"\nsoft_margin_m = 0.4\n");
+    assert!(
+        err.contains("key `supervisor.soft_margin_m` = 0.4")
+            && err.contains("[0.95, 1.6] m")
+            && err.contains("0.325"),
+        "{err}"
+    );
+    let err = refused("[sensors]\nencoder_resolution_m = 0.7\n");
+    assert!(
+        err.contains("key `sensors.encoder_resolution_m` = 0.7") && err.contains("0.65"),
+        "{err}"
+    );
+    let err =
+        refused("[[faults]]\nkind = \"drive-saturation\"\nleg = 2\nat_s = 0.5\nlimit_n = 1e7\n");
+    assert!(
+        err.contains("key `faults[0].limit_n`") && err.contains("leg 2's drive peak"),
+        "{err}"
+    );
+    // lifting the drive's limit makes the same fault meaningful
+    let text = std::fs::read_to_string(data("good.toml")).unwrap()
+        + "[plant.actuator]\nforce_limit = false\n[[faults]]\nkind = \"drive-saturation\"\nleg = 2\nat_s = 0.5\nlimit_n = 1e7\n";
+    Scenario::from_toml_str(&text, data("inline.toml")).unwrap();
+}
+
+/// One plausibility rule for a quantity wherever it appears: a noise of
+/// 1e300 m is refused in a fault as in the sensors.
+#[test]
+fn a_quantity_has_one_plausible_range_wherever_it_appears() {
+    let sensors = refused("[sensors]\nencoder_noise_m = 1e300\n");
+    let fault = refused("[[faults]]\nkind = \"noise-burst\"\nat_s = 0.5\nnoise_m = 1e300\n");
+    for err in [&sensors, &fault] {
+        assert!(err.contains("at most 1e3 m"), "{err}");
+    }
+    assert!(fault.contains("key `faults[0].noise_m`"), "{fault}");
+}
+
+/// A periodic term shorter than two control periods is refused by its key;
+/// one whose derivatives overflow or ask joints for absurd speeds is
+/// refused by the reference's check.
+#[test]
+fn references_the_loop_cannot_sample_are_refused() {
+    let text = |period: &str, amplitude: &str| {
+        format!(
+            "model = \"../../../../models/flight-sim-6-3.toml\"\nduration_s = 0.1\n\
+             [[trajectory.sine]]\namplitude = [{amplitude}, 0, 0, 0, 0, 0]\nperiod_s = {period}\n\
+             [controller]\nkind = \"computed-torque\"\nnatural_frequency_hz = 15.0\n"
+        )
+    };
+    let err = Scenario::from_toml_str(&text("1e-300", "0.01"), data("inline.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("key `trajectory.sine[0].period_s`") && err.contains("two control periods"),
+        "{err}"
+    );
+    // 5 mm at a 2.5 ms period asks 32 km/s² of the platform
+    let err = Scenario::from_toml_str(&text("0.0025", "0.005"), data("inline.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("key `trajectory`") && err.contains("joint acceleration"),
+        "{err}"
+    );
+    // the same amplitude at a 1 s period is a reference like any other
+    Scenario::from_toml_str(&text("1.0", "0.001"), data("inline.toml")).unwrap();
+}
+
+/// A `[sweep]` of the wrong shape is named by its innermost key.
+#[test]
+fn a_bad_sweep_names_its_innermost_key() {
+    let text = format!(
+        "model = \"../../../../models/flight-sim-6-3.toml\"\nduration_s = 0.1\n\
+         [[trajectory.sine]]\namplitude = [0.01, 0, 0, 0, 0, 0]\nperiod_s = 1.0\n\
+         [controller]\nkind = \"computed-torque\"\nnatural_frequency_hz = 15.0\n\
+         [sweep]\ndraws = \"many\"\n[sweep.parameters]\n"
+    );
+    let err = hexapod_sim::sweep::Sweep::from_toml_str(&text, data("inline.toml"))
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("key `sweep.draws`"), "{err}");
+}

@@ -12,8 +12,11 @@ use nalgebra::Vector3;
 use crate::args::{SizingArgs, WorkspaceArgs};
 use crate::Outcome;
 
-/// `N` comma-separated finite numbers given to `flag`.
-fn numbers<const N: usize>(flag: &str, text: &str) -> Result<[f64; N]> {
+/// `N` comma-separated finite numbers given to `flag`, each within the
+/// plausible bound of the quantity `unit` names (the suffix of a file key
+/// in that unit, `hexapod_core::input::plausible_bound`: `"_m"`, `"_deg"`,
+/// `"_m_s"`, `"_m_s2"`), as the same values in a file would be.
+fn numbers<const N: usize>(flag: &str, text: &str, unit: &str) -> Result<[f64; N]> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != N {
         bail!(
@@ -28,45 +31,90 @@ fn numbers<const N: usize>(flag: &str, text: &str) -> Result<[f64; N]> {
             .ok()
             .filter(|x| x.is_finite())
             .with_context(|| format!("{flag} {text}: `{p}` is not a finite number"))?;
+        if let Some((bound, unit)) = hexapod_core::input::plausible_bound(unit) {
+            if out[k].abs() > bound {
+                bail!("{flag} {text}: `{p}` is beyond a plausible {bound:e} {unit}");
+            }
+        }
     }
     Ok(out)
+}
+
+/// Each of `values` finite, or an error naming what overflowed: a result
+/// is never printed as `null` or NaN with success.
+fn ensure_finite<'a>(values: impl IntoIterator<Item = (&'a str, f64)>) -> Result<()> {
+    for (name, x) in values {
+        if !x.is_finite() {
+            bail!("the result `{name}` is {x}: the inputs overflow floating point");
+        }
+    }
+    Ok(())
 }
 
 /// The pose of `--at` and `--rpy-deg`, home's where not given.
 fn pose_of(model: &Model, at: &Option<String>, rpy_deg: &Option<String>) -> Result<Pose> {
     let home = model.home();
     let position = match at {
-        Some(t) => Vector3::from(numbers::<3>("--at", t)?),
+        Some(t) => Vector3::from(numbers::<3>("--at", t, "_m")?),
         None => home.position_m,
     };
     let rpy = match rpy_deg {
-        Some(t) => Vector3::from(numbers::<3>("--rpy-deg", t)?.map(f64::to_radians)),
+        Some(t) => Vector3::from(numbers::<3>("--rpy-deg", t, "_deg")?.map(f64::to_radians)),
         None => home.rpy_rad(),
     };
     Ok(Pose::from_rpy(position, rpy))
 }
+
+/// The finest relative accuracy of the workspace's volume accepted: the
+/// adaptive quadrature's cost grows about fourfold a decade below 1e-6
+/// (0.75 s at 1e-6, 1.5 s at 1e-7, 5.9 s at 1e-8 for the flight simulator
+/// on two cores), so a finer one would run for minutes to hours.
+const MIN_VOLUME_TOLERANCE: f64 = 1e-8;
 
 /// Run `workspace`.
 pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
     let model = super::load(&args.model)?;
     let pose = pose_of(&model, &args.at, &args.rpy_deg)?;
     let tol = args.volume_tolerance;
-    if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+    if !(tol.is_finite() && (MIN_VOLUME_TOLERANCE..1.0).contains(&tol)) {
         bail!(
-            "--volume-tolerance {tol}: expected a relative accuracy between 0 and 1, such as 1e-4"
+            "--volume-tolerance {tol}: expected a relative accuracy from {MIN_VOLUME_TOLERANCE:e} to below 1, such as 1e-4: {}",
+            if tol > 0.0 && tol < MIN_VOLUME_TOLERANCE {
+                // each decade costs about four times the one before
+                let seconds = 6.0 * 4f64.powf((MIN_VOLUME_TOLERANCE / tol).log10());
+                format!(
+                    "{tol:e} would take about {} on the shipped models (1e-8 takes about 6 s on two cores, each decade below about four times as long)",
+                    if seconds < 3600.0 { format!("{:.0} s", seconds) } else { format!("{:.1} h", seconds / 3600.0) }
+                )
+            } else {
+                "a share of the volume".to_string()
+            }
         );
     }
     let direction = match &args.direction {
         Some(t) => {
-            let d = Vector3::from(numbers::<3>("--direction", t)?);
-            if d.norm() == 0.0 {
+            let d = Vector3::from(numbers::<3>("--direction", t, "")?);
+            if d.amax() == 0.0 {
                 bail!("--direction {t}: expected a direction, not zero");
             }
-            Some(d.normalize())
+            // scaled to its largest component first, so that the norm of
+            // large components does not overflow
+            Some((d / d.amax()).normalize())
         }
         None => None,
     };
     let f = workspace_figures(&model, &pose, tol, direction)?;
+    ensure_finite(
+        Axis::ALL
+            .iter()
+            .flat_map(|a| f.travel[a.key()].map(|x| ("travel", x)))
+            .chain([
+                ("largest_cube_half_side_m", f.largest_cube_half_side_m),
+                ("largest_tilt_cone_rad", f.largest_tilt_cone_rad),
+                ("volume_m3", f.volume_m3),
+                ("inverse_condition", f.inverse_condition),
+            ]),
+    )?;
     let mut plots = Vec::new();
     if let Some(dir) = &args.out {
         plots = hexapod_report::design::plots::write_workspace(&model, &pose, &f, dir)?;
@@ -155,11 +203,11 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
     }
     let model = super::load(&args.file)?;
     let pose = pose_of(&model, &args.at, &args.rpy_deg)?;
-    let half = TaskVector::from(numbers::<6>("--acceleration", &args.acceleration)?);
+    let half = TaskVector::from(numbers::<6>("--acceleration", &args.acceleration, "_m_s2")?);
     if half.iter().any(|x| *x < 0.0) {
         bail!("--acceleration {}: half-widths are ≥ 0", args.acceleration);
     }
-    let twist = TaskVector::from(numbers::<6>("--velocity", &args.velocity)?);
+    let twist = TaskVector::from(numbers::<6>("--velocity", &args.velocity, "_m_s")?);
     let mut data = model.make_data();
     let sign = home_sign(&model, &mut data);
     if let Some(limit) = limit_at(&model, &mut data, &pose, sign) {
@@ -173,9 +221,10 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
         &TaskVector::zeros(),
         &half,
     )?;
+    ensure_finite(peaks.iter().map(|p| ("peak_force_n", p.force_n)))?;
     let velocity_box = match &args.velocity_box {
         Some(t) => {
-            let s = TaskVector::from(numbers::<6>("--velocity-box", t)?);
+            let s = TaskVector::from(numbers::<6>("--velocity-box", t, "_m_s")?);
             if s.iter().any(|x| *x < 0.0) {
                 bail!("--velocity-box {t}: half-widths are ≥ 0");
             }
@@ -190,6 +239,14 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
         }
         None => None,
     };
+    if let Some(b) = &velocity_box {
+        ensure_finite(b.iter().flat_map(|b| {
+            [
+                ("velocity_box.force_bound_n", b.force_n),
+                ("velocity_box.reached_at_corners_n", b.reached_n),
+            ]
+        }))?;
+    }
     let env = match args.envelope {
         Some(n) if !(2..=400).contains(&n) => {
             bail!("--envelope {n}: expected between 2 and 400 positions per axis")
@@ -212,7 +269,7 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
         });
         if let Some(b) = &velocity_box {
             out["velocity_box"] = serde_json::json!({
-                "half_widths": numbers::<6>("--velocity-box", args.velocity_box.as_deref().unwrap_or(""))?,
+                "half_widths": numbers::<6>("--velocity-box", args.velocity_box.as_deref().unwrap_or(""), "_m_s")?,
                 "force_bound_n": b.iter().map(|b| b.force_n).collect::<Vec<_>>(),
                 "reached_at_corners_n": b.iter().map(|b| b.reached_n).collect::<Vec<_>>(),
             });

@@ -1,6 +1,6 @@
 //! `hexapod export mjcf MODEL [--out FILE]`: the model as MuJoCo's MJCF.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use crate::args::ExportArgs;
 use crate::Outcome;
@@ -11,8 +11,8 @@ pub fn mjcf(args: &ExportArgs) -> Result<Outcome> {
     let xml = hexapod_core::export::mjcf::mjcf(&model)?;
     match &args.out {
         Some(path) => {
-            hexapod_report::write_file(path, xml.as_bytes())
-                .with_context(|| format!("cannot write '{}'", path.display()))?;
+            // the error names the file
+            hexapod_report::write_file(path, xml.as_bytes())?;
         }
         None => crate::output::line(xml.trim_end())?,
     }

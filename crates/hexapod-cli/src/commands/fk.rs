@@ -27,13 +27,26 @@ struct Output {
     residual_m: f64,
 }
 
+/// The loosest tolerance accepted [m]: a tenth of a millimetre is already
+/// far coarser than any encoder.
+const MAX_TOLERANCE_M: f64 = 1e-4;
+
+/// The most Newton iterations a line may take.
+const MAX_ITERATIONS: usize = 1000;
+
 /// Run the command.
 pub fn run(args: &FkArgs) -> Result<Outcome> {
     let model = super::load(&args.model)?;
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
+    if !(args.tolerance.is_finite() && args.tolerance > 0.0 && args.tolerance <= MAX_TOLERANCE_M) {
         bail!(
-            "--tolerance {}: expected a positive number of metres",
+            "--tolerance {}: expected a positive number of metres, at most {MAX_TOLERANCE_M} m",
             args.tolerance
+        );
+    }
+    if !(1..=MAX_ITERATIONS).contains(&args.max_iterations) {
+        bail!(
+            "--max-iterations {}: expected from 1 to {MAX_ITERATIONS} (Newton's method converges in a handful where it converges at all)",
+            args.max_iterations
         );
     }
     let options = FkOptions {

@@ -569,6 +569,26 @@ fn pus_legs(ck: &Checker, raw: &PusLegsFile) -> Result<[Leg; LEGS], ModelError> 
         &raw.platform_angles_deg,
         raw.platform_z_m,
     )?;
+    // a leg that repeats another: the same rail (start and direction) and
+    // the same platform joint, named as for UPS legs
+    for i in 0..LEGS {
+        for j in i + 1..LEGS {
+            let d = (starts[i] - starts[j]).norm()
+                + (directions[i] - directions[j]).norm()
+                + (platform[i] - platform[j]).norm();
+            if d < 1e-9 {
+                return Err(ck.invalid(
+                    "legs",
+                    format!(
+                        "legs {} and {} with the same rail and platform joint",
+                        i + 1,
+                        j + 1
+                    ),
+                    "no two legs on the same rail joining the same platform point",
+                ));
+            }
+        }
+    }
     let slider_mass_kg = ck.non_negative("legs.slider.mass_kg", raw.slider.mass_kg)?;
     let cl = ck.non_negative(
         "legs.link.com_from_slider_joint_m",

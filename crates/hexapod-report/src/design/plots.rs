@@ -379,10 +379,10 @@ pub fn write_workspace(
     let mut files = Vec::new();
     for (file, title, s) in slices(model, pose, f) {
         let title = format!("{}: {title}", model.name());
-        slice_svg(&s, &title, &dir.join(&file))?;
+        crate::drawn_to(&dir.join(&file), |p| slice_svg(&s, &title, p))?;
         files.push((file, title));
     }
-    orientation_svg(f, &dir.join("orientation.svg"))?;
+    crate::drawn_to(&dir.join("orientation.svg"), |p| orientation_svg(f, p))?;
     files.push((
         "orientation.svg".into(),
         format!("{}: orientation workspace (tilt and torsion)", model.name()),
@@ -394,6 +394,16 @@ pub fn write_workspace(
 /// worst-case actuator force over z [kN], on a logarithmic scale (grey
 /// where no height is feasible).
 pub fn envelope_svg(
+    title: &str,
+    ranges: ((f64, f64), (f64, f64)),
+    n: usize,
+    map_n: &[f64],
+    path: &Path,
+) -> Result<(), ReportError> {
+    crate::drawn_to(path, |p| draw_envelope(title, ranges, n, map_n, p))
+}
+
+fn draw_envelope(
     title: &str,
     (xr, yr): ((f64, f64), (f64, f64)),
     n: usize,

@@ -35,7 +35,7 @@ pub fn draw(
     summary: &Summary,
 ) -> Result<Option<Vec<[f64; 4]>>, ReportError> {
     TIME_AXES.with(|a| a.borrow_mut().clear());
-    let drawn = drawer(sink, path, summary)?;
+    let drawn = crate::drawn_to(path, |p| drawer(sink, p, summary))?;
     Ok(drawn.then(|| TIME_AXES.with(|a| a.borrow().clone())))
 }
 

@@ -1,8 +1,11 @@
-//! The run's reference checked: reachable by every leg, inside the ranges,
-//! clear of parallel singularities, its start one the plant can hold.
+//! The run's reference checked: finite, reachable by every leg, inside the
+//! ranges, at joint speeds and accelerations a machine can have, clear of
+//! parallel singularities, its start one the plant can hold.
 
+use hexapod_control::Reference;
 use hexapod_core::dynamics;
-use hexapod_core::kinematics::{inverse_position, out_of_range};
+use hexapod_core::input::plausible_bound;
+use hexapod_core::kinematics::out_of_range;
 use hexapod_core::Model;
 use nalgebra::Vector6;
 
@@ -10,37 +13,80 @@ use super::error::Ck;
 use super::ScenarioError;
 use crate::trajectory::Trajectory;
 
-/// Time step at which the reference is checked against the joint ranges [s].
-const RANGE_CHECK_STEP_S: f64 = 1e-3;
-
 /// The reference is checked at no more than this many instants (for runs
-/// longer than 1000 s, every `duration/RANGE_CHECK_SAMPLES`), so that the
-/// check stays within about a second; the loop checks every step anyway.
+/// longer than 1000 s at 1 kHz, every `duration/RANGE_CHECK_SAMPLES`), so
+/// that the check stays within about a second; the loop checks every step
+/// anyway.
 const RANGE_CHECK_SAMPLES: f64 = 1e6;
 
-/// The reference must be reachable by every leg, keep every joint inside
-/// its range, stay clear of parallel singularities and (where the model
-/// gives them) inside its passive limits for the whole run.
+/// The reference, sampled at the control rate (`period_s`), must be
+/// finite with its two derivatives, reachable by every leg, keep every
+/// joint inside its range at speeds and accelerations a machine can have
+/// (the plausible bounds of m/s and m/s² keys), stay clear of parallel
+/// singularities and (where the model gives them) inside its passive limits
+/// for the whole run.
 pub(super) fn check_reference_in_range(
     ck: &Ck,
     model: &Model,
     traj: &Trajectory,
     duration_s: f64,
+    period_s: f64,
 ) -> Result<(), ScenarioError> {
     let mut data = model.make_data();
     let sign = hexapod_core::analysis::home_sign(model, &mut data);
-    let step = RANGE_CHECK_STEP_S.max(duration_s / RANGE_CHECK_SAMPLES);
+    let step = period_s.max(duration_s / RANGE_CHECK_SAMPLES);
     let steps = (duration_s / step).ceil() as usize;
+    let (speed_bound, _) = plausible_bound("_m_s").unwrap_or((f64::INFINITY, ""));
+    let (accel_bound, _) = plausible_bound("_m_s2").unwrap_or((f64::INFINITY, ""));
     for k in 0..=steps {
         let t = (k as f64 * step).min(duration_s);
-        let (x, _, _) = traj.evaluate(t);
-        if let Err(e) =
-            inverse_position(model, &mut data, &hexapod_core::Pose::from_coordinates(&x))
-        {
+        let (x, v, a) = traj.evaluate(t);
+        let finite = |v: &Vector6<f64>| v.iter().all(|c| c.is_finite());
+        if !(finite(&x) && finite(&v) && finite(&a)) {
+            return Err(ck.invalid(
+                "trajectory",
+                format!(
+                    "a reference at t = {t:.3} s whose {} is not finite",
+                    if !finite(&x) {
+                        "pose"
+                    } else if !finite(&v) {
+                        "rate"
+                    } else {
+                        "acceleration"
+                    }
+                ),
+                "terms whose pose, rate and acceleration are finite at every control tick",
+            ));
+        }
+        if let Err(e) = Reference::from_coordinates(model, &mut data, t, &x, &v, &a) {
             return Err(ck.invalid(
                 "trajectory",
                 format!("a pose at t = {t:.3} s where {e}"),
                 "a reference every leg reaches",
+            ));
+        }
+        let fastest = data.qd_m_s.amax();
+        let hardest = data.qdd_m_s2.amax();
+        let too_fast = !fastest.is_finite() || fastest > speed_bound;
+        if too_fast || !hardest.is_finite() || hardest > accel_bound {
+            let (i, what, value, bound, unit) = if too_fast {
+                (data.qd_m_s.iamax(), "speed", fastest, speed_bound, "m/s")
+            } else {
+                (
+                    data.qdd_m_s2.iamax(),
+                    "acceleration",
+                    hardest,
+                    accel_bound,
+                    "m/s²",
+                )
+            };
+            return Err(ck.invalid(
+                "trajectory",
+                format!(
+                    "leg {} at a joint {what} of {value:.3e} {unit} at t = {t:.3} s",
+                    i + 1
+                ),
+                &format!("a reference no joint follows faster than {bound:e} {unit}"),
             ));
         }
         if let Some((i, q)) = out_of_range(model, &data) {

@@ -59,7 +59,7 @@ pub(super) fn validate(
     let (control_hz, substeps) = file.rates.check(&ck, duration_s)?;
 
     let (trajectory, cueings) = match (&file.trajectory, &file.cueing) {
-        (Some(t), None) => (t.check(&ck, &model)?, Vec::new()),
+        (Some(t), None) => (t.check(&ck, &model, 1.0 / control_hz)?, Vec::new()),
         (None, Some(c)) => {
             let mut plans = Vec::new();
             for table in super::cueing::tables(&ck, c)? {
@@ -113,7 +113,7 @@ pub(super) fn validate(
             ))
         }
     };
-    check_reference_in_range(&ck, &model, &trajectory, duration_s)?;
+    check_reference_in_range(&ck, &model, &trajectory, duration_s, 1.0 / control_hz)?;
     let tables: Vec<(String, &toml::Spanned<toml::Table>)> =
         match (&file.controller, &file.controllers) {
             (Some(c), None) => vec![("controller".to_string(), c)],
@@ -182,13 +182,17 @@ pub(super) fn validate(
     let friction = file.plant.friction.check(&ck, &model)?;
     let actuator = file.plant.actuator.check(&ck, &model)?;
     let wrenches = file.plant.wrenches(&ck)?;
-    let sensors = file.sensors.check(&ck)?;
+    let sensors = file.sensors.check(&ck, &model)?;
     let initial_offset = file.initial.check(&ck)?;
     check_start(&ck, &plant_phases[0].1, &trajectory, &initial_offset)?;
     let limits = file.limits.check(&ck)?;
     let evaluation_s = file.evaluation.check(&ck, duration_s)?;
-    let faults = faults::faults(&ck, &file.faults, duration_s)?;
-    let supervisor = file.supervisor.as_ref().map(|s| s.check(&ck)).transpose()?;
+    let faults = faults::faults(&ck, &file.faults, duration_s, &actuator.limit_n)?;
+    let supervisor = file
+        .supervisor
+        .as_ref()
+        .map(|s| s.check(&ck, &model))
+        .transpose()?;
 
     Ok(Scenario {
         name,

@@ -170,13 +170,19 @@ impl Sweep {
                 "a [sweep] table with `draws` and `[sweep.parameters]`",
             ));
         };
-        let file: SweepFile =
-            raw.try_into()
-                .map_err(|e: toml::de::Error| ScenarioError::Parse {
-                    path: path.to_path_buf(),
-                    key: "sweep".into(),
-                    message: e.message().to_string(),
-                })?;
+        // the innermost key in the error (`sweep.draws`, not `sweep`)
+        let file: SweepFile = serde_path_to_error::deserialize(raw).map_err(|e| {
+            let inner = e.path().to_string();
+            ScenarioError::Parse {
+                path: path.to_path_buf(),
+                key: if inner == "." {
+                    "sweep".into()
+                } else {
+                    format!("sweep.{inner}")
+                },
+                message: e.inner().message().to_string(),
+            }
+        })?;
         if !(1..=MAX_DRAWS as i64).contains(&file.draws) {
             return Err(invalid(
                 "sweep.draws",

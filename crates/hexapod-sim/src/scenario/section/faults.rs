@@ -1,5 +1,6 @@
 //! `[[faults]]`: what goes wrong during the run, each kind with its own keys.
 
+use nalgebra::Vector6;
 use serde::Deserialize;
 
 use crate::fault::{Fault, FaultKind};
@@ -37,6 +38,7 @@ pub(in crate::scenario) fn faults(
     ck: &Ck,
     faults: &[FaultFile],
     duration_s: f64,
+    drive_limit_n: &Vector6<f64>,
 ) -> Result<Vec<Fault>, ScenarioError> {
     let mut out = Vec::new();
     for (k, f) in faults.iter().enumerate() {
@@ -104,13 +106,20 @@ pub(in crate::scenario) fn faults(
                 }
                 (FaultKind::DriveLoss { leg: leg()?, fraction }, &["leg", "fraction"])
             }
-            "drive-saturation" => (
-                FaultKind::DriveSaturation {
-                    leg: leg()?,
-                    limit_n: ck.non_negative(&format!("{key}.limit_n"), need("limit_n", f.limit_n)?)?,
-                },
-                &["leg", "limit_n"],
-            ),
+            "drive-saturation" => {
+                let leg = leg()?;
+                let limit_n = ck.non_negative(&format!("{key}.limit_n"), need("limit_n", f.limit_n)?)?;
+                // beyond the drive's own limit the fault would change nothing
+                let peak_n = drive_limit_n[leg];
+                if limit_n >= peak_n {
+                    return Err(ck.invalid(
+                        &format!("{key}.limit_n"),
+                        limit_n,
+                        &format!("a limit below leg {}'s drive peak, {peak_n:.1} N (the drive saturates there anyway; `plant.actuator.force_limit = false` lifts it)", leg + 1),
+                    ));
+                }
+                (FaultKind::DriveSaturation { leg, limit_n }, &["leg", "limit_n"])
+            }
             "command-delay" => {
                 let delay_s = ck.positive(&format!("{key}.delay_s"), need("delay_s", f.delay_s)?)?;
                 if delay_s > duration_s {

@@ -1,5 +1,6 @@
 //! `[sensors]`: encoders, the rate estimate and the pose estimate.
 
+use hexapod_core::Model;
 use serde::Deserialize;
 
 use crate::scenario::error::Ck;
@@ -41,8 +42,33 @@ impl Default for SensorsFile {
 }
 
 impl SensorsFile {
-    /// What the sensors give the controller.
-    pub(in crate::scenario) fn check(&self, ck: &Ck) -> Result<SensorSpec, ScenarioError> {
+    /// What the sensors give the controller; an encoder must resolve the
+    /// `model`'s strokes.
+    pub(in crate::scenario) fn check(
+        &self,
+        ck: &Ck,
+        model: &Model,
+    ) -> Result<SensorSpec, ScenarioError> {
+        let shortest_m = model
+            .legs()
+            .iter()
+            .map(|l| l.range.max_m - l.range.min_m)
+            .fold(f64::INFINITY, f64::min);
+        let resolution_m =
+            ck.non_negative("sensors.encoder_resolution_m", self.encoder_resolution_m)?;
+        let noise_m = ck.non_negative("sensors.encoder_noise_m", self.encoder_noise_m)?;
+        for (key, value) in [
+            ("sensors.encoder_resolution_m", resolution_m),
+            ("sensors.encoder_noise_m", noise_m),
+        ] {
+            if value >= shortest_m {
+                return Err(ck.invalid(
+                    key,
+                    value,
+                    &format!("a value below the shortest stroke, {shortest_m} m"),
+                ));
+            }
+        }
         let velocity = match self.velocity.as_str() {
             "ideal" => VelocityEstimate::Ideal,
             "difference" => VelocityEstimate::Difference,
@@ -82,9 +108,8 @@ impl SensorsFile {
             }
         };
         Ok(SensorSpec {
-            resolution_m: ck
-                .non_negative("sensors.encoder_resolution_m", self.encoder_resolution_m)?,
-            noise_m: ck.non_negative("sensors.encoder_noise_m", self.encoder_noise_m)?,
+            resolution_m,
+            noise_m,
             velocity,
             pose,
         })

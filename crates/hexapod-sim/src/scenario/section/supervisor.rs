@@ -2,6 +2,8 @@
 
 use serde::Deserialize;
 
+use hexapod_core::Model;
+
 use crate::scenario::error::Ck;
 use crate::scenario::ScenarioError;
 use crate::supervisor::{Reaction, SupervisorSpec};
@@ -60,7 +62,34 @@ fn default_home_time_s() -> f64 {
 
 impl SupervisorFile {
     /// The supervisor's settings.
-    pub(in crate::scenario) fn check(&self, ck: &Ck) -> Result<SupervisorSpec, ScenarioError> {
+    /// The supervisor's settings, checked against the `model` it guards:
+    /// its soft limits must leave every joint a range to move in.
+    pub(in crate::scenario) fn check(
+        &self,
+        ck: &Ck,
+        model: &Model,
+    ) -> Result<SupervisorSpec, ScenarioError> {
+        let (leg, range) = model
+            .legs()
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (i, l.range))
+            .min_by(|a, b| (a.1.max_m - a.1.min_m).total_cmp(&(b.1.max_m - b.1.min_m)))
+            .expect("six legs");
+        let half_stroke_m = 0.5 * (range.max_m - range.min_m);
+        let soft_margin_m = ck.non_negative("supervisor.soft_margin_m", self.soft_margin_m)?;
+        if soft_margin_m >= half_stroke_m {
+            return Err(ck.invalid(
+                "supervisor.soft_margin_m",
+                soft_margin_m,
+                &format!(
+                    "a margin below half the shortest stroke, leg {}'s [{}, {}] m: below {half_stroke_m} m (soft limits past the middle leave no range)",
+                    leg + 1,
+                    range.min_m,
+                    range.max_m
+                ),
+            ));
+        }
         let s = self;
         let reaction = match s.reaction.as_str() {
             "hold" => Reaction::Hold,
@@ -91,7 +120,7 @@ impl SupervisorFile {
             }
         };
         Ok(SupervisorSpec {
-            soft_margin_m: ck.non_negative("supervisor.soft_margin_m", s.soft_margin_m)?,
+            soft_margin_m,
             braking_m_s2: ck.positive("supervisor.braking_m_s2", s.braking_m_s2)?,
             max_joint_speed_m_s: s
                 .max_joint_speed_m_s

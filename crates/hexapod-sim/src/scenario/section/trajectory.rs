@@ -101,11 +101,13 @@ pub struct ConstantFile {
 
 impl TrajectoryFile {
     /// The reference: the base pose (the model's home where not given) and
-    /// the sum of the terms, each checked.
+    /// the sum of the terms, each checked; `tick_s` is the control period,
+    /// which a periodic term's period must span twice at least.
     pub(in crate::scenario) fn check(
         &self,
         ck: &Ck,
         model: &Model,
+        tick_s: f64,
     ) -> Result<Trajectory, ScenarioError> {
         let home = model.home();
         let p = match self.base_position_m {
@@ -118,10 +120,14 @@ impl TrajectoryFile {
         };
         let mut components = Vec::new();
         for (k, s) in self.sine.iter().enumerate() {
-            components.push(s.check(ck, &format!("trajectory.sine[{k}]"))?);
+            let key = format!("trajectory.sine[{k}]");
+            nyquist(ck, &key, s.period_s, tick_s)?;
+            components.push(s.check(ck, &key)?);
         }
         for (k, c) in self.circle.iter().enumerate() {
-            components.push(c.check(ck, &format!("trajectory.circle[{k}]"))?);
+            let key = format!("trajectory.circle[{k}]");
+            nyquist(ck, &key, c.period_s, tick_s)?;
+            components.push(c.check(ck, &key)?);
         }
         for (k, s) in self.step.iter().enumerate() {
             let key = format!("trajectory.step[{k}]");
@@ -141,6 +147,23 @@ impl TrajectoryFile {
             components,
         })
     }
+}
+
+/// A periodic term sampled at the control rate must last two ticks at
+/// least (Nyquist): a shorter one aliases into another motion, and one far
+/// shorter overflows its phase.
+fn nyquist(ck: &Ck, key: &str, period_s: f64, tick_s: f64) -> Result<(), ScenarioError> {
+    let period_s = ck.positive(&format!("{key}.period_s"), period_s)?;
+    if period_s < 2.0 * tick_s {
+        return Err(ck.invalid(
+            &format!("{key}.period_s"),
+            period_s,
+            &format!(
+                "a period of at least two control periods (2 × {tick_s} s at rates.control_hz): a shorter one aliases at the control rate"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl SineFile {
