@@ -352,13 +352,11 @@ fn references_the_loop_cannot_sample_are_refused() {
 /// A `[sweep]` of the wrong shape is named by its innermost key.
 #[test]
 fn a_bad_sweep_names_its_innermost_key() {
-    let text = format!(
-        "model = \"../../../../models/flight-sim-6-3.toml\"\nduration_s = 0.1\n\
+    let text = "model = \"../../../../models/flight-sim-6-3.toml\"\nduration_s = 0.1\n\
          [[trajectory.sine]]\namplitude = [0.01, 0, 0, 0, 0, 0]\nperiod_s = 1.0\n\
          [controller]\nkind = \"computed-torque\"\nnatural_frequency_hz = 15.0\n\
-         [sweep]\ndraws = \"many\"\n[sweep.parameters]\n"
-    );
-    let err = hexapod_sim::sweep::Sweep::from_toml_str(&text, data("inline.toml"))
+         [sweep]\ndraws = \"many\"\n[sweep.parameters]\n";
+    let err = hexapod_sim::sweep::Sweep::from_toml_str(text, data("inline.toml"))
         .map(|_| ())
         .unwrap_err()
         .to_string();
