@@ -158,7 +158,20 @@ fn reproduce_runs_every_scenario_into_one_report() {
         "{md}"
     );
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    assert!(html.contains("RMS position error [m]"));
+    // the column's unit scaled for its values, given once in the header,
+    // and no number in e-notation in the table of every run
+    assert!(
+        ["[m]", "[mm]", "[µm]"]
+            .iter()
+            .any(|u| html.contains(&format!("RMS position error {u}"))),
+        "{html}"
+    );
+    let every_run = md.split("## Every run").nth(1).unwrap_or("");
+    let table: String = every_run
+        .lines()
+        .take_while(|l| l.starts_with('|') || l.is_empty())
+        .collect();
+    assert!(!table.contains("e-"), "{table}");
     // plots are linked from the runs' folders, which hold them
     assert!(html.contains("<img src=\"b-pd/tracking.svg\""), "{html}");
     assert!(out.join("b-pd/tracking.svg").exists());

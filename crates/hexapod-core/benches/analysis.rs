@@ -125,7 +125,16 @@ fn slow(c: &mut Criterion) {
         let threads = std::thread::available_parallelism().map_or(1, |c| c.get());
         let always = |_: &mut hexapod_core::Data, _: &Pose| true;
         group.bench_function(format!("envelope_1e6_feasible/{name}"), |b| {
-            b.iter(|| black_box(envelope(&model, &poses, &half, threads, &always)))
+            b.iter(|| {
+                black_box(envelope(
+                    &model,
+                    &poses,
+                    &half,
+                    threads,
+                    &always,
+                    &std::sync::atomic::AtomicBool::new(false),
+                ))
+            })
         });
     }
     group.finish();

@@ -670,13 +670,26 @@ fn the_envelope_is_the_largest_worst_case_over_the_poses() {
         .collect();
     let half = TaskVector::new(2.0, 2.0, 2.0, 4.0, 4.0, 4.0);
     let feasible = |d: &mut hexapod_core::Data, p: &Pose| limit_at(&m, d, p, sign).is_none();
-    let one = envelope(&m, &poses, &half, 1, &feasible);
-    let three = envelope(&m, &poses, &half, 3, &feasible);
+    let go = std::sync::atomic::AtomicBool::new(false);
+    let one = envelope(&m, &poses, &half, 1, &feasible, &go);
+    let three = envelope(&m, &poses, &half, 3, &feasible, &go);
     assert_eq!((one.peak_force_n, one.at), (three.peak_force_n, three.at));
     let bits = |e: &hexapod_core::analysis::sizing::Envelope| {
         e.per_pose_n.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
     };
     assert_eq!(bits(&one), bits(&three));
+    assert_eq!(one.evaluated, poses.len());
+    // once stopped, no pose is evaluated and none counts
+    let stopped = envelope(
+        &m,
+        &poses,
+        &half,
+        3,
+        &feasible,
+        &std::sync::atomic::AtomicBool::new(true),
+    );
+    assert_eq!(stopped.evaluated, 0);
+    assert!(stopped.per_pose_n.iter().all(|v| v.is_nan()));
     let mut top = [0.0_f64; 6];
     for p in &poses {
         if limit_at(&m, &mut d, p, sign).is_none() {

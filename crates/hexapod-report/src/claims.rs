@@ -63,6 +63,10 @@ pub struct Figure {
     pub run: String,
     /// Which figure.
     pub value: String,
+    /// What the figure of this run shows where the claim's words would
+    /// mislead (a law that runs away gives a "reversal peak" that is its
+    /// runaway); printed beside the value.
+    pub note: Option<String>,
 }
 
 /// A bound on a figure, in displayed units.

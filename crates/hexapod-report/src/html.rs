@@ -85,13 +85,14 @@ pub fn index(
     }
     h.push_str(&crate::design::page::html(design, escape));
     h.push_str("<h2 id=\"runs\">Every run</h2>\n<details><summary>All runs at a glance</summary>\n<table><tr>");
-    for head in table::HEADERS {
+    let (headers, rows) = table::key_table(runs);
+    for head in &headers {
         h.push_str(&format!("<th>{}</th>", escape(head)));
     }
     h.push_str("</tr>\n");
-    for run in runs {
+    for (run, row) in runs.iter().zip(&rows) {
         h.push_str("<tr>");
-        for (i, cell) in table::row(run).iter().enumerate() {
+        for (i, cell) in row.iter().enumerate() {
             if i == 0 {
                 h.push_str(&format!(
                     "<td><a href=\"#{}\">{}</a></td>",
@@ -150,18 +151,23 @@ fn papers(h: &mut String, claims: &ClaimsFile, runs: &[RunReport]) {
     );
     for row in claims::rows(claims, runs) {
         let c = row.claim;
-        let cell = |f: &Option<(&RunReport, Option<f64>)>| match f {
-            Some((run, value)) => format!(
-                "<td class=\"num\"><a href=\"#{}\">{}</a></td>",
-                escape(&run.folder),
-                value.map_or("none".to_string(), |v| format!(
-                    "{} {}",
-                    claims::number(v),
-                    escape(&c.unit)
-                ))
-            ),
-            None => "<td>–</td>".to_string(),
-        };
+        let cell =
+            |f: &Option<(&RunReport, Option<f64>)>, figure: &Option<claims::Figure>| match f {
+                Some((run, value)) => format!(
+                    "<td class=\"num\"><a href=\"#{}\">{}</a>{}</td>",
+                    escape(&run.folder),
+                    value.map_or("none".to_string(), |v| format!(
+                        "{} {}",
+                        claims::number(v),
+                        escape(&c.unit)
+                    )),
+                    figure.as_ref().and_then(|f| f.note.as_deref()).map_or(
+                        String::new(),
+                        |n| format!("<br><small>{}</small>", escape(n))
+                    )
+                ),
+                None => "<td>–</td>".to_string(),
+            };
         let met = match row.met {
             Some(true) => "<td class=\"met\">yes</td>",
             Some(false) => "<td class=\"missed\">no</td>",
@@ -174,8 +180,8 @@ fn papers(h: &mut String, claims: &ClaimsFile, runs: &[RunReport]) {
             escape(&c.claim),
             escape(&c.measure),
             escape(&c.paper_says),
-            cell(&row.theirs),
-            cell(&row.ours),
+            cell(&row.theirs, &c.theirs),
+            cell(&row.ours, &c.ours),
             escape(&claims::target_text(c)),
         ));
     }

@@ -12,15 +12,20 @@ fn papers(claims: &ClaimsFile, runs: &[RunReport]) -> Vec<String> {
     ];
     for row in claims::rows(claims, runs) {
         let c = row.claim;
-        let cell = |f: &Option<(&RunReport, Option<f64>)>| match f {
+        let cell = |f: &Option<(&RunReport, Option<f64>)>, figure: &Option<claims::Figure>| match f
+        {
             Some((run, value)) => format!(
-                "[{}](#{})",
+                "[{}](#{}){}",
                 value.map_or("none".to_string(), |v| format!(
                     "{} {}",
                     claims::number(v),
                     c.unit
                 )),
-                anchor(&run.summary.scenario, &run.summary.controller)
+                anchor(&run.summary.scenario, &run.summary.controller),
+                figure
+                    .as_ref()
+                    .and_then(|f| f.note.as_deref())
+                    .map_or(String::new(), |n| format!(" ({n})"))
             ),
             None => "–".to_string(),
         };
@@ -36,8 +41,8 @@ fn papers(claims: &ClaimsFile, runs: &[RunReport]) -> Vec<String> {
             c.claim,
             c.measure,
             c.paper_says,
-            cell(&row.theirs),
-            cell(&row.ours),
+            cell(&row.theirs, &c.theirs),
+            cell(&row.ours, &c.ours),
             claims::target_text(c)
         ));
     }
@@ -120,10 +125,11 @@ pub fn index(
     }
     md.push_str(&crate::design::page::markdown(design));
     md.push_str("## Every run\n\n");
-    md.push_str(&format!("| {} |\n", table::HEADERS.join(" | ")));
-    md.push_str(&format!("|{}\n", " --- |".repeat(table::HEADERS.len())));
-    for run in runs {
-        md.push_str(&format!("| {} |\n", table::row(run).join(" | ")));
+    let (headers, rows) = table::key_table(runs);
+    md.push_str(&format!("| {} |\n", headers.join(" | ")));
+    md.push_str(&format!("|{}\n", " --- |".repeat(headers.len())));
+    for row in &rows {
+        md.push_str(&format!("| {} |\n", row.join(" | ")));
     }
     for run in runs {
         let s = &run.summary;

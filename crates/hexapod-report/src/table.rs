@@ -4,45 +4,67 @@ use hexapod_sim::summary::{AfterDisturbance, CueingFigures};
 
 use crate::RunReport;
 
-/// Column headers.
-pub const HEADERS: [&str; 13] = [
-    "scenario",
-    "controller",
-    "simulated [s]",
-    "stopped",
-    "RMS position error [m]",
-    "max position error [m]",
-    "RMS orientation error [rad]",
-    "max orientation error [rad]",
-    "peak force [N]",
-    "saturation [s]",
-    "chattering [N/s]",
-    "controller [µs/step]",
-    "wall time [s]",
-];
-
-/// The cells of one run's row, formatted.
-pub fn row(run: &RunReport) -> [String; 13] {
-    let s = &run.summary;
-    let t = &s.tracking;
-    [
-        s.scenario.clone(),
-        s.controller.clone(),
-        format!("{:.3}", s.duration_s),
-        s.stopped.clone().unwrap_or_else(|| "no".to_string()),
-        format!("{:.3e}", t.rms_position_error_m),
-        format!("{:.3e}", t.max_position_error_m),
-        format!("{:.3e}", t.rms_orientation_error_rad),
-        format!("{:.3e}", t.max_orientation_error_rad),
-        format!("{:.1}", s.peak_force_n),
-        format!("{:.3}", s.saturation_time_s),
-        format!("{:.3e}", s.chattering_per_s),
-        format!(
-            "{:.2}",
-            1e6 * s.timing.controller_s / (s.duration_s * s.control_hz).max(1.0)
-        ),
-        format!("{:.4}", s.wall_time_s),
-    ]
+/// The table of every run, one row each: its headers (each scaled
+/// column's unit chosen for the whole column, `units::column`) and its
+/// cells.
+pub fn key_table(runs: &[RunReport]) -> (Vec<String>, Vec<Vec<String>>) {
+    use crate::units::{cell, column};
+    let per_step = |r: &RunReport| {
+        let s = &r.summary;
+        1e6 * s.timing.controller_s / (s.duration_s * s.control_hz).max(1.0)
+    };
+    type Get = fn(&RunReport) -> f64;
+    let scaled: [(&str, &str, Get); 7] = [
+        ("RMS position error", "m", |r| {
+            r.summary.tracking.rms_position_error_m
+        }),
+        ("max position error", "m", |r| {
+            r.summary.tracking.max_position_error_m
+        }),
+        ("RMS orientation error", "rad", |r| {
+            r.summary.tracking.rms_orientation_error_rad
+        }),
+        ("max orientation error", "rad", |r| {
+            r.summary.tracking.max_orientation_error_rad
+        }),
+        ("peak force", "N", |r| r.summary.peak_force_n),
+        ("saturation", "s", |r| r.summary.saturation_time_s),
+        ("chattering", "N/s", |r| r.summary.chattering_per_s),
+    ];
+    let units: Vec<(f64, String)> = scaled
+        .iter()
+        .map(|(_, unit, get)| column(runs.iter().map(get), unit))
+        .collect();
+    let mut headers = vec![
+        "scenario".to_string(),
+        "controller".to_string(),
+        "simulated [s]".to_string(),
+        "stopped".to_string(),
+    ];
+    for ((name, _, _), (_, unit)) in scaled.iter().zip(&units) {
+        headers.push(format!("{name} [{unit}]"));
+    }
+    headers.push("controller [µs/step]".to_string());
+    headers.push("wall time [s]".to_string());
+    let rows = runs
+        .iter()
+        .map(|r| {
+            let s = &r.summary;
+            let mut cells = vec![
+                s.scenario.clone(),
+                s.controller.clone(),
+                crate::units::plain(s.duration_s),
+                s.stopped.clone().unwrap_or_else(|| "no".to_string()),
+            ];
+            for ((_, _, get), (factor, _)) in scaled.iter().zip(&units) {
+                cells.push(cell(get(r), *factor));
+            }
+            cells.push(cell(per_step(r), 1.0));
+            cells.push(cell(s.wall_time_s, 1.0));
+            cells
+        })
+        .collect();
+    (headers, rows)
 }
 
 /// A run's estimated parameters beside the truth and the paper's values, as
@@ -106,14 +128,23 @@ pub fn comparison(runs: &[RunReport]) -> Vec<String> {
     if scenarios.is_empty() {
         return Vec::new();
     }
+    // one unit a column, over the runs compared
+    let compared: Vec<&RunReport> = runs.iter().filter(|r| r.summary.comparison).collect();
+    let unit = |get: fn(&RunReport) -> f64, unit: &str| {
+        crate::units::column(compared.iter().map(|r| get(r)), unit)
+    };
+    let (rms_f, rms_u) = unit(|r| r.summary.tracking.rms_position_error_m, "m");
+    let (max_f, max_u) = unit(|r| r.summary.tracking.max_position_error_m, "m");
+    let (force_f, force_u) = unit(|r| r.summary.peak_force_n, "N");
+    let (chat_f, chat_u) = unit(|r| r.summary.chattering_per_s, "N/s");
     let mut head = vec!["controller".to_string()];
     for s in &scenarios {
         for c in [
-            "RMS error [m]",
-            "max error [m]",
-            "peak force [N]",
-            "chattering [N/s]",
-            "µs/step",
+            format!("RMS error [{rms_u}]"),
+            format!("max error [{max_u}]"),
+            format!("peak force [{force_u}]"),
+            format!("chattering [{chat_u}]"),
+            "µs/step".to_string(),
         ] {
             head.push(format!("{s}: {c}"));
         }
@@ -131,13 +162,14 @@ pub fn comparison(runs: &[RunReport]) -> Vec<String> {
             {
                 Some(r) => {
                     let m = &r.summary;
-                    cells.push(format!("{:.3e}", m.tracking.rms_position_error_m));
-                    cells.push(format!("{:.3e}", m.tracking.max_position_error_m));
-                    cells.push(format!("{:.1}", m.peak_force_n));
-                    cells.push(format!("{:.3e}", m.chattering_per_s));
-                    cells.push(format!(
-                        "{:.2}",
-                        1e6 * m.timing.controller_s / (m.duration_s * m.control_hz).max(1.0)
+                    let cell = crate::units::cell;
+                    cells.push(cell(m.tracking.rms_position_error_m, rms_f));
+                    cells.push(cell(m.tracking.max_position_error_m, max_f));
+                    cells.push(cell(m.peak_force_n, force_f));
+                    cells.push(cell(m.chattering_per_s, chat_f));
+                    cells.push(cell(
+                        1e6 * m.timing.controller_s / (m.duration_s * m.control_hz).max(1.0),
+                        1.0,
                     ));
                 }
                 None => cells.extend(std::iter::repeat_n("–".to_string(), 5)),
@@ -160,6 +192,8 @@ pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
     let max_x = |a: &AfterDisturbance| a.max_x_error_m;
     let mut names: Vec<&str> = runs.iter().map(|r| r.summary.scenario.as_str()).collect();
     names.dedup();
+    let (rms_f, rms_u) = crate::units::column(runs.iter().filter_map(|r| x(r, rms_x)), "m");
+    let (max_f, max_u) = crate::units::column(runs.iter().filter_map(|r| x(r, max_x)), "m");
     for name in names {
         let group: Vec<&RunReport> = runs
             .iter()
@@ -169,7 +203,7 @@ pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
             continue;
         }
         if out.is_empty() {
-            out.push("| scenario | controller | RMS x error after [m] | max x error after [m] | RMS ratio to best | max ratio to best |".to_string());
+            out.push(format!("| scenario | controller | RMS x error after [{rms_u}] | max x error after [{max_u}] | RMS ratio to best | max ratio to best |"));
             out.push("| --- | --- | --- | --- | --- | --- |".to_string());
         }
         let best_rms = group
@@ -186,8 +220,10 @@ pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
                 x(r, max_x).unwrap_or(f64::NAN),
             );
             out.push(format!(
-                "| {name} | {} | {rms:.3e} | {max:.3e} | {:.2} | {:.2} |",
+                "| {name} | {} | {} | {} | {:.2} | {:.2} |",
                 r.summary.controller,
+                crate::units::cell(rms, rms_f),
+                crate::units::cell(max, max_f),
                 rms / best_rms,
                 max / best_max
             ));
@@ -201,7 +237,7 @@ pub fn disturbance(runs: &[RunReport]) -> Vec<String> {
 /// the runs whose sensors give the pose that way (as Kim, Kim & Ryu's do),
 /// in µm; nothing when there are none.
 pub fn joint_space(runs: &[RunReport]) -> Vec<String> {
-    let um = |x: f64| format!("{:.2}", x * 1e6);
+    let um = |x: f64| crate::units::cell(x, 1e6);
     let mut out = Vec::new();
     for r in runs {
         let x = &r.summary;
@@ -216,11 +252,11 @@ pub fn joint_space(runs: &[RunReport]) -> Vec<String> {
         }
         let w = &j.window_s;
         out.push(format!(
-            "| {} | {} | {:?}–{:?} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {}–{} | {} | {} | {} | {} | {} | {} | {} |",
             r.summary.scenario,
             r.summary.controller,
-            w[0],
-            w[1],
+            crate::units::seconds(w[0]),
+            crate::units::seconds(w[1]),
             um(j.rms_m),
             um(j.max_m),
             um(j.reversal_peak_m),

@@ -278,7 +278,7 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
             out["envelope"] = e.clone();
         }
         crate::output::line(out)?;
-        return Ok(Outcome::Success);
+        return Ok(interrupted(&env));
     }
     crate::output::line(format_args!(
         "{}: worst-case actuator force over accelerations ±[{}] (m/s², rad/s²) at twist [{}]",
@@ -341,7 +341,22 @@ pub fn sizing(args: &SizingArgs) -> Result<Outcome> {
                 .unwrap_or_default()
         ))?;
     }
-    Ok(Outcome::Success)
+    Ok(interrupted(&env))
+}
+
+/// Interrupted when the envelope stopped at a Ctrl-C (its figures are of
+/// the positions it reached, and say so).
+fn interrupted(env: &Option<serde_json::Value>) -> Outcome {
+    match env {
+        Some(e) if e["interrupted"].as_bool() == Some(true) => {
+            crate::output::warn(format_args!(
+                "hexapod: interrupted: the envelope is of {} of {} positions",
+                e["evaluated"], e["positions"]
+            ));
+            Outcome::Interrupted
+        }
+        _ => Outcome::Success,
+    }
 }
 
 /// The envelope of the worst-case forces at rest over an `n³` grid of
@@ -376,7 +391,8 @@ fn force_envelope(
     let feasible = |d: &mut hexapod_core::Data, p: &Pose| limit_at(model, d, p, sign).is_none();
     let threads = std::thread::available_parallelism().map_or(1, |c| c.get());
     let clock = std::time::Instant::now();
-    let e = envelope(model, &poses, half, threads, &feasible);
+    // the first Ctrl-C stops it: the envelope of the positions reached
+    let e = envelope(model, &poses, half, threads, &feasible, &crate::INTERRUPT);
     let seconds = clock.elapsed().as_secs_f64();
     let mut sorted: Vec<f64> = e
         .per_pose_n
@@ -416,6 +432,8 @@ fn force_envelope(
     }
     Ok(serde_json::json!({
         "positions": poses.len(),
+        "evaluated": e.evaluated,
+        "interrupted": e.evaluated < poses.len(),
         "feasible": feasible_count,
         "seconds": seconds,
         "peak_force_n": e.peak_force_n,

@@ -9,6 +9,7 @@ use crate::data::Data;
 use crate::dynamics::{self, DynamicsError, FrictionMode};
 use crate::model::Model;
 use crate::pose::{Pose, TaskVector};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// The worst case of one actuator over the box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -186,20 +187,27 @@ pub struct Envelope {
     /// Per actuator, which pose (index into the caller's list) needs it.
     pub at: [usize; 6],
     /// Per pose, the largest of its six worst-case forces [N] (NaN where
-    /// the pose is not feasible).
+    /// the pose is not feasible or was not reached).
     pub per_pose_n: Vec<f64>,
+    /// How many poses were evaluated: all of them unless `stop` was set.
+    pub evaluated: usize,
 }
 
 /// [`peak_forces`] at rest (zero twist, accelerations `±half_widths` about
 /// zero) over `poses`, on `threads` threads; poses that `feasible` refuses
-/// are skipped (NaN in `per_pose_n`).
+/// are skipped (NaN in `per_pose_n`). Once `stop` is set (a Ctrl-C) no
+/// further pose is evaluated: the envelope is of those evaluated, and
+/// `evaluated` says how many.
 pub fn envelope(
     model: &Model,
     poses: &[Pose],
     half_widths: &TaskVector,
     threads: usize,
     feasible: &(dyn Fn(&mut Data, &Pose) -> bool + Sync),
+    stop: &AtomicBool,
 ) -> Envelope {
+    let counter = AtomicUsize::new(0);
+    let evaluated = &counter;
     let threads = threads.max(1);
     let chunk = poses.len().div_ceil(threads).max(1);
     let parts: Vec<Vec<[f64; 6]>> = std::thread::scope(|s| {
@@ -211,6 +219,10 @@ pub fn envelope(
                     let zero = TaskVector::zeros();
                     part.iter()
                         .map(|pose| {
+                            if stop.load(Ordering::Relaxed) {
+                                return [f64::NAN; 6];
+                            }
+                            evaluated.fetch_add(1, Ordering::Relaxed);
                             if !feasible(&mut data, pose) {
                                 return [f64::NAN; 6];
                             }
@@ -232,6 +244,7 @@ pub fn envelope(
         peak_force_n: [0.0; 6],
         at: [0; 6],
         per_pose_n: Vec::with_capacity(poses.len()),
+        evaluated: counter.load(Ordering::Relaxed),
     };
     for (k, forces) in parts.into_iter().flatten().enumerate() {
         for (i, f) in forces.iter().enumerate() {

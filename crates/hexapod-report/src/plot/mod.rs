@@ -191,15 +191,26 @@ fn scaled_unit(label: &str, series: &[(&str, &[f64])]) -> (f64, String) {
     (factor, format!("{name} [{prefix}{unit}]"))
 }
 
-/// Tick labels for values spanning `lo..hi`: plain decimals where they
-/// read well, exponents otherwise.
+/// Tick labels for values spanning `lo..hi` (already in a scaled unit,
+/// so mostly between 1 and 1000): plain decimals, as many as tell six
+/// ticks apart (530.02, not 5.300e2); exponents only for magnitudes no
+/// prefix brings near 1.
 fn tick_label(v: f64, lo: f64, hi: f64) -> String {
     let big = lo.abs().max(hi.abs());
-    if (0.1..1e4).contains(&big) && hi - lo > 1e-3 * big {
-        format!("{v:.2}")
-    } else {
-        format!("{v:.3e}")
+    let step = (hi - lo) / 6.0;
+    // a tick at zero computed as 1e-28
+    if v.abs() < 1e-9 * big.max(step) {
+        return "0".to_string();
     }
+    if !(1e-4..1e7).contains(&big) {
+        return format!("{v:.2e}");
+    }
+    let decimals = if step > 0.0 {
+        (-step.log10()).ceil().clamp(0.0, 6.0) as usize
+    } else {
+        2
+    };
+    format!("{v:.decimals$}")
 }
 
 /// One panel: a few named series over time, with dashed vertical marks at
@@ -231,6 +242,12 @@ fn panel<DB: DrawingBackend>(
             .iter()
             .all(|(n, _)| ["reference", "desired", "actual"].contains(n));
     let legend = series.len() > 1 && !roles_only;
+    // the unit stands once, on the axis, in its scaled form: a caption
+    // that repeats the unscaled one ("x [m]" over an axis in mm) drops it
+    let caption = match caption.rsplit_once(" [") {
+        Some((name, _)) if caption.ends_with(']') && y_label.contains('[') => name,
+        _ => caption,
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 15))
         .margin(8)

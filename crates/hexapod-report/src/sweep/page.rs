@@ -85,13 +85,28 @@ fn linear(values: &[f64]) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// A tick's label: the value, or 10 to it on a log axis.
-fn tick(log: bool, v: f64) -> String {
-    if log {
-        format!("{:.0e}", 10f64.powf(v))
+/// A tick's label for a figure in `unit`: the value (10 to it on a log
+/// axis) in the prefixed unit that reads best (`30 µm`, `1 mm`), the unit
+/// with it since one log axis spans several prefixes.
+fn tick(log: bool, v: f64, unit: &str) -> String {
+    let value = if log { 10f64.powf(v) } else { v };
+    let (number, unit) = crate::units::show(value, unit);
+    // a log axis's ticks are round: no trailing zeros
+    let number = if log && number.contains('.') {
+        number
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
     } else {
-        format!("{v:.3}")
-    }
+        number
+    };
+    format!("{number} {unit}").trim_end().to_string()
+}
+
+/// A figure's name as a person reads it and its unit (`rms_position_error_m`
+/// → `RMS position error`, `m`).
+fn named(figure: &str) -> (String, String) {
+    crate::units::split(figure)
 }
 
 fn plot_err(path: &str, e: impl std::fmt::Display) -> ReportError {
@@ -146,10 +161,11 @@ fn scatter(
                 .y_label_area_size(70)
                 .build_cartesian_2d(xlo..xhi, ylo..yhi)
                 .map_err(|e| plot_err(&file, e))?;
-            let ylabel = |v: &f64| tick(log, *v);
+            let (title, unit) = named(name);
+            let ylabel = |v: &f64| tick(log, *v, &unit);
             chart
                 .configure_mesh()
-                .y_desc(name)
+                .y_desc(title.as_str())
                 .y_label_formatter(&ylabel)
                 .x_labels(5)
                 .y_labels(6)
@@ -214,10 +230,11 @@ fn histogram(groups: &[(String, Vec<&Row>)], k: usize) -> Result<String, ReportE
                 .y_label_area_size(40)
                 .build_cartesian_2d(lo..hi, 0..top + 1)
                 .map_err(|e| plot_err(&file, e))?;
-            let xlabel = |v: &f64| tick(log, *v);
+            let (title, unit) = named(name);
+            let xlabel = |v: &f64| tick(log, *v, &unit);
             chart
                 .configure_mesh()
-                .x_desc(name)
+                .x_desc(title.as_str())
                 .x_label_formatter(&xlabel)
                 .y_labels(3)
                 .draw()
