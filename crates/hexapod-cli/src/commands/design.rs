@@ -67,8 +67,9 @@ fn pose_of(model: &Model, at: &Option<String>, rpy_deg: &Option<String>) -> Resu
 
 /// The finest relative accuracy of the workspace's volume accepted: the
 /// adaptive quadrature's cost grows about fourfold a decade below 1e-6
-/// (0.75 s at 1e-6, 1.5 s at 1e-7, 5.9 s at 1e-8 for the flight simulator
-/// on two cores), so a finer one would run for minutes to hours.
+/// (at 1e-8 on two cores: 5.9 s for the flight simulator, 16.5 s for the
+/// HexaSlide, 30.9 s for the Hexaglide), so a finer one would run for
+/// minutes to hours.
 const MIN_VOLUME_TOLERANCE: f64 = 1e-8;
 
 /// Run `workspace`.
@@ -81,9 +82,9 @@ pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
             "--volume-tolerance {tol}: expected a relative accuracy from {MIN_VOLUME_TOLERANCE:e} to below 1, such as 1e-4: {}",
             if tol > 0.0 && tol < MIN_VOLUME_TOLERANCE {
                 // each decade costs about four times the one before
-                let seconds = 6.0 * 4f64.powf((MIN_VOLUME_TOLERANCE / tol).log10());
+                let seconds = 31.0 * 4f64.powf((MIN_VOLUME_TOLERANCE / tol).log10());
                 format!(
-                    "{tol:e} would take about {} on the shipped models (1e-8 takes about 6 s on two cores, each decade below about four times as long)",
+                    "{tol:e} would take up to about {} on the shipped models (1e-8 takes 6 to 31 s on two cores, each decade below about four times as long)",
                     if seconds < 3600.0 { format!("{:.0} s", seconds) } else { format!("{:.1} h", seconds / 3600.0) }
                 )
             } else {
