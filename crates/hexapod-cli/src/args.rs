@@ -153,7 +153,7 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "scenarios")]
     pub scenarios: PathBuf,
     /// How many scenarios run at once; default the number of cores.
-    #[arg(long)]
+    #[arg(long, value_parser = workers)]
     pub jobs: Option<usize>,
     /// The claims file of the papers' table (which run and figure stands
     /// for each paper's claim); default `<scenarios>/papers/claims.toml`
@@ -198,7 +198,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "K")]
     pub draw: Option<usize>,
     /// How many draws run at once; default the number of cores.
-    #[arg(long)]
+    #[arg(long, value_parser = workers)]
     pub jobs: Option<usize>,
 }
 
@@ -309,3 +309,17 @@ pub struct SizingArgs {
     #[arg(long)]
     pub json: bool,
 }
+
+/// `--jobs`: a number of workers from 1 to [`MAX_JOBS`] (each is a thread;
+/// far more than the cores only slows the runs down).
+fn workers(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_JOBS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of workers from 1 to {MAX_JOBS}"
+        )),
+    }
+}
+
+/// The most workers `--jobs` may ask for.
+pub const MAX_JOBS: usize = 256;

@@ -416,11 +416,23 @@ fn numeric_options_that_overflow_are_refused_by_name() {
     assert!(v["parallel_singularity_along"]["direction"][0]
         .as_f64()
         .is_some_and(|d| (d - 0.5f64.sqrt()).abs() < 1e-12));
+    // a number of workers that would exhaust the threads
+    for args in [
+        ["reproduce", "--jobs", "100000"],
+        ["reproduce", "--jobs", "0"],
+    ] {
+        let out = hexapod(&args, b"");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && stderr.contains("--jobs"),
+            "{stderr}"
+        );
+    }
     // a tolerance that would take hours is refused with the time it would take
     let out = hexapod(&["workspace", MODEL, "--volume-tolerance=1e-14"], b"");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
-        !out.status.success() && stderr.contains("would take about"),
+        !out.status.success() && stderr.contains("would take up to about"),
         "{stderr}"
     );
 }

@@ -79,7 +79,7 @@ pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
     let tol = args.volume_tolerance;
     if !(tol.is_finite() && (MIN_VOLUME_TOLERANCE..1.0).contains(&tol)) {
         bail!(
-            "--volume-tolerance {tol}: expected a relative accuracy from {MIN_VOLUME_TOLERANCE:e} to below 1, such as 1e-4: {}",
+            "--volume-tolerance {tol:e}: expected a relative accuracy from {MIN_VOLUME_TOLERANCE:e} to below 1, such as 1e-4: {}",
             if tol > 0.0 && tol < MIN_VOLUME_TOLERANCE {
                 // each decade costs about four times the one before
                 let seconds = 31.0 * 4f64.powf((MIN_VOLUME_TOLERANCE / tol).log10());
