@@ -497,3 +497,41 @@ fn an_error_says_its_cause_once() {
         "{stderr}"
     );
 }
+
+/// The long design computations stop at the first Ctrl-C: a volume at the
+/// finest tolerance accepted (about 31 s for the Hexaglide) and an envelope
+/// of 200³ positions (about 4.4 s) end within seconds with 130, the
+/// envelope with what it reached.
+#[test]
+fn long_design_computations_stop_at_the_first_interrupt() {
+    let hexaglide = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hexaglide.toml");
+    for args in [
+        vec!["workspace", hexaglide, "--volume-tolerance", "1e-8"],
+        vec!["sizing", MODEL, "--envelope", "200", "--json"],
+    ] {
+        let child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1000));
+        let clock = std::time::Instant::now();
+        let status = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(130), "{args:?}: {stderr}");
+        assert!(clock.elapsed().as_secs_f64() < 10.0, "{args:?}");
+        assert!(stderr.contains("interrupted"), "{stderr}");
+        if args[0] == "sizing" {
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let e = &v["envelope"];
+            assert_eq!(e["interrupted"], true);
+            assert!(e["evaluated"].as_u64().unwrap() < e["positions"].as_u64().unwrap());
+        }
+    }
+}

@@ -104,7 +104,14 @@ pub fn workspace(args: &WorkspaceArgs) -> Result<Outcome> {
         }
         None => None,
     };
-    let f = workspace_figures(&model, &pose, tol, direction)?;
+    // the first Ctrl-C gives the volume up
+    let f = match workspace_figures(&model, &pose, tol, direction, &crate::INTERRUPT) {
+        Err(hexapod_report::design::FiguresError::Interrupted) => {
+            crate::output::warn("hexapod: interrupted while integrating the workspace's volume");
+            return Ok(Outcome::Interrupted);
+        }
+        other => other?,
+    };
     ensure_finite(
         Axis::ALL
             .iter()

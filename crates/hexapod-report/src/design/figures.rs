@@ -89,15 +89,20 @@ pub enum FiguresError {
     /// The starting pose breaks a limit.
     #[error("the pose is not feasible: {0}")]
     Infeasible(Limit),
+    /// Interrupted (a Ctrl-C) while the volume was being integrated.
+    #[error("interrupted while integrating the workspace's volume")]
+    Interrupted,
 }
 
 /// The figures at `pose`; the volume to `tolerance` relative; the distance
-/// to a parallel singularity along the unit `direction` too when given.
+/// to a parallel singularity along the unit `direction` too when given;
+/// given up once `stop` is set.
 pub fn workspace_figures(
     model: &Model,
     pose: &Pose,
     tolerance: f64,
     direction: Option<Vector3<f64>>,
+    stop: &std::sync::atomic::AtomicBool,
 ) -> Result<WorkspaceFigures, FiguresError> {
     let mut data = model.make_data();
     let sign = home_sign(model, &mut data);
@@ -106,8 +111,10 @@ pub fn workspace_figures(
     }
     let condition = inverse_condition(&data, model.characteristic_length_m());
     let clock = std::time::Instant::now();
-    let volume =
-        hexapod_core::analysis::volume::connected_volume(model, &mut data, pose, tolerance);
+    let volume = hexapod_core::analysis::volume::connected_volume_until(
+        model, &mut data, pose, tolerance, stop,
+    )
+    .ok_or(FiguresError::Interrupted)?;
     let volume_seconds = clock.elapsed().as_secs_f64();
     let mut f = WorkspaceFigures {
         model: model.name().to_string(),

@@ -7,4 +7,4 @@ pub mod figures;
 pub mod page;
 pub mod plots;
 
-pub use figures::{workspace_figures, WorkspaceFigures};
+pub use figures::{workspace_figures, FiguresError, WorkspaceFigures};

@@ -117,11 +117,16 @@ pub fn write(
     folder: &str,
 ) -> Result<DesignReport, crate::ReportError> {
     let home = *model.home();
-    let figures = super::workspace_figures(model, &home, 1e-4, None).map_err(|e| {
-        crate::ReportError::Plot {
-            path: dir.to_path_buf(),
-            message: e.to_string(),
-        }
+    let figures = super::workspace_figures(
+        model,
+        &home,
+        1e-4,
+        None,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .map_err(|e| crate::ReportError::Plot {
+        path: dir.to_path_buf(),
+        message: e.to_string(),
     })?;
     let plots = super::plots::write_workspace(model, &home, &figures, dir)?;
     let text = serde_json::to_string_pretty(&figures).expect("figures serialize");

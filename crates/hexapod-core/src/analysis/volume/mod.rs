@@ -24,6 +24,8 @@ pub use line::{line_axis, line_intervals, Line};
 pub use pieces::{pieces, Pieces};
 pub use quadrature::{integrate, integrate_parallel};
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use super::home_sign;
 use crate::data::Data;
 use crate::model::Model;
@@ -47,21 +49,35 @@ pub const PIECES_GRID: usize = 96;
 /// The volume of the constant-orientation workspace at `pose`'s orientation:
 /// the piece holding its position, and all pieces, to about `relative`.
 pub fn connected_volume(model: &Model, data: &mut Data, pose: &Pose, relative: f64) -> Volume {
-    let all = volume(model, data, &pose.rotation, relative);
+    connected_volume_until(model, data, pose, relative, &AtomicBool::new(false))
+        .expect("a quadrature never stopped finishes")
+}
+
+/// [`connected_volume`], given up once `stop` is set (a Ctrl-C): `None`
+/// then, since a volume cut short is no volume. The lines left return at
+/// once, so the quadrature ends within a line's time.
+pub fn connected_volume_until(
+    model: &Model,
+    data: &mut Data,
+    pose: &Pose,
+    relative: f64,
+    stop: &AtomicBool,
+) -> Option<Volume> {
+    let all = integrate_lines(model, data, &pose.rotation, relative, None, stop);
     let p = pieces(model, data, &pose.rotation, &pose.position_m, PIECES_GRID);
-    if p.count <= 1 {
-        return Volume {
-            connected_m3: all,
-            all_m3: all,
-            pieces: p.count,
-        };
+    let connected = if p.count <= 1 {
+        all
+    } else {
+        integrate_lines(model, data, &pose.rotation, relative, Some(&p), stop)
+    };
+    if stop.load(Ordering::Relaxed) {
+        return None;
     }
-    let connected = integrate_lines(model, data, &pose.rotation, relative, Some(&p));
-    Volume {
+    Some(Volume {
         connected_m3: connected,
         all_m3: all,
         pieces: p.count,
-    }
+    })
 }
 
 /// The volume [m³] of the constant-orientation workspace at `rotation`
@@ -72,7 +88,14 @@ pub fn volume(
     rotation: &nalgebra::UnitQuaternion<f64>,
     relative: f64,
 ) -> f64 {
-    integrate_lines(model, data, rotation, relative, None)
+    integrate_lines(
+        model,
+        data,
+        rotation,
+        relative,
+        None,
+        &AtomicBool::new(false),
+    )
 }
 
 /// The quadrature of the lines' feasible lengths (only home's piece's
@@ -83,6 +106,7 @@ fn integrate_lines(
     rotation: &nalgebra::UnitQuaternion<f64>,
     relative: f64,
     pieces: Option<&Pieces>,
+    stop: &AtomicBool,
 ) -> f64 {
     let b = bounds(model, rotation);
     if (b.max - b.min).iter().any(|w| *w <= 0.0) {
@@ -95,6 +119,9 @@ fn integrate_lines(
         let mut points = Vec::with_capacity(64);
         let mut intervals = Vec::with_capacity(16);
         move |u: f64, v: f64| {
+            if stop.load(Ordering::Relaxed) {
+                return 0.0;
+            }
             line_intervals(
                 model,
                 &mut data,
