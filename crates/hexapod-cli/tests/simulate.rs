@@ -84,8 +84,16 @@ fn simulate_writes_series_summary_and_plots() {
     );
     let svg = std::fs::read_to_string(out.join("tracking.svg")).unwrap();
     assert!(
-        svg.contains("time [s]") && svg.contains("pitch [rad]"),
-        "axes are labelled with units"
+        svg.contains("time [s]")
+            && [
+                "pitch [rad]",
+                "pitch [mrad]",
+                "pitch [µrad]",
+                "pitch [nrad]"
+            ]
+            .iter()
+            .any(|l| svg.contains(l)),
+        "axes are labelled with their scaled units"
     );
     std::fs::remove_dir_all(&out).ok();
 }
