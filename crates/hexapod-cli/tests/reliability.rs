@@ -25,6 +25,23 @@ fn hexapod(args: &[&str], stdin: &[u8]) -> Output {
     child.wait_with_output().unwrap()
 }
 
+/// The binary run with `args`, sent SIGINT (by its pid) after `ms`, to its end.
+fn interrupted_after(args: &[&str], ms: u64) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    std::thread::sleep(std::time::Duration::from_millis(ms));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    child.wait_with_output().unwrap()
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hexapod-rel-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -273,25 +290,18 @@ fn an_interrupted_run_keeps_what_it_has_and_says_so() {
     let long = scenario(
         &dir,
         "long.toml",
-        &format!("duration_s = 3000\n[rates]\nsubsteps = 4\n{SINE}{CT}"),
+        // long enough to be running when interrupted, short enough that its
+        // reference is checked well within the 1.5 s before the interrupt
+        &format!("duration_s = 600\n[rates]\nsubsteps = 4\n{SINE}{CT}"),
     );
     let out_dir = dir.join("out");
     std::fs::create_dir_all(&out_dir).unwrap();
     // what an earlier run left
     std::fs::write(out_dir.join("errors.svg"), "old").unwrap();
-    let child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
-        .args(["simulate", &long, "--out", out_dir.to_str().unwrap()])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
+    let out = interrupted_after(
+        &["simulate", &long, "--out", out_dir.to_str().unwrap()],
+        1500,
+    );
     assert_eq!(
         out.status.code(),
         Some(130),
@@ -309,7 +319,7 @@ fn an_interrupted_run_keeps_what_it_has_and_says_so() {
         "{summary}"
     );
     let simulated = summary["duration_s"].as_f64().unwrap();
-    assert!(simulated > 0.0 && simulated < 3000.0, "{simulated}");
+    assert!(simulated > 0.0 && simulated < 600.0, "{simulated}");
     assert_ne!(
         std::fs::read_to_string(out_dir.join("errors.svg")).unwrap(),
         "old"
@@ -509,23 +519,12 @@ fn long_design_computations_stop_at_the_first_interrupt() {
         vec!["workspace", hexaglide, "--volume-tolerance", "1e-8"],
         vec!["sizing", MODEL, "--envelope", "200", "--json"],
     ] {
-        let child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
-            .args(&args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(1000));
         let clock = std::time::Instant::now();
-        let status = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(status.success());
-        let out = child.wait_with_output().unwrap();
+        let out = interrupted_after(&args, 1000);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(130), "{args:?}: {stderr}");
-        assert!(clock.elapsed().as_secs_f64() < 10.0, "{args:?}");
+        // a second of start, then at most seconds to stop
+        assert!(clock.elapsed().as_secs_f64() < 11.0, "{args:?}");
         assert!(stderr.contains("interrupted"), "{stderr}");
         if args[0] == "sizing" {
             let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
