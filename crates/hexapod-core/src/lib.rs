@@ -40,6 +40,7 @@ pub mod leg;
 pub mod load;
 pub mod math;
 pub mod model;
+pub mod output;
 pub mod pose;
 
 pub use data::Data;

@@ -7,7 +7,7 @@ pub mod claims;
 pub mod design;
 pub mod html;
 pub mod markdown;
-pub mod output;
+pub use hexapod_core::output;
 pub mod plot;
 pub mod progress;
 pub mod replay;

@@ -25,10 +25,12 @@ pub struct CsvSink {
 }
 
 impl CsvSink {
-    /// Create (or truncate) the file at `path`.
+    /// Create (or truncate) the file at `path`, or write into the named
+    /// pipe there; a link, folder or device there is refused untouched
+    /// (`hexapod_core::output`).
     pub fn create(path: impl AsRef<Path>) -> io::Result<Self> {
         let path = path.as_ref().to_path_buf();
-        let out = BufWriter::new(File::create(&path)?);
+        let out = BufWriter::new(hexapod_core::output::open_streaming(&path)?);
         Ok(Self { path, out, rows: 0 })
     }
 

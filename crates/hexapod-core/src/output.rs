@@ -1,4 +1,5 @@
-//! Writing an output file without replacing what it should not: a file is
+//! Writing an output file without replacing what it should not (every
+//! file hexapod writes: reports, exports, streamed records): a file is
 //! written beside its name (`NAME.part`) and renamed over it when whole, so
 //! that an interrupted write never leaves a truncated file under the real
 //! name — but only where `NAME` is missing or a regular file. A symbolic
@@ -185,6 +186,21 @@ pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
     target(path)?.write_all(bytes)
 }
 
+/// A file to stream into under its own name (rows visible as they are
+/// written, as a live log wants): created or truncated where `path` is
+/// missing or a regular file, written into where it is a named pipe, and
+/// refused — untouched — where it is a link, a folder, a socket or a device.
+pub fn open_streaming(path: &Path) -> io::Result<File> {
+    match target(path)? {
+        Target::Into { path } => OpenOptions::new().write(true).open(path),
+        Target::Replace { path, .. } => OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .open(path),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -253,6 +269,23 @@ mod tests {
         assert!(write(&out, b"new").is_err());
         assert_eq!(std::fs::read(&file).unwrap(), b"keep");
         assert!(!out.exists());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn streaming_truncates_a_file_and_refuses_a_link() {
+        let dir = fresh("streaming");
+        let file = dir.join("rows.csv");
+        std::fs::write(&file, b"old rows").unwrap();
+        let mut f = open_streaming(&file).unwrap();
+        f.write_all(b"new").unwrap();
+        drop(f);
+        assert_eq!(std::fs::read(&file).unwrap(), b"new");
+        let link = dir.join("link.csv");
+        std::os::unix::fs::symlink(&file, &link).unwrap();
+        assert!(open_streaming(&link).is_err());
+        assert_eq!(std::fs::read(&file).unwrap(), b"new");
+        assert!(open_streaming(Path::new("/dev/null")).is_err());
     }
 
     #[cfg(unix)]
