@@ -67,6 +67,49 @@ pub fn plausible_bound(key: &str) -> Option<(f64, &'static str)> {
         .map(|(_, b, u)| (*b, *u))
 }
 
+/// A number as an error message shows it: as written where it reads so
+/// (`-2`, `0.25`), with an exponent where its digits would run on (`1e-300`,
+/// not three hundred zeros).
+pub fn number(x: f64) -> String {
+    let a = x.abs();
+    if x != 0.0 && x.is_finite() && !(1e-4..1e9).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A value as an error message shows it: numbers by [`number`], text as
+/// it is.
+pub trait Shown {
+    /// The value's text.
+    fn shown(&self) -> String;
+}
+
+impl Shown for f64 {
+    fn shown(&self) -> String {
+        number(*self)
+    }
+}
+
+macro_rules! shown_as_written {
+    ($($t:ty),*) => {$(
+        impl Shown for $t {
+            fn shown(&self) -> String {
+                self.to_string()
+            }
+        }
+    )*};
+}
+
+shown_as_written!(i64, u64, usize, i32, u32, str, String, bool);
+
+impl<T: Shown + ?Sized> Shown for &T {
+    fn shown(&self) -> String {
+        (**self).shown()
+    }
+}
+
 /// Range checks on the values of one file, with errors of type `E`.
 pub struct Checker<'a, E> {
     path: &'a Path,
@@ -88,14 +131,14 @@ impl<'a, E: InvalidInput> Checker<'a, E> {
     }
 
     /// The error for `key` = `value`, expected `expected`.
-    pub fn invalid(&self, key: &str, value: impl ToString, expected: &str) -> E {
-        E::invalid(self.path, key, value.to_string(), expected)
+    pub fn invalid(&self, key: &str, value: impl Shown, expected: &str) -> E {
+        E::invalid(self.path, key, value.shown(), expected)
     }
 
     /// `x` if it is finite and of a size the key's unit can physically have.
     pub fn finite(&self, key: &str, x: f64) -> Result<f64, E> {
         if !x.is_finite() {
-            return Err(self.invalid(key, x, "a finite number"));
+            return Err(self.invalid(key, number(x), "a finite number"));
         }
         self.plausible(key, x)
     }
@@ -105,7 +148,7 @@ impl<'a, E: InvalidInput> Checker<'a, E> {
         if x.is_finite() && x > 0.0 {
             self.plausible(key, x)
         } else {
-            Err(self.invalid(key, x, "a positive number"))
+            Err(self.invalid(key, number(x), "a positive number"))
         }
     }
 
@@ -114,7 +157,7 @@ impl<'a, E: InvalidInput> Checker<'a, E> {
         if x.is_finite() && x >= 0.0 {
             self.plausible(key, x)
         } else {
-            Err(self.invalid(key, x, "a number >= 0"))
+            Err(self.invalid(key, number(x), "a number >= 0"))
         }
     }
 

@@ -334,7 +334,9 @@ fn references_the_loop_cannot_sample_are_refused() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("key `trajectory.sine[0].period_s`") && err.contains("two control periods"),
+        // the value as written, not three hundred zeros
+        err.contains("key `trajectory.sine[0].period_s` = 1e-300")
+            && err.contains("two control periods"),
         "{err}"
     );
     // 5 mm at a 2.5 ms period asks 32 km/s² of the platform
