@@ -60,7 +60,7 @@ pub fn run_entry(
     );
     let mut summary = Summary::new(scenario, entry, &outcome);
     if detail == Detail::Full {
-        summary.add_extras(scenario, controller.as_ref(), &records);
+        summary.add_extras(scenario, entry, controller.as_ref(), &records);
     }
     Run {
         label: entry.label.clone(),

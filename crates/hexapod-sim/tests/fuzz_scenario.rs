@@ -30,8 +30,11 @@ fn path(name: &str) -> String {
 /// Read the text as a scenario beside the shipped ones; run 50 ticks of
 /// each of its runs on it.
 fn exercise(text: &str) {
-    // the sweep reader too, where the text has a [sweep]
-    let _ = hexapod_sim::sweep::Sweep::from_toml_str(text, path("fuzzed"));
+    // the sweep reader too, where the text has a [sweep] (it reads the
+    // scenario again, so not for the others)
+    if text.contains("[sweep") {
+        let _ = hexapod_sim::sweep::Sweep::from_toml_str(text, path("fuzzed"));
+    }
     if let Ok(mut s) = Scenario::from_toml_str(text, path("fuzzed")) {
         s.duration_s = s.duration_s.min(50.0 / s.control_hz);
         for e in &s.controllers {

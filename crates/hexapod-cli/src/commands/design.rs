@@ -13,10 +13,11 @@ use crate::args::{SizingArgs, WorkspaceArgs};
 use crate::Outcome;
 
 /// `N` comma-separated finite numbers given to `flag`, each within the
-/// plausible bound of the quantity `unit` names (the suffix of a file key
-/// in that unit, `hexapod_core::input::plausible_bound`: `"_m"`, `"_deg"`,
-/// `"_m_s"`, `"_m_s2"`), as the same values in a file would be.
-fn numbers<const N: usize>(flag: &str, text: &str, unit: &str) -> Result<[f64; N]> {
+/// plausible bound of the quantity `suffix` names (the suffix of a file
+/// key in that unit, `hexapod_core::input::plausible_bound`: `"_m"`,
+/// `"_deg"`, `"_m_s"`, `"_m_s2"`; `""` for none), as the same values in a
+/// file would be.
+fn numbers<const N: usize>(flag: &str, text: &str, suffix: &str) -> Result<[f64; N]> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != N {
         bail!(
@@ -31,7 +32,7 @@ fn numbers<const N: usize>(flag: &str, text: &str, unit: &str) -> Result<[f64; N
             .ok()
             .filter(|x| x.is_finite())
             .with_context(|| format!("{flag} {text}: `{p}` is not a finite number"))?;
-        if let Some((bound, unit)) = hexapod_core::input::plausible_bound(unit) {
+        if let Some((bound, unit)) = hexapod_core::input::plausible_bound(suffix) {
             if out[k].abs() > bound {
                 bail!("{flag} {text}: `{p}` is beyond a plausible {bound:e} {unit}");
             }

@@ -42,6 +42,11 @@ impl JointRange {
     pub fn margin_m(&self, q_m: f64) -> f64 {
         (q_m - self.min_m).min(self.max_m - q_m)
     }
+
+    /// The stroke, end to end [m].
+    pub fn stroke_m(&self) -> f64 {
+        self.max_m - self.min_m
+    }
 }
 
 /// What moves the actuated joint and how hard it can push.

@@ -155,6 +155,18 @@ impl Model {
         &self.legs
     }
 
+    /// The leg (0-based) with the shortest stroke, and its range: what a
+    /// setting in metres of stroke is checked against.
+    pub fn shortest_stroke(&self) -> (usize, JointRange) {
+        let mut best = (0, self.legs[0].range);
+        for (i, leg) in self.legs.iter().enumerate().skip(1) {
+            if leg.range.stroke_m() < best.1.stroke_m() {
+                best = (i, leg.range);
+            }
+        }
+        best
+    }
+
     /// The home pose.
     pub fn home(&self) -> &Pose {
         &self.home

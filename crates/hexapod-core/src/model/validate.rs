@@ -422,22 +422,12 @@ fn ups_legs(ck: &Checker, raw: &UpsLegsFile) -> Result<[Leg; LEGS], ModelError> 
     )?;
     // a leg must have a length: both of its joints distinct is checked at
     // home; here a leg that repeats another at both ends
-    for i in 0..LEGS {
-        for j in i + 1..LEGS {
-            let d = (base[i] - base[j]).norm() + (platform[i] - platform[j]).norm();
-            if d < 1e-9 {
-                return Err(ck.invalid(
-                    "legs",
-                    format!(
-                        "legs {} and {} with the same base and platform joints",
-                        i + 1,
-                        j + 1
-                    ),
-                    "no two legs joining the same two points",
-                ));
-            }
-        }
-    }
+    no_repeated_leg(
+        ck,
+        |i, j| (base[i] - base[j]).norm() + (platform[i] - platform[j]).norm(),
+        "the same base and platform joints",
+        "no two legs joining the same two points",
+    )?;
     let min_m = ck.positive("legs.stroke_min_m", raw.stroke_min_m)?;
     let max_m = ck.positive("legs.stroke_max_m", raw.stroke_max_m)?;
     if max_m <= min_m {
@@ -463,6 +453,29 @@ fn ups_legs(ck: &Checker, raw: &UpsLegsFile) -> Result<[Leg; LEGS], ModelError> 
         drive,
         friction,
     }))
+}
+
+/// The first two legs `i < j` that `distance(i, j)` (a sum of the
+/// distances between what places them) puts at one place, refused as
+/// `legs {i} and {j} with {same}`.
+fn no_repeated_leg(
+    ck: &Checker,
+    distance: impl Fn(usize, usize) -> f64,
+    same: &str,
+    expected: &str,
+) -> Result<(), ModelError> {
+    for i in 0..LEGS {
+        for j in i + 1..LEGS {
+            if distance(i, j) < 1e-9 {
+                return Err(ck.invalid(
+                    "legs",
+                    format!("legs {} and {} with {same}", i + 1, j + 1),
+                    expected,
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Six PUS legs: rails, links, branches, bodies, drive, friction.
@@ -570,25 +583,17 @@ fn pus_legs(ck: &Checker, raw: &PusLegsFile) -> Result<[Leg; LEGS], ModelError> 
         raw.platform_z_m,
     )?;
     // a leg that repeats another: the same rail (start and direction) and
-    // the same platform joint, named as for UPS legs
-    for i in 0..LEGS {
-        for j in i + 1..LEGS {
-            let d = (starts[i] - starts[j]).norm()
+    // the same platform joint
+    no_repeated_leg(
+        ck,
+        |i, j| {
+            (starts[i] - starts[j]).norm()
                 + (directions[i] - directions[j]).norm()
-                + (platform[i] - platform[j]).norm();
-            if d < 1e-9 {
-                return Err(ck.invalid(
-                    "legs",
-                    format!(
-                        "legs {} and {} with the same rail and platform joint",
-                        i + 1,
-                        j + 1
-                    ),
-                    "no two legs on the same rail joining the same platform point",
-                ));
-            }
-        }
-    }
+                + (platform[i] - platform[j]).norm()
+        },
+        "the same rail and platform joint",
+        "no two legs on the same rail joining the same platform point",
+    )?;
     let slider_mass_kg = ck.non_negative("legs.slider.mass_kg", raw.slider.mass_kg)?;
     let cl = ck.non_negative(
         "legs.link.com_from_slider_joint_m",

@@ -152,9 +152,6 @@ pub struct Summary {
     /// What the run's cueing law did (its figures and the reference it made).
     #[serde(skip)]
     pub cueing_log: Option<crate::reference::CueingLog>,
-    /// The law that made the run's reference (`ControllerEntry::cueing`).
-    #[serde(skip)]
-    pub cueing_spec: Option<crate::scenario::CueingSpec>,
 }
 
 fn rms_max(v: &[f64]) -> (f64, f64) {
@@ -261,10 +258,11 @@ impl Summary {
     /// `"payload_switch"` where the plant changes, the controller's own
     /// figures, `"regulation"` (settling time, final errors) for runs that
     /// start displaced, `"after_disturbance"` for scenarios with external
-    /// wrenches.
+    /// wrenches, `"cueing"` for a run whose reference `entry`'s law made.
     pub fn add_extras(
         &mut self,
         scenario: &Scenario,
+        entry: &ControllerEntry,
         controller: &dyn Controller,
         sink: &MemorySink,
     ) {
@@ -411,7 +409,7 @@ impl Summary {
                 }
             });
         }
-        if let (Some(c), Some(log)) = (&self.cueing_spec, &self.cueing_log) {
+        if let (Some(c), Some(log)) = (&entry.cueing, &self.cueing_log) {
             let (figures, series) = cueing::cueing_figures(scenario, c, log, sink);
             self.cueing = Some(figures);
             self.cueing_series = Some(series);
@@ -581,7 +579,6 @@ impl Summary {
             trip: outcome.trip.clone(),
             cueing_series: None,
             cueing_log: outcome.cueing.clone(),
-            cueing_spec: entry.cueing.clone(),
         }
     }
 }

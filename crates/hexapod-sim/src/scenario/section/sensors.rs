@@ -49,11 +49,7 @@ impl SensorsFile {
         ck: &Ck,
         model: &Model,
     ) -> Result<SensorSpec, ScenarioError> {
-        let shortest_m = model
-            .legs()
-            .iter()
-            .map(|l| l.range.max_m - l.range.min_m)
-            .fold(f64::INFINITY, f64::min);
+        let shortest_m = model.shortest_stroke().1.stroke_m();
         let resolution_m =
             ck.non_negative("sensors.encoder_resolution_m", self.encoder_resolution_m)?;
         let noise_m = ck.non_negative("sensors.encoder_noise_m", self.encoder_noise_m)?;

@@ -69,14 +69,8 @@ impl SupervisorFile {
         ck: &Ck,
         model: &Model,
     ) -> Result<SupervisorSpec, ScenarioError> {
-        let (leg, range) = model
-            .legs()
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (i, l.range))
-            .min_by(|a, b| (a.1.max_m - a.1.min_m).total_cmp(&(b.1.max_m - b.1.min_m)))
-            .expect("six legs");
-        let half_stroke_m = 0.5 * (range.max_m - range.min_m);
+        let (leg, range) = model.shortest_stroke();
+        let half_stroke_m = 0.5 * range.stroke_m();
         let soft_margin_m = ck.non_negative("supervisor.soft_margin_m", self.soft_margin_m)?;
         if soft_margin_m >= half_stroke_m {
             return Err(ck.invalid(
