@@ -131,14 +131,15 @@ pub fn seconds(x: f64) -> String {
     format!("{rounded}")
 }
 
-/// Three significant digits, without exponent between 0.001 and 1e5;
-/// above, a whole number in groups of three (`123 456`) up to 1e12.
+/// Three significant digits, without exponent between 1e-6 and 1e5
+/// (`0.000925`, a share of ticks); above, a whole number in groups of three
+/// (`123 456`) up to 1e12.
 pub fn plain(x: f64) -> String {
     let a = x.abs();
     if x == 0.0 {
         "0".to_string()
-    } else if (1e-3..1e5).contains(&a) {
-        let digits = (2 - a.log10().floor() as i32).clamp(0, 5) as usize;
+    } else if (1e-6..1e5).contains(&a) {
+        let digits = (2 - a.log10().floor() as i32).clamp(0, 8) as usize;
         format!("{x:.digits$}")
     } else if (1e5..1e12).contains(&a) {
         let digits = format!("{:.0}", a);
@@ -187,6 +188,7 @@ mod tests {
         assert_eq!(cell(0.2, factor), "200 000");
         assert_eq!(cell(6.57e-10, 1e6), "< 0.001");
         assert_eq!(seconds(2.5), "2.5");
+        assert_eq!(plain(9.25e-4), "0.000925");
         assert_eq!(seconds(10.0), "10");
     }
 }
