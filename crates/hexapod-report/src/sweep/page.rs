@@ -44,8 +44,20 @@ fn figure_values(rows: &[&Row], k: usize) -> Vec<f64> {
     v
 }
 
-fn show(x: Option<f64>) -> String {
-    x.map_or_else(|| "–".to_string(), |x| format!("{x:.3e}"))
+/// Figure `k` as its column shows it over `groups`: its name as a person
+/// reads it, the factor and the prefixed unit (`units::column`).
+fn figure_unit(groups: &[(String, Vec<&Row>)], k: usize) -> (String, f64, String) {
+    let (name, unit) = crate::units::split(FIGURES[k]);
+    let values = groups
+        .iter()
+        .flat_map(|(_, rows)| rows.iter().filter_map(|r| r.figures[k]));
+    let (factor, unit) = crate::units::column(values, &unit);
+    (name, factor, unit)
+}
+
+/// A figure in its column's unit, a dash where the run has none.
+fn show(x: Option<f64>, factor: f64) -> String {
+    x.map_or_else(|| "–".to_string(), |x| crate::units::cell(x, factor))
 }
 
 fn colour(k: usize) -> RGBColor {
@@ -307,10 +319,12 @@ pub(super) fn write(dir: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), 
 
     if let Some((figure, max)) = &info.target {
         let k = FIGURES.iter().position(|f| f == figure).unwrap_or(0);
+        let (name, factor, unit) = figure_unit(&groups, k);
+        let (bound, bound_unit) = crate::units::show(*max, &crate::units::split(figure).1);
         h.push_str(&format!(
-            "<h2 id=\"target\">Which controller holds {} ≤ {max:e}</h2>\n<table><tr><th>controller</th>\
-             <th>holds on</th><th>stopped</th><th>median</th><th>90 %</th><th>worst</th><th>the draws where it fails span</th></tr>\n",
-            escape(figure)
+            "<h2 id=\"target\">Which controller holds {} ≤ {bound} {bound_unit}</h2>\n<table><tr><th>controller</th>\
+             <th>holds on</th><th>stopped</th><th>median [{unit}]</th><th>90 % [{unit}]</th><th>worst [{unit}]</th><th>the draws where it fails span</th></tr>\n",
+            escape(&name)
         ));
         for (label, rows) in &groups {
             let holds = rows
@@ -338,7 +352,11 @@ pub(super) fn write(dir: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), 
                             .iter()
                             .map(|r| r.values[p])
                             .fold(f64::NEG_INFINITY, f64::max);
-                        format!("{path} {lo:.4}…{hi:.4}")
+                        format!(
+                            "{path} {}…{}",
+                            crate::units::plain(lo),
+                            crate::units::plain(hi)
+                        )
                     })
                     .collect::<Vec<_>>()
                     .join("; ")
@@ -349,9 +367,9 @@ pub(super) fn write(dir: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), 
                 escape(label),
                 rows.len(),
                 100.0 * holds as f64 / rows.len().max(1) as f64,
-                show(quantile(&v, 0.5)),
-                show(quantile(&v, 0.9)),
-                if stopped > 0 { "stopped".to_string() } else { show(v.last().copied()) },
+                show(quantile(&v, 0.5), factor),
+                show(quantile(&v, 0.9), factor),
+                if stopped > 0 { "stopped".to_string() } else { show(v.last().copied(), factor) },
                 escape(&span)
             ));
         }
@@ -359,18 +377,21 @@ pub(super) fn write(dir: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), 
     }
 
     h.push_str("<h2>Every figure: median and 90 % of the draws that ran to the end</h2>\n<table><tr><th>controller</th>");
-    for f in FIGURES {
-        h.push_str(&format!("<th>{f}</th>"));
+    let units: Vec<(String, f64, String)> = (0..FIGURES.len())
+        .map(|k| figure_unit(&groups, k))
+        .collect();
+    for (name, _, unit) in &units {
+        h.push_str(&format!("<th>{} [{}]</th>", escape(name), escape(unit)));
     }
     h.push_str("</tr>\n");
     for (label, rows) in &groups {
         h.push_str(&format!("<tr><td>{}</td>", escape(label)));
-        for k in 0..FIGURES.len() {
+        for (k, (_, factor, _)) in units.iter().enumerate() {
             let v = figure_values(rows, k);
             h.push_str(&format!(
                 "<td class=\"num\">{} ({})</td>",
-                show(quantile(&v, 0.5)),
-                show(quantile(&v, 0.9))
+                show(quantile(&v, 0.5), *factor),
+                show(quantile(&v, 0.9), *factor)
             ));
         }
         h.push_str("</tr>\n");
@@ -407,13 +428,18 @@ pub(super) fn write(dir: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), 
     h.push_str(&format!(
         "<h2>Worst draws by {}</h2>\n<p>Rerun one alone, with every output of a single run: \
          <code>hexapod sweep {} --draw K --out DIR</code>.</p>\n<table><tr><th>controller</th><th>draw</th>",
-        FIGURES[k],
+        crate::units::split(FIGURES[k]).0,
         escape(&info.scenario)
     ));
     for (p, _) in &info.parameters {
         h.push_str(&format!("<th>{}</th>", escape(p)));
     }
-    h.push_str(&format!("<th>{}</th><th>stopped</th></tr>\n", FIGURES[k]));
+    let (name, factor, unit) = figure_unit(&groups, k);
+    h.push_str(&format!(
+        "<th>{} [{}]</th><th>stopped</th></tr>\n",
+        escape(&name),
+        escape(&unit)
+    ));
     for (label, rows) in &groups {
         let mut worst: Vec<&&Row> = rows.iter().collect();
         worst.sort_by(|a, b| match (a.figures[k], b.figures[k]) {
@@ -429,11 +455,14 @@ pub(super) fn write(dir: &Path, info: &SweepInfo, draws: &[Draw]) -> Result<(), 
                 r.draw
             ));
             for v in &r.values {
-                h.push_str(&format!("<td class=\"num\">{v:.4}</td>"));
+                h.push_str(&format!(
+                    "<td class=\"num\">{}</td>",
+                    crate::units::plain(*v)
+                ));
             }
             h.push_str(&format!(
                 "<td class=\"num\">{}</td><td>{}</td></tr>\n",
-                show(r.figures[k]),
+                show(r.figures[k], factor),
                 escape(r.stopped.as_deref().unwrap_or(""))
             ));
         }
