@@ -205,12 +205,29 @@ pub fn open_streaming(path: &Path) -> io::Result<File> {
 mod tests {
     use super::*;
 
-    fn fresh(name: &str) -> PathBuf {
+    /// A fresh folder of the system's temporary one, removed with what it
+    /// holds when the test ends (passing or not).
+    struct Scratch(PathBuf);
+
+    impl std::ops::Deref for Scratch {
+        type Target = Path;
+        fn deref(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for Scratch {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    fn fresh(name: &str) -> Scratch {
         let dir =
             std::env::temp_dir().join(format!("hexapod-output-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        dir
+        Scratch(dir)
     }
 
     fn no_part(dir: &Path) -> bool {

@@ -710,3 +710,71 @@ fn the_envelope_is_the_largest_worst_case_over_the_poses() {
     assert_eq!(one.peak_force_n, top);
     assert!(one.per_pose_n.iter().filter(|v| v.is_finite()).count() > 500);
 }
+
+/// The joint acceleration capacity is exact: random joint accelerations
+/// inside ±a from rest need no more than the share of the peak force less
+/// gravity's and the rest friction's part (checked by the inverse
+/// dynamics, independent of the capacity's mass matrix), and the worst sign
+/// pattern of the binding leg reaches that force exactly.
+#[test]
+fn joint_acceleration_capacity_is_reached_by_the_worst_sign_pattern() {
+    use hexapod_core::analysis::sizing::joint_acceleration_capacity_m_s2;
+    for name in ["flight-sim-6-3", "hexaslide", "hexaglide"] {
+        let m = shipped(name);
+        let mut d = m.make_data();
+        let home = m.home();
+        let share = 0.5;
+        let a = joint_acceleration_capacity_m_s2(&m, &mut d, &home, share).unwrap();
+        assert!(a > 0.0 && a.is_finite(), "{name}: {a}");
+        let zero = TaskVector::zeros();
+        // forces for joint accelerations q̈ from rest: ẍ = J⁻¹ q̈
+        let mut forces = |qdd: &TaskVector| {
+            inverse_position(&m, &mut d, &home).unwrap();
+            let x = d.jacobian.lu().solve(qdd).unwrap();
+            *dynamics::inverse(&m, &mut d, &home, &zero, &x, &zero, FrictionMode::Excluded).unwrap()
+        };
+        let g = forces(&zero);
+        let room = |i: usize| {
+            let l = &m.legs()[i];
+            share * l.drive.peak_force_n() - l.friction.coulomb_n.max(l.friction.static_n)
+        };
+        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let qdd = TaskVector::from_fn(|_, _| a * next());
+            let f = forces(&qdd);
+            for i in 0..6 {
+                assert!(
+                    f[i].abs() <= room(i) + 1e-6,
+                    "{name} leg {i}: {} N > {}",
+                    f[i],
+                    room(i)
+                );
+            }
+        }
+        // the binding leg and its worst pattern: q̈ⱼ = a·sign(M_q,ij)·sign(Gᵢ)
+        let m_q = nalgebra::Matrix6::from_fn(|i, j| {
+            let e = TaskVector::from_fn(|k, _| if k == j { 1.0 } else { 0.0 });
+            forces(&e)[i] - g[i]
+        });
+        let binding = (0..6)
+            .min_by(|&i, &k| {
+                let c = |i: usize| (room(i) - g[i].abs()) / m_q.row(i).abs().sum();
+                c(i).total_cmp(&c(k))
+            })
+            .unwrap();
+        let worst =
+            TaskVector::from_fn(|j, _| a * m_q[(binding, j)].signum() * g[binding].signum());
+        let f = forces(&worst)[binding];
+        assert!(
+            (f.abs() - room(binding)).abs() < 1e-6 * room(binding),
+            "{name}: {f} N against {}",
+            room(binding)
+        );
+    }
+}

@@ -37,4 +37,7 @@ pub enum LawError {
     /// The clairvoyant reference's.
     #[error(transparent)]
     Clairvoyant(#[from] clairvoyant::ClairvoyantError),
+    /// The safety layer's: the drives' capacity at home could not be found.
+    #[error("safety layer: the joint acceleration capacity at home: {0}")]
+    Safety(#[from] hexapod_core::DynamicsError),
 }

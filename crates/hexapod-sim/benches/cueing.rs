@@ -57,5 +57,43 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// The safety layer alone, over the optimal washout's cues made before:
+/// on the shipped 1 m/s² step (every cue passes: the cost of checking one)
+/// and on that step scaled to 100 m/s² (1901 of 2001 cues governed).
+fn safety(c: &mut Criterion) {
+    use hexapod_cueing::safety::{SafetyLayer, SAFETY_MARGIN_M};
+    use hexapod_cueing::signal::Signal;
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+    let s = Scenario::load(format!("{dir}cueing-step-1.toml")).unwrap();
+    let model = &s.model;
+    let mut group = c.benchmark_group("safety");
+    group.sample_size(10);
+    for amplitude in [1.0, 100.0] {
+        let signal = Signal::Step {
+            axis: 0,
+            amplitude_m_s2: amplitude,
+            at_s: 1.0,
+        };
+        let steps = (s.duration_s / H_S).ceil() as usize + 1;
+        let mut law = OptimalWashout::new(OptimalParams::default(), H_S).unwrap();
+        let cues: Vec<_> = (0..steps)
+            .map(|k| {
+                let m = signal.at(k as f64 * H_S);
+                law.cue(&m.force_m_s2, &m.rate_rad_s)
+            })
+            .collect();
+        group.bench_function(format!("step_{amplitude}_m_s2_{steps}_cues"), |b| {
+            b.iter(|| {
+                let mut layer = SafetyLayer::new(model, SAFETY_MARGIN_M, H_S).unwrap();
+                let mut data = model.make_data();
+                for cue in &cues {
+                    black_box(layer.apply(model, &mut data, cue));
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, safety);
 criterion_main!(benches);

@@ -511,7 +511,7 @@ fn the_law_in_the_loop_makes_the_knots_it_makes_on_its_own() {
     let log = run.outcome.cueing.as_ref().unwrap();
     let (mut law, _) = hexapod_sim::reference::build_law(spec, &s.model, s.duration_s).unwrap();
     let h = 1.0 / spec.rate_hz;
-    let mut guard = SafetyLayer::new(SAFETY_MARGIN_M, h);
+    let mut guard = SafetyLayer::new(&s.model, SAFETY_MARGIN_M, h).unwrap();
     let mut data = s.model.make_data();
     let steps = (s.duration_s * spec.rate_hz).ceil() as usize;
     assert_eq!(log.knots.len(), steps + 1);

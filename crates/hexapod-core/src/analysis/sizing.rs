@@ -258,3 +258,53 @@ pub fn envelope(
     }
     env
 }
+
+/// The joint acceleration [m/s²] every actuator can give at once from rest
+/// at `pose`: the largest `a` such that any joint accelerations with
+/// `|q̈ᵢ| ≤ a` need no more than `force_share` of each drive's peak force,
+/// after what holds the platform against gravity and the friction at rest.
+///
+/// From rest the forces are `F = G + M_q·q̈` with `M_q = A·J⁻¹` the
+/// joint-space mass matrix (`A = ∂F/∂ẍ`, `ẍ = J⁻¹ q̈` with no velocity), so
+/// `|Fᵢ| ≤ |Gᵢ| + a·Σⱼ|M_q,ij|` and `a = minᵢ (s·F_peak,i − |Gᵢ| −
+/// max(f_c, f_s)ᵢ) / Σⱼ|M_q,ij|`: exact for the worst sign pattern, and 0
+/// where some drive cannot even hold the platform.
+pub fn joint_acceleration_capacity_m_s2(
+    model: &Model,
+    data: &mut Data,
+    pose: &Pose,
+    force_share: f64,
+) -> Result<f64, DynamicsError> {
+    let none = TaskVector::zeros();
+    let rigid = |data: &mut Data, a: &TaskVector| {
+        dynamics::inverse(model, data, pose, &none, a, &none, FrictionMode::Excluded).copied()
+    };
+    let g = rigid(data, &none)?;
+    let j_inv = data
+        .jacobian
+        .try_inverse()
+        .ok_or(DynamicsError::SingularJacobian)?;
+    let mut a_map = nalgebra::Matrix6::zeros();
+    for j in 0..6 {
+        let mut e = none;
+        e[j] = 1.0;
+        a_map.set_column(j, &(rigid(data, &e)? - g));
+    }
+    let m_q = a_map * j_inv;
+    let capacity = model
+        .legs()
+        .iter()
+        .enumerate()
+        .map(|(i, leg)| {
+            let rest = leg.friction.coulomb_n.max(leg.friction.static_n);
+            let room = force_share * leg.drive.peak_force_n() - g[i].abs() - rest;
+            let row: f64 = m_q.row(i).iter().map(|x| x.abs()).sum();
+            (room / row).max(0.0)
+        })
+        .fold(f64::INFINITY, f64::min);
+    if capacity.is_finite() {
+        Ok(capacity)
+    } else {
+        Err(DynamicsError::Overflow)
+    }
+}

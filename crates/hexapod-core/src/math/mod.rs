@@ -1,7 +1,8 @@
 //! Pure mathematics with no knowledge of a mechanism: rotations, the
-//! Euler-angle rate map and the sign function. Nothing here reads a `Model`
-//! or writes a `Data`.
+//! Euler-angle rate map, the quintic Hermite piece and the sign function.
+//! Nothing here reads a `Model` or writes a `Data`.
 
+pub mod hermite;
 pub mod so3;
 
 use nalgebra::{SMatrix, Vector3};

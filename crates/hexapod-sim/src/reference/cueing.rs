@@ -113,7 +113,7 @@ impl<'a> CueingSource<'a> {
             spec,
             model,
             law,
-            guard: SafetyLayer::new(SAFETY_MARGIN_M, h),
+            guard: SafetyLayer::new(model, SAFETY_MARGIN_M, h)?,
             data: model.make_data(),
             steps,
             planned_s,
