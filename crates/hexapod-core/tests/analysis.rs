@@ -724,14 +724,14 @@ fn joint_acceleration_capacity_is_reached_by_the_worst_sign_pattern() {
         let mut d = m.make_data();
         let home = m.home();
         let share = 0.5;
-        let a = joint_acceleration_capacity_m_s2(&m, &mut d, &home, share).unwrap();
+        let a = joint_acceleration_capacity_m_s2(&m, &mut d, home, share).unwrap();
         assert!(a > 0.0 && a.is_finite(), "{name}: {a}");
         let zero = TaskVector::zeros();
         // forces for joint accelerations q̈ from rest: ẍ = J⁻¹ q̈
         let mut forces = |qdd: &TaskVector| {
-            inverse_position(&m, &mut d, &home).unwrap();
+            inverse_position(&m, &mut d, home).unwrap();
             let x = d.jacobian.lu().solve(qdd).unwrap();
-            *dynamics::inverse(&m, &mut d, &home, &zero, &x, &zero, FrictionMode::Excluded).unwrap()
+            *dynamics::inverse(&m, &mut d, home, &zero, &x, &zero, FrictionMode::Excluded).unwrap()
         };
         let g = forces(&zero);
         let room = |i: usize| {

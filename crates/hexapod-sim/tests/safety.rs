@@ -236,7 +236,7 @@ fn a_cue_too_violent_for_the_drives_is_governed_within_their_share() {
     let f = dynamics::inverse(
         &m,
         &mut data,
-        &home,
+        home,
         &hexapod_core::TaskVector::zeros(),
         &hexapod_core::pose::stack(&Vector3::new(300.0, 0.0, 0.0), &Vector3::zeros()),
         &hexapod_core::TaskVector::zeros(),
