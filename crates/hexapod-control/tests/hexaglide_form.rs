@@ -102,7 +102,45 @@ proptest! {
     fn paper_form_is_the_inverse_dynamics((x, v, a) in state()) {
         prop_assert!(mismatch(&model("hexaglide"), 13, &x, &v, &a) < 1e-9);
         prop_assert!(mismatch(&model("hexaglide-rigid"), 14, &x, &v, &a) < 1e-9);
+        // the paper's own machine: its twelve are the whole dynamics
+        prop_assert!(mismatch(&model("hexaglide-paper"), 12, &x, &v, &a) < 1e-9);
     }
+}
+
+/// The machine of the paper's Table 1: its effective parameters are Table
+/// 1's actual values (`PAPER_ACTUAL`) except `m7·r_z`, no first moment
+/// across and no bar inertia beyond the paper's form; and Table 1's own
+/// `m7·r_z` could not belong to the same body — its centre of mass 1.237 m
+/// from {T}'s origin would need an inertia across z of at least
+/// `(m7·r_z)²/m7` about that origin, three times Table 1's.
+#[test]
+fn the_papers_machine_has_table_1s_parameters_as_near_as_a_body_can() {
+    use hexapod_control::adaptive_feedforward::PAPER_ACTUAL;
+    let p = effective_parameters(&model("hexaglide-paper")).unwrap();
+    for (k, name) in NAMES.iter().enumerate() {
+        let want = match *name {
+            "m7_rz" => 45.0 * 0.6729207,
+            "m7_ry" | "dI_bar" => 0.0,
+            _ => PAPER_ACTUAL[k].unwrap(),
+        };
+        assert!(
+            (p[k] - want).abs() < 1e-5 * want.abs().max(1.0),
+            "{name}: {} vs {want}",
+            p[k]
+        );
+    }
+    let k = |n: &str| NAMES.iter().position(|x| *x == n).unwrap();
+    let (m7, m7rz, ixx, izz) = (
+        PAPER_ACTUAL[k("m7")].unwrap(),
+        PAPER_ACTUAL[k("m7_rz")].unwrap(),
+        PAPER_ACTUAL[k("I7xx")].unwrap(),
+        PAPER_ACTUAL[k("I7zz")].unwrap(),
+    );
+    assert!(m7rz * m7rz / m7 > 3.0 * ixx);
+    // the nearest body: the inertia about the centre of mass a thin plate's,
+    // I_xx = I_yy = I_zz / 2, on the triangle inequality's edge
+    let across = p[k("I7xx")] - p[k("m7_rz")].powi(2) / p[k("m7")];
+    assert!((across - izz / 2.0).abs() < 1e-5, "{across}");
 }
 
 /// The regressor along the learning scenario's translation about home (x

@@ -11,11 +11,12 @@ use hexapod_core::kinematics::inverse_position;
 use hexapod_core::Model;
 use proptest::prelude::*;
 
-const MODELS: [&str; 4] = [
+const MODELS: [&str; 5] = [
     "flight-sim-6-3",
     "hexaslide",
     "hexaglide",
     "hexaglide-rigid",
+    "hexaglide-paper",
 ];
 
 fn text(name: &str) -> String {

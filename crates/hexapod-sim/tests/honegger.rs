@@ -65,6 +65,56 @@ fn step_wise_learning_reaches_the_truth_with_the_parameters_the_machine_needs() 
     }
 }
 
+/// On the machine of the paper's Table 1 (massless bars, a symmetric
+/// platform: `models/hexaglide-paper.toml`) the paper's own twelve
+/// parameters are learned within 0.5 % from zero, on the same plant and
+/// programme, each estimate moving to its truth in its own phase and
+/// standing still before it; the same law on hexapod's asymmetric
+/// Hexaglide misses the platform's mass by several per cent (the test
+/// above), so the difference is the machine the form fits.
+#[test]
+fn the_papers_twelve_parameters_learn_the_papers_own_machine() {
+    let runs = run_all(&shipped("honegger-hexaglide-paper-machine"));
+    let r = find(&runs, "paper's 12 parameters");
+    assert!(r.outcome.stop.is_none(), "{:?}", r.outcome.stop);
+    assert!(worst(r) < 0.005, "{:?}", errors(r));
+    let names: Vec<String> = errors(r).into_iter().map(|(n, _)| n).collect();
+    assert_eq!(
+        names,
+        ["m_s", "b1", "b2", "b3", "b4", "b5", "b6", "m7", "m7_rz", "I7xx", "I7yy", "I7zz"]
+    );
+    // phase by phase: zero before its phase, within 2 % at its end
+    let t = r.records.column("time_s").unwrap();
+    let at = |name: &str, time: f64| {
+        let k = t.iter().position(|&x| x >= time).unwrap();
+        r.records.column(&format!("{name}_hat")).unwrap()[k]
+    };
+    let truth = |name: &str| {
+        r.summary
+            .parameters
+            .as_ref()
+            .unwrap()
+            .iter()
+            .find(|p| p.name == name)
+            .unwrap()
+            .truth
+            .unwrap()
+    };
+    for (name, start, end) in [
+        ("m7", 6.0, 26.0),
+        ("m7_rz", 6.0, 26.0),
+        ("I7xx", 26.0, 32.0),
+        ("I7yy", 32.0, 38.0),
+        ("I7zz", 38.0, 44.0),
+    ] {
+        assert_eq!(at(name, start - 0.01), 0.0, "{name} before its phase");
+        let e = (at(name, end - 0.01) - truth(name)) / truth(name);
+        assert!(e.abs() < 0.02, "{name} at its phase's end: {e}");
+    }
+    assert!(learning(r, "tracking_rms_before_m") > 300e-6);
+    assert!(learning(r, "tracking_rms_after_m") < 100e-6);
+}
+
 /// On ideal encoders the learning is cleaner still and the learned
 /// feed-forward tracks within a few µm: the tens of µm of the shipped plant
 /// are the backward-difference rate of the 1 µm encoder acting through Kd.
