@@ -252,6 +252,11 @@ pub struct AdaptiveFeedforwardConfig {
     pub settle_s: f64,
     /// How far ahead of the tick the feed-forward is evaluated [s].
     pub lookahead_s: f64,
+    /// Whether the feed-forward's timing is learned too: a correction `δ`
+    /// to `lookahead_s`, learned with the phase's parameters (see
+    /// [`AdaptiveFeedforward`]), so that a drive lag nobody told the
+    /// controller is found from the data.
+    pub learn_lag: bool,
 }
 
 /// The keys of one `phases` entry.
@@ -281,6 +286,7 @@ struct AdaptiveFeedforwardFile {
     warmup_s: Option<f64>,
     settle_s: Option<f64>,
     lookahead_s: Option<f64>,
+    learn_lag: Option<bool>,
 }
 
 const KIND: &str = "adaptive-feedforward";
@@ -379,6 +385,7 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
         warmup_s: ck.non_negative("warmup_s", c.warmup_s.unwrap_or(1.0))?,
         settle_s: ck.non_negative("settle_s", c.settle_s.unwrap_or(1.0))?,
         lookahead_s: ck.non_negative("lookahead_s", c.lookahead_s.unwrap_or(0.0))?,
+        learn_lag: c.learn_lag.unwrap_or(false),
     }))
 }
 
@@ -407,7 +414,26 @@ impl ControllerConfig for AdaptiveFeedforwardConfig {
     }
 }
 
+/// The parameters and the feed-forward's timing correction, learned
+/// together.
+const EXTENDED: usize = PARAMETERS + 1;
+/// Index of the timing correction in the extended vectors.
+const LAG: usize = PARAMETERS;
+/// The longest lookahead the timing correction may reach, in control
+/// periods: a drive slower than that is not a lag to time but a machine to
+/// model.
+const LAG_PERIODS: f64 = 20.0;
+
 /// The AFFC.
+///
+/// With `learn_lag`, the feed-forward is `Φ(t + L)·p̂ + δ̂·Ψ`, `Ψ` the rate
+/// of its inertial part (`Φ` without the Coulomb columns, by backward
+/// difference over a tick at the present `p̂`): to first order the force
+/// evaluated `δ` later. A drive lag longer than `L` assumes leaves the
+/// feedback `τ_FB ≈ δ·Ψ`, so `δ` is one more linear parameter whose column
+/// is `Ψ`, learned in the same whitened step as the phase's parameters (it
+/// is correlated with the Coulomb columns: both follow the rate). The lag
+/// found is `L + δ̂` less the half period the zero-order hold adds.
 #[derive(Debug, Clone)]
 pub struct AdaptiveFeedforward {
     config: AdaptiveFeedforwardConfig,
@@ -415,8 +441,17 @@ pub struct AdaptiveFeedforward {
     model: Model,
     data: Data,
     estimate: Params,
-    /// `Σ Φᵀ W Φ` over the current phase, and the ticks summed.
-    information: SMatrix<f64, PARAMETERS, PARAMETERS>,
+    /// `δ̂` [s].
+    lag_s: f64,
+    /// The last tick's inertial columns, for `Ψ`.
+    last_inertial: Option<PaperRegressor>,
+    /// Each slider's Coulomb switch in the feed-forward and when it last
+    /// changed [s] (with the lag learned).
+    switch: [f64; LEGS],
+    switched_s: [f64; LEGS],
+    /// `Σ Φᵀ W Φ` over the current phase (with `Ψ` as the last column), and
+    /// the ticks summed.
+    information: SMatrix<f64, EXTENDED, EXTENDED>,
     information_ticks: usize,
     phase: Option<usize>,
     learning: bool,
@@ -431,11 +466,23 @@ impl AdaptiveFeedforward {
             model: model.clone(),
             data: model.make_data(),
             estimate: Params::zeros(),
+            lag_s: 0.0,
+            last_inertial: None,
+            switch: [0.0; LEGS],
+            switched_s: [f64::NEG_INFINITY; LEGS],
             information: SMatrix::zeros(),
             information_ticks: 0,
             phase: None,
             learning: false,
         }
+    }
+
+    /// The drive lag the controller has found [s]: `lookahead_s + δ̂` less
+    /// half a control period (`None` unless it learns the lag).
+    pub fn lag_found_s(&self, period_s: f64) -> Option<f64> {
+        self.config
+            .learn_lag
+            .then_some(self.config.lookahead_s + self.lag_s - 0.5 * period_s)
     }
 
     /// The estimates `p̂` in the order of [`NAMES`] (zero past the model's count).
@@ -451,18 +498,25 @@ impl AdaptiveFeedforward {
             .position(|p| t_s >= p.from_s && t_s < p.to_s)
     }
 
-    /// One learning step from the regressor `phi` the feed-forward used, the
-    /// feedback `fb` and the row mask `rows`.
+    /// One learning step from the regressor `phi` the feed-forward used
+    /// (with `psi`, the column of the timing correction), the feedback `fb`
+    /// and the row mask `rows`.
+    #[allow(clippy::too_many_arguments)] // one tick's signals, named
     fn learn(
         &mut self,
         phase: usize,
         phi: &PaperRegressor,
+        psi: &TaskVector,
         fb: &TaskVector,
         rows: &[bool; LEGS],
         t_s: f64,
         period_s: f64,
     ) {
-        let mut w = *phi;
+        let mut w = SMatrix::<f64, LEGS, EXTENDED>::zeros();
+        w.fixed_columns_mut::<PARAMETERS>(0).copy_from(phi);
+        if self.config.learn_lag {
+            w.set_column(LAG, psi);
+        }
         for (i, on) in rows.iter().enumerate() {
             if !on {
                 w.row_mut(i).fill(0.0);
@@ -481,10 +535,20 @@ impl AdaptiveFeedforward {
         let g = w.transpose() * fb;
         let mean = self.information / self.information_ticks as f64;
         let rate = period_s / p.learning_time_s.unwrap_or(self.config.learning_time_s);
-        let learn = &p.learn;
+        let mut learn: Vec<usize> = p.learn.clone();
+        // the timing with the Coulomb forces, the parameters it is
+        // correlated with (both follow the rate), and only once the
+        // feed-forward has a rate to time (from p̂ = 0 its column is zero)
+        if self.config.learn_lag
+            && !matches!(self.config.learning, Learning::Scalar(_))
+            && learn.iter().any(|k| (1..=LEGS).contains(k))
+            && mean[(LAG, LAG)] > 0.0
+        {
+            learn.push(LAG);
+        }
         let delta = match self.config.learning {
             Learning::Scalar(gamma) => g * gamma,
-            Learning::PerParameter => Params::from_fn(|k, _| {
+            Learning::PerParameter => SVector::<f64, EXTENDED>::from_fn(|k, _| {
                 if mean[(k, k)] > 0.0 {
                     rate * g[k] / mean[(k, k)]
                 } else {
@@ -493,20 +557,30 @@ impl AdaptiveFeedforward {
             }),
             Learning::Whitened => {
                 // R̄ over the learned parameters, the identity elsewhere
-                let mut r = SMatrix::<f64, PARAMETERS, PARAMETERS>::identity();
-                for &a in learn {
-                    for &b in learn {
+                let mut r = SMatrix::<f64, EXTENDED, EXTENDED>::identity();
+                for &a in &learn {
+                    for &b in &learn {
                         r[(a, b)] = mean[(a, b)];
                     }
                 }
                 match r.cholesky() {
                     Some(ch) => ch.solve(&g) * rate,
-                    None => Params::zeros(),
+                    None => SVector::zeros(),
                 }
             }
         };
-        for &k in learn {
-            self.estimate[k] += delta[k];
+        for &k in &learn {
+            if k == LAG {
+                // a lookahead between none and twenty periods: while p̂ is
+                // still small its rate is too, and a step of δ̂ can be wild
+                let (lo, hi) = (
+                    -self.config.lookahead_s,
+                    LAG_PERIODS * period_s - self.config.lookahead_s,
+                );
+                self.lag_s = (self.lag_s + delta[k]).clamp(lo, hi);
+            } else {
+                self.estimate[k] += delta[k];
+            }
         }
     }
 }
@@ -528,6 +602,10 @@ impl Controller for AdaptiveFeedforward {
 
     fn reset(&mut self) {
         self.estimate = Params::zeros();
+        self.lag_s = 0.0;
+        self.last_inertial = None;
+        self.switch = [0.0; LEGS];
+        self.switched_s = [f64::NEG_INFINITY; LEGS];
         self.information = SMatrix::zeros();
         self.information_ticks = 0;
         self.phase = None;
@@ -552,6 +630,30 @@ impl Controller for AdaptiveFeedforward {
         for k in n..PARAMETERS {
             phi.column_mut(k).fill(0.0);
         }
+        if self.config.learn_lag {
+            // the Coulomb switch timed as the learned lag says: the sign of
+            // the desired rate δ̂ later
+            for i in 0..LEGS {
+                let switch = sign(ahead.qd_m_s[i] + self.lag_s * ahead.qdd_m_s2[i]);
+                if switch != self.switch[i] {
+                    self.switch[i] = switch;
+                    self.switched_s[i] = input.time_s;
+                }
+                phi[(i, 1 + i)] = switch;
+            }
+        }
+        // Ψ: the rate of the inertial feed-forward at the present p̂
+        let mut inertial = phi;
+        inertial.fixed_columns_mut::<LEGS>(1).fill(0.0);
+        let rate = match &self.last_inertial {
+            Some(last) if self.config.learn_lag => (inertial - last) / input.period_s,
+            _ => PaperRegressor::zeros(),
+        };
+        self.last_inertial = Some(inertial);
+        // the regressor the drives will meet, δ̂ later, is the one to learn
+        // with; Ψ its rate at p̂
+        let phi = phi + rate * self.lag_s;
+        let psi = rate * self.estimate;
         let feedforward = phi * self.estimate;
         let feedback = (r.q_m - m.q_m) * self.config.stiffness_n_m
             + (r.qd_m_s - m.qd_m_s) * self.config.damping_n_s_m;
@@ -565,8 +667,21 @@ impl Controller for AdaptiveFeedforward {
         self.learning = false;
         if let Some(k) = phase {
             let min = self.config.min_learning_speed_m_s;
-            let rows: [bool; LEGS] = std::array::from_fn(|i| ahead.qd_m_s[i].abs() >= min);
-            self.learn(k, &phi, &feedback, &rows, input.time_s, input.period_s);
+            // with the lag learned, neither while the drive is still
+            // delivering a Coulomb switch: three of its time constants
+            let settling = 3.0 * self.lag_found_s(input.period_s).unwrap_or(0.0).max(0.0);
+            let rows: [bool; LEGS] = std::array::from_fn(|i| {
+                ahead.qd_m_s[i].abs() >= min && input.time_s - self.switched_s[i] >= settling
+            });
+            self.learn(
+                k,
+                &phi,
+                &psi,
+                &feedback,
+                &rows,
+                input.time_s,
+                input.period_s,
+            );
         }
         Ok(feedforward + feedback)
     }
@@ -649,13 +764,21 @@ impl Controller for AdaptiveFeedforward {
             .collect();
         let first = self.config.phases.first();
         let last = self.config.phases.last();
-        vec![(
-            "learning".to_string(),
-            serde_json::json!({
-                "tracking_rms_before_m": first.and_then(|p| rms(p.from_s, p.to_s)),
-                "tracking_rms_after_m": last.and_then(|p| rms(p.from_s, p.to_s)),
-                "phases": phases,
-            }),
-        )]
+        let mut learning = serde_json::json!({
+            "tracking_rms_before_m": first.and_then(|p| rms(p.from_s, p.to_s)),
+            "tracking_rms_after_m": last.and_then(|p| rms(p.from_s, p.to_s)),
+            "phases": phases,
+        });
+        if let (Some(found), true) = (
+            t.get(1)
+                .zip(t.first())
+                .and_then(|(b, a)| self.lag_found_s(b - a)),
+            self.config.learn_lag,
+        ) {
+            learning["lag_found_s"] = serde_json::json!(found);
+            learning["lookahead_learned_s"] =
+                serde_json::json!(self.config.lookahead_s + self.lag_s);
+        }
+        vec![("learning".to_string(), learning)]
     }
 }

@@ -477,6 +477,7 @@ fn affc_step_is_law_33_with_learning_36() {
         warmup_s: 0.0,
         settle_s: 0.0,
         lookahead_s: 0.0,
+        learn_lag: false,
     };
     let mut c = AdaptiveFeedforward::new(&model, config);
     let mut data = model.make_data();

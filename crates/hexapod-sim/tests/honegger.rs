@@ -151,3 +151,42 @@ fn each_need_of_the_law_shows_when_left_out() {
     let scalar = find(&runs, "13 parameters, one scalar gain");
     assert!(error_of(scalar, "b1").abs() > 0.3, "{:?}", errors(scalar));
 }
+
+/// A drive lag nobody told the controller (0.5 ms and 2 ms where its
+/// lookahead is set for 1 ms): learning the feed-forward's timing with the
+/// Coulomb forces finds the lag within 5 % and takes the worst parameter
+/// error from several per cent to about half a per cent; the same run
+/// without it lands the Coulomb forces off the way the wrong lookahead
+/// predicts (a lookahead too long makes the feed-forward's friction switch
+/// early, which the learning pays for with friction too high; too short,
+/// too low).
+#[test]
+fn a_lag_nobody_told_is_learned_from_the_data() {
+    for (file, lag, friction_sign) in [
+        ("honegger-hexaglide-lag-0.5ms", 0.0005, 1.0),
+        ("honegger-hexaglide-lag-2ms", 0.002, -1.0),
+    ] {
+        let runs = run_all(&shipped(file));
+        let told = find(&runs, "13 parameters, lag not told");
+        assert!(
+            told.outcome.stop.is_none(),
+            "{file}: {:?}",
+            told.outcome.stop
+        );
+        let found = learning(told, "lag_found_s");
+        assert!((found - lag).abs() < 0.05 * lag, "{file}: found {found} s");
+        // every parameter but the yaw inertia within 0.5 %; that one is
+        // still converging when its phase stops learning (docs/papers.md)
+        for (name, e) in errors(told) {
+            let bound = if name == "I7zz" { 0.006 } else { 0.005 };
+            assert!(e.abs() < bound, "{file}: {name} {e}");
+        }
+        let blind = find(&runs, "13 parameters, lag not told or learned");
+        assert!(worst(blind) > 0.015, "{file}: {:?}", errors(blind));
+        for i in 1..=6 {
+            let e = error_of(blind, &format!("b{i}"));
+            assert!(e * friction_sign > 0.005, "{file}: b{i} {e}");
+        }
+        assert!(worst(told) < worst(blind) / 3.0);
+    }
+}
