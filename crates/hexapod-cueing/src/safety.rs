@@ -319,11 +319,11 @@ impl SafetyLayer {
             v: v + (a0 + a) * (0.5 * h),
             a,
         };
-        let light = |a: Vector6<f64>, data: &mut Data| {
-            self.piece(model, data, &step(a)).load <= FORCE_SHARE
+        // `a` scaled down until no drive is asked past `share` of its peak
+        let within = |a: Vector6<f64>, share: f64, data: &mut Data| {
+            a * largest(|s| self.piece(model, data, &step(a * s)).load <= share)
         };
-        let s = largest(|s| light(track * s, data));
-        let go = track * s;
+        let go = within(track, FORCE_SHARE, data);
         let going = self.piece(model, data, &step(go));
         if going.inside && going.can_stop {
             return step(go);
@@ -331,11 +331,7 @@ impl SafetyLayer {
         let Some(hardest) = self.braking(model, data, &x, &v) else {
             return if going.inside { step(go) } else { self.hold(x) };
         };
-        let within = |a: Vector6<f64>, data: &mut Data| {
-            self.piece(model, data, &step(a)).load <= BRAKING_FORCE_SHARE
-        };
-        let sigma = largest(|sigma| within(hardest * sigma, data));
-        let brake = hardest * sigma;
+        let brake = within(hardest, BRAKING_FORCE_SHARE, data);
         let braking = self.piece(model, data, &step(brake));
         if braking.inside && braking.can_stop {
             // as much of the tracking as still lets every leg stop
