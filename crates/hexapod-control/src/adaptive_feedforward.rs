@@ -43,7 +43,7 @@ use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
 use crate::controller::MidReference;
-use crate::controller::{ControlError, ControlInput, Controller, Estimate, RunRecord};
+use crate::controller::{ControlError, ControlInput, Controller, Estimate, Reference, RunRecord};
 
 /// Number of parameters of the extended form.
 pub const PARAMETERS: usize = 14;
@@ -585,6 +585,37 @@ impl AdaptiveFeedforward {
     }
 }
 
+impl AdaptiveFeedforward {
+    /// With the lag learned: the Coulomb switch timed by δ̂ (the sign of
+    /// the desired rate δ̂ later, and when each last changed), the regressor
+    /// the drives will meet δ̂ later (its inertial columns moved along their
+    /// rate, by backward difference over the tick), the one to learn with;
+    /// and `Ψ`, that rate at the present `p̂`.
+    fn timed(
+        &mut self,
+        mut phi: PaperRegressor,
+        ahead: &Reference,
+        t_s: f64,
+        period_s: f64,
+    ) -> (PaperRegressor, TaskVector) {
+        for i in 0..LEGS {
+            let switch = sign(ahead.qd_m_s[i] + self.lag_s * ahead.qdd_m_s2[i]);
+            if switch != self.switch[i] {
+                self.switch[i] = switch;
+                self.switched_s[i] = t_s;
+            }
+            phi[(i, 1 + i)] = switch;
+        }
+        let mut inertial = phi;
+        inertial.fixed_columns_mut::<LEGS>(1).fill(0.0);
+        let rate = self
+            .last_inertial
+            .map_or(PaperRegressor::zeros(), |last| (inertial - last) / period_s);
+        self.last_inertial = Some(inertial);
+        (phi + rate * self.lag_s, rate * self.estimate)
+    }
+}
+
 impl AdaptiveFeedforwardConfig {
     fn name_of(&self) -> String {
         ControllerConfig::name(self)
@@ -630,30 +661,11 @@ impl Controller for AdaptiveFeedforward {
         for k in n..PARAMETERS {
             phi.column_mut(k).fill(0.0);
         }
-        if self.config.learn_lag {
-            // the Coulomb switch timed as the learned lag says: the sign of
-            // the desired rate δ̂ later
-            for i in 0..LEGS {
-                let switch = sign(ahead.qd_m_s[i] + self.lag_s * ahead.qdd_m_s2[i]);
-                if switch != self.switch[i] {
-                    self.switch[i] = switch;
-                    self.switched_s[i] = input.time_s;
-                }
-                phi[(i, 1 + i)] = switch;
-            }
-        }
-        // Ψ: the rate of the inertial feed-forward at the present p̂
-        let mut inertial = phi;
-        inertial.fixed_columns_mut::<LEGS>(1).fill(0.0);
-        let rate = match &self.last_inertial {
-            Some(last) if self.config.learn_lag => (inertial - last) / input.period_s,
-            _ => PaperRegressor::zeros(),
+        let (phi, psi) = if self.config.learn_lag {
+            self.timed(phi, ahead, input.time_s, input.period_s)
+        } else {
+            (phi, TaskVector::zeros())
         };
-        self.last_inertial = Some(inertial);
-        // the regressor the drives will meet, δ̂ later, is the one to learn
-        // with; Ψ its rate at p̂
-        let phi = phi + rate * self.lag_s;
-        let psi = rate * self.estimate;
         let feedforward = phi * self.estimate;
         let feedback = (r.q_m - m.q_m) * self.config.stiffness_n_m
             + (r.qd_m_s - m.qd_m_s) * self.config.damping_n_s_m;
@@ -769,12 +781,11 @@ impl Controller for AdaptiveFeedforward {
             "tracking_rms_after_m": last.and_then(|p| rms(p.from_s, p.to_s)),
             "phases": phases,
         });
-        if let (Some(found), true) = (
-            t.get(1)
-                .zip(t.first())
-                .and_then(|(b, a)| self.lag_found_s(b - a)),
-            self.config.learn_lag,
-        ) {
+        let found = t
+            .get(1)
+            .zip(t.first())
+            .and_then(|(b, a)| self.lag_found_s(b - a));
+        if let Some(found) = found {
             learning["lag_found_s"] = serde_json::json!(found);
             learning["lookahead_learned_s"] =
                 serde_json::json!(self.config.lookahead_s + self.lag_s);

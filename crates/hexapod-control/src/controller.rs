@@ -4,9 +4,10 @@
 //! truth and the paper's value, and summary figures of its own.
 
 use hexapod_core::kinematics::inverse;
-use hexapod_core::math::so3::{self, EulerSingularity};
+use hexapod_core::math::so3::EulerSingularity;
+use hexapod_core::pose::motion_from_coordinates;
 use hexapod_core::{Data, DynamicsError, IkError, Model, Pose, TaskVector};
-use nalgebra::{Vector3, Vector6};
+use nalgebra::Vector6;
 use serde::Serialize;
 
 /// Why a controller gave no forces at a tick: its model of the mechanism
@@ -74,21 +75,16 @@ impl Reference {
         xd: &Vector6<f64>,
         xdd: &Vector6<f64>,
     ) -> Self {
-        let rpy = Vector3::new(x[3], x[4], x[5]);
-        let rpy_rate = Vector3::new(xd[3], xd[4], xd[5]);
-        let rpy_acc = Vector3::new(xdd[3], xdd[4], xdd[5]);
-        let e = so3::euler_rate_matrix(&rpy);
-        let omega = e * rpy_rate;
-        let alpha = e * rpy_acc + so3::euler_rate_matrix_derivative(&rpy, &rpy_rate) * rpy_rate;
+        let (pose, twist, accel) = motion_from_coordinates(x, xd, xdd);
         let nan = Vector6::repeat(f64::NAN);
         Self {
             time_s,
             coordinates: *x,
             coordinate_rates: *xd,
             coordinate_accelerations: *xdd,
-            pose: Pose::from_rpy(Vector3::new(x[0], x[1], x[2]), rpy),
-            twist: TaskVector::new(xd[0], xd[1], xd[2], omega.x, omega.y, omega.z),
-            accel: TaskVector::new(xdd[0], xdd[1], xdd[2], alpha.x, alpha.y, alpha.z),
+            pose,
+            twist,
+            accel,
             q_m: nan,
             qd_m_s: nan,
             qdd_m_s2: nan,

@@ -67,6 +67,18 @@ pub fn plausible_bound(key: &str) -> Option<(f64, &'static str)> {
         .map(|(_, b, u)| (*b, *u))
 }
 
+/// What is expected of `x` where its magnitude is past the plausible bound
+/// of `key`'s unit ([`plausible_bound`]), for the error that names it;
+/// `None` where it is plausible or the key's unit has no bound.
+pub fn implausible(key: &str, x: f64) -> Option<String> {
+    match plausible_bound(key) {
+        Some((bound, unit)) if x.abs() > bound => Some(format!(
+            "a plausible value, at most {bound:e} {unit} in magnitude"
+        )),
+        _ => None,
+    }
+}
+
 /// A number as an error message shows it: as written where it reads so
 /// (`-2`, `0.25`), with an exponent where its digits would run on (`1e-300`,
 /// not three hundred zeros).
@@ -165,13 +177,9 @@ impl<'a, E: InvalidInput> Checker<'a, E> {
     /// be on a machine of this kind: a mass of 1e300 kg or a stroke of 1e6 m
     /// is a slip of the keyboard, not a design.
     fn plausible(&self, key: &str, x: f64) -> Result<f64, E> {
-        match plausible_bound(key) {
-            Some((bound, unit)) if x.abs() > bound => Err(self.invalid(
-                key,
-                format!("{x:e}"),
-                &format!("a plausible value, at most {bound:e} {unit} in magnitude"),
-            )),
-            _ => Ok(x),
+        match implausible(key, x) {
+            Some(expected) => Err(self.invalid(key, format!("{x:e}"), &expected)),
+            None => Ok(x),
         }
     }
 

@@ -99,3 +99,21 @@ pub fn stack(linear: &Vector3<f64>, angular: &Vector3<f64>) -> TaskVector {
         linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
     )
 }
+
+/// The pose, the twist `[v; ω]` and its rate `[a; α]` in {B} of pose
+/// coordinates `x = [p; rpy]` moving at `xd` with `xdd` [m, rad, and per
+/// second, per second²]: `ω = E(rpy)·rpy'`, `α = E·rpy'' + Ė·rpy'`
+/// (`math::so3`).
+pub fn motion_from_coordinates(
+    x: &TaskVector,
+    xd: &TaskVector,
+    xdd: &TaskVector,
+) -> (Pose, TaskVector, TaskVector) {
+    let (p, rpy) = split(x);
+    let (v, rpy_rate) = split(xd);
+    let (a, rpy_acc) = split(xdd);
+    let e = so3::euler_rate_matrix(&rpy);
+    let omega = e * rpy_rate;
+    let alpha = e * rpy_acc + so3::euler_rate_matrix_derivative(&rpy, &rpy_rate) * rpy_rate;
+    (Pose::from_rpy(p, rpy), stack(&v, &omega), stack(&a, &alpha))
+}

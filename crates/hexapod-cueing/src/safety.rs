@@ -38,7 +38,7 @@ use hexapod_core::dynamics;
 use hexapod_core::kinematics::{self, inverse_position};
 use hexapod_core::math::hermite::hermite5;
 use hexapod_core::math::so3::{euler_rate_matrix, euler_rate_matrix_derivative};
-use hexapod_core::pose::stack;
+use hexapod_core::pose::{motion_from_coordinates, split, stack};
 use hexapod_core::{Data, DynamicsError, FrictionMode, Model, Pose};
 use nalgebra::{Vector3, Vector6};
 
@@ -112,20 +112,16 @@ pub fn condition_limit(model: &Model, data: &mut Data) -> f64 {
     }
 }
 
-/// Whether every actuator is `margin_m` inside its stroke at `cue` scaled
-/// by `factor`, the platform no worse conditioned than `condition_max`.
+/// Whether every actuator is `margin_m` inside its stroke at home's pose
+/// coordinates plus `offset`, the platform no worse conditioned than
+/// `condition_max`.
 fn fits(
     model: &Model,
     data: &mut Data,
-    cue: &Cue,
-    factor: f64,
+    offset: &Vector6<f64>,
     (margin_m, condition_max): (f64, f64),
 ) -> bool {
-    let home = model.home();
-    let pose = Pose::from_rpy(
-        home.position_m + cue.position_m * factor,
-        home.rpy_rad() + cue.rpy_rad * factor,
-    );
+    let pose = Pose::from_coordinates(&(model.home().coordinates() + offset));
     inverse_position(model, data, &pose).is_ok()
         && model
             .legs()
@@ -145,13 +141,14 @@ pub fn factor(model: &Model, data: &mut Data, cue: &Cue, margin_m: f64) -> f64 {
 
 /// [`factor`] for limits `(margin [m], condition number)` known.
 fn factor_within(model: &Model, data: &mut Data, cue: &Cue, limits: (f64, f64)) -> f64 {
-    if fits(model, data, cue, 1.0, limits) {
+    let offset = stack(&cue.position_m, &cue.rpy_rad);
+    if fits(model, data, &offset, limits) {
         return 1.0;
     }
     let (mut inside, mut outside) = (0.0, 1.0);
     for _ in 0..STEPS {
         let mid = 0.5 * (inside + outside);
-        if fits(model, data, cue, mid, limits) {
+        if fits(model, data, &(offset * mid), limits) {
             inside = mid;
         } else {
             outside = mid;
@@ -363,24 +360,20 @@ impl SafetyLayer {
         x: &Vector6<f64>,
         v: &Vector6<f64>,
     ) -> Option<Vector6<f64>> {
-        let home = model.home();
-        let rpy = home.rpy_rad() + Vector3::new(x[3], x[4], x[5]);
-        let rate = Vector3::new(v[3], v[4], v[5]);
-        let e = euler_rate_matrix(&rpy);
-        let twist = stack(&Vector3::new(v[0], v[1], v[2]), &(e * rate));
-        let pose = Pose::from_rpy(home.position_m + Vector3::new(x[0], x[1], x[2]), rpy);
         let none = Vector6::zeros();
+        let coordinates = model.home().coordinates() + x;
+        let (pose, twist, _) = motion_from_coordinates(&coordinates, v, &none);
         kinematics::inverse(model, data, &pose, &twist, &none).ok()?;
         let hardest = 2.0 * self.brake_m_s2;
         let wanted = Vector6::from_fn(|i, _| {
             let qd = data.qd_m_s[i];
             -qd.signum() * (qd.abs() / self.h_s).min(hardest)
         });
-        // J·[a; α] = q̈ − q̈(rates alone)
+        // J·[a; α] = q̈ − q̈(rates alone), then rpy'' = E⁻¹·(α − Ė·rpy')
         let accel = data.jacobian.lu().solve(&(wanted - data.qdd_m_s2))?;
-        let alpha = Vector3::new(accel[3], accel[4], accel[5])
-            - euler_rate_matrix_derivative(&rpy, &rate) * rate;
-        let rpy_accel = e.lu().solve(&alpha)?;
+        let (rpy, rate) = (split(&coordinates).1, split(v).1);
+        let alpha = split(&accel).1 - euler_rate_matrix_derivative(&rpy, &rate) * rate;
+        let rpy_accel = euler_rate_matrix(&rpy).lu().solve(&alpha)?;
         let a = stack(&Vector3::new(accel[0], accel[1], accel[2]), &rpy_accel);
         a.iter().all(|x| x.is_finite()).then_some(a)
     }
@@ -417,17 +410,9 @@ impl SafetyLayer {
         if !m.x.iter().chain(&m.v).chain(&m.a).all(|x| x.is_finite()) {
             return Check::BROKEN;
         }
-        let home = model.home();
-        let p = home.position_m + Vector3::new(m.x[0], m.x[1], m.x[2]);
-        let rpy = home.rpy_rad() + Vector3::new(m.x[3], m.x[4], m.x[5]);
-        let rate = Vector3::new(m.v[3], m.v[4], m.v[5]);
-        let e = euler_rate_matrix(&rpy);
-        let alpha = e * Vector3::new(m.a[3], m.a[4], m.a[5])
-            + euler_rate_matrix_derivative(&rpy, &rate) * rate;
-        let twist = stack(&Vector3::new(m.v[0], m.v[1], m.v[2]), &(e * rate));
-        let accel = stack(&Vector3::new(m.a[0], m.a[1], m.a[2]), &alpha);
+        let (pose, twist, accel) =
+            motion_from_coordinates(&(model.home().coordinates() + m.x), &m.v, &m.a);
         let none = Vector6::zeros();
-        let pose = Pose::from_rpy(p, rpy);
         let mut forces = |accel: &Vector6<f64>| {
             dynamics::inverse(
                 model,
@@ -448,8 +433,6 @@ impl SafetyLayer {
             can_stop: true,
             load: 0.0,
         };
-        // the target is kept within the limit; the reference, braking
-        // toward it, within twice the limit
         for (i, leg) in model.legs().iter().enumerate() {
             let (q, qd, qdd) = (data.q_m[i], data.qd_m_s[i], data.qdd_m_s2[i]);
             // the room ahead of the leg in the direction it moves (or is
@@ -473,24 +456,14 @@ impl SafetyLayer {
         }
         // where the platform comes to rest braking all legs together, each
         // at most at the bound's deceleration: inside the strokes and away
-        // from the singularities too, which no joint's room shows
+        // from the singularities too, which no joint's room shows (the
+        // target is kept within the condition limit; the reference, braking
+        // toward it, within CONDITION_ROOM times it)
         let fastest = data.qd_m_s.amax();
         if check.can_stop && fastest > 0.0 {
             let coast_s = self.h_s + 0.5 * fastest / self.brake_m_s2;
-            let rest = m.x + m.v * coast_s;
-            let cue = Motion {
-                x: rest,
-                v: Vector6::zeros(),
-                a: Vector6::zeros(),
-            }
-            .cue([0.0; 2]);
-            check.can_stop = fits(
-                model,
-                data,
-                &cue,
-                1.0,
-                (self.margin_m, CONDITION_ROOM * self.condition_max),
-            );
+            let limits = (self.margin_m, CONDITION_ROOM * self.condition_max);
+            check.can_stop = fits(model, data, &(m.x + m.v * coast_s), limits);
         }
         if check.load.is_finite() {
             check

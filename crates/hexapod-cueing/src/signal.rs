@@ -184,16 +184,11 @@ impl Signal {
                     1..=3 => "_m_s2",
                     _ => "_rad_s",
                 };
-                if let Some((bound, unit)) = hexapod_core::input::plausible_bound(unit_key) {
-                    if x.abs() > bound {
-                        return Err(bad(
-                            n,
-                            format!(
-                                "column {} (`{column}`) = {x:e}: expected a plausible value, at most {bound:e} {unit} in magnitude",
-                                c + 1
-                            ),
-                        ));
-                    }
+                if let Some(expected) = hexapod_core::input::implausible(unit_key, x) {
+                    return Err(bad(
+                        n,
+                        format!("column {} (`{column}`) = {x:e}: expected {expected}", c + 1),
+                    ));
                 }
                 v[c] = x;
             }

@@ -32,10 +32,8 @@ fn numbers<const N: usize>(flag: &str, text: &str, suffix: &str) -> Result<[f64;
             .ok()
             .filter(|x| x.is_finite())
             .with_context(|| format!("{flag} {text}: `{p}` is not a finite number"))?;
-        if let Some((bound, unit)) = hexapod_core::input::plausible_bound(suffix) {
-            if out[k].abs() > bound {
-                bail!("{flag} {text}: `{p}` is beyond a plausible {bound:e} {unit}");
-            }
+        if let Some(expected) = hexapod_core::input::implausible(suffix, out[k]) {
+            bail!("{flag} {text}: `{p}`: expected {expected}");
         }
     }
     Ok(out)
