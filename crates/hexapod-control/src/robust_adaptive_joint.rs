@@ -29,6 +29,20 @@
 //! adds a Stribeck model driven by `q̇_d`, whose sign at a reversal is
 //! exact where the measured one of a differenced 4 µm encoder is not.
 //!
+//! Two options make the estimates adapt where the tracking error cannot move
+//! them (`docs/papers.md`, "Kim from a wrong start"). *Composite adaptation*
+//! adds the error of the model's prediction of the force the law applies,
+//! `ε = θ̂ᵀ y_d + ĝ g + f_ff − u`, `y_d = [q̈_d, q̇_d, q_d, sgn q̇_d]`, which
+//! is what the feedback (`b2 ∫s` above all) supplies beyond the model, by
+//! recursive least squares (`θ̂ ← θ̂ − P φ ε/(λ + φᵀPφ)`, `φ = [y_d; g]`) on
+//! the ticks where `|q̇_d|` is at least a speed, since near a reversal the
+//! slider sticks and the force is Stribeck's, in no term of the model.
+//! Least squares, not a gradient: on a circle the columns of `φ` are far
+//! from orthogonal, and a gradient wanders along their correlations. *Gravity*: the force along each axis that holds the
+//! controller's model still at the desired pose, `g = G(x_d)`, times an
+//! adapted scale `ĝ`; without it the pose-dependent share of gravity, in
+//! phase with `q̈_d` on a steady motion, is fitted as mass.
+//!
 //! With `m̂ = m` and no disturbance, inside the layer the loop of each axis
 //! is `m ṡ + b1′ s + b2 ∫s = 0`, `b1′ = b1 + h/Φ`, i.e.
 //! `(m p² + b1′ p + b2)(p² + a1 p + a0)·∬e = 0`; the gains can be given as
@@ -38,8 +52,8 @@ use hexapod_core::dynamics;
 use hexapod_core::kinematics::inverse_position;
 use hexapod_core::math::sign;
 use hexapod_core::model::JointFriction;
-use hexapod_core::{Model, TaskVector, LEGS};
-use nalgebra::{Complex, Matrix4x6, Vector4, Vector6};
+use hexapod_core::{Data, Model, Pose, TaskVector, LEGS};
+use nalgebra::{Complex, Matrix4x6, Matrix5, Vector4, Vector5, Vector6};
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, ControllerConfig};
@@ -142,6 +156,63 @@ pub struct RobustAdaptiveJointConfig {
     /// Friction feed-forward, driven by `q̇_d`: each coefficient given, or the
     /// model's where `None`; no feed-forward when the whole is `None`.
     pub friction_feedforward: Option<FeedForwardFile>,
+    /// Composite adaptation on the force's prediction error; `None`: none.
+    pub composite: Option<Composite>,
+    /// The model's gravity along each axis, scaled by an adapted `ĝ`;
+    /// `None`: gravity is left to the disturbance, as the paper does.
+    pub gravity: Option<Gravity>,
+}
+
+/// Composite adaptation: recursive least squares on the force's prediction
+/// error besides the tracking term.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Composite {
+    /// How far from the truth `m̂, ĉ, k̂, f̂` may start, one standard
+    /// deviation [kg, N·s/m, N/m, N]; 0 keeps that estimate out of it.
+    pub prior_std: [f64; 4],
+    /// The force the model cannot explain tick by tick, one standard
+    /// deviation [N]; with `prior_std` it weighs the start against the data,
+    /// `P(0) = diag(prior_std², ĝ's)/noise²`.
+    pub noise_n: f64,
+    /// The prediction adapts only while `|q̇_d|` is at least this [m/s]…
+    pub min_speed_m_s: f64,
+    /// …and has been for this long [s]: what a reversal leaves in the loop
+    /// (the error of the stuck slider, decaying) is in no term of the model.
+    pub settle_s: f64,
+    /// The data's memory, `λ = exp(−T/forgetting_s)` [s]; `None`: all of it.
+    pub forgetting_s: Option<f64>,
+}
+
+/// The gravity term `ĝ g` of every axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gravity {
+    /// How far from the truth `ĝ` may start, one standard deviation [1]
+    /// (0: a fixed scale; it adapts only in the composite's least squares).
+    pub prior_std: f64,
+    /// `ĝ(0)` [1].
+    pub initial_scale: f64,
+    /// Bounds of `ĝ` (projection).
+    pub bounds: Option<[f64; 2]>,
+}
+
+/// The keys of `composite`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CompositeFile {
+    prior_std: Option<[f64; 4]>,
+    noise_n: Option<f64>,
+    min_speed_m_s: Option<f64>,
+    settle_s: Option<f64>,
+    forgetting_s: Option<f64>,
+}
+
+/// The keys of `gravity`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GravityFile {
+    prior_std: Option<f64>,
+    initial_scale: Option<f64>,
+    bounds: Option<[f64; 2]>,
 }
 
 /// The keys of `friction_feedforward`, each defaulting to the model's.
@@ -183,6 +254,8 @@ struct RobustAdaptiveJointFile {
     coulomb_bounds_n: Option<[f64; 2]>,
     initial_estimates: Option<[f64; 4]>,
     friction_feedforward: Option<FeedForwardFile>,
+    composite: Option<CompositeFile>,
+    gravity: Option<GravityFile>,
 }
 
 const KIND: &str = "robust-adaptive-joint";
@@ -304,6 +377,77 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
             ck.positive("friction_feedforward.stribeck_velocity_m_s", x)?;
         }
     }
+    let composite = match c.composite {
+        Some(f) => {
+            let prior_std = ck.array(
+                "composite.prior_std",
+                config::required("composite.prior_std", f.prior_std, KIND)?,
+            )?;
+            for x in prior_std {
+                ck.non_negative("composite.prior_std", x)?;
+            }
+            let noise_n = ck.positive(
+                "composite.noise_n",
+                config::required("composite.noise_n", f.noise_n, KIND)?,
+            )?;
+            let min_speed_m_s =
+                ck.non_negative("composite.min_speed_m_s", f.min_speed_m_s.unwrap_or(0.01))?;
+            let settle_s = ck.non_negative("composite.settle_s", f.settle_s.unwrap_or(0.0))?;
+            let forgetting_s = f
+                .forgetting_s
+                .map(|x| ck.positive("composite.forgetting_s", x))
+                .transpose()?;
+            Some(Composite {
+                prior_std,
+                noise_n,
+                min_speed_m_s,
+                settle_s,
+                forgetting_s,
+            })
+        }
+        None => None,
+    };
+    let gravity = match c.gravity {
+        Some(f) => {
+            let prior_std = ck.non_negative("gravity.prior_std", f.prior_std.unwrap_or(0.0))?;
+            let initial_scale =
+                ck.array("gravity.initial_scale", [f.initial_scale.unwrap_or(1.0)])?[0];
+            let bounds = f
+                .bounds
+                .map(|b| ck.array("gravity.bounds", b))
+                .transpose()?;
+            if let Some([lo, hi]) = bounds {
+                if lo >= hi {
+                    return Err(ck.invalid(
+                        "gravity.bounds",
+                        format!("[{lo}, {hi}]"),
+                        "[lo, hi] with lo < hi",
+                    ));
+                }
+                if initial_scale < lo || initial_scale > hi {
+                    return Err(ck.invalid(
+                        "gravity.initial_scale",
+                        initial_scale,
+                        &format!("a scale inside gravity.bounds = [{lo}, {hi}]"),
+                    ));
+                }
+            }
+            if prior_std > 0.0 && composite.is_none() {
+                return Err(ck.invalid(
+                    "gravity.prior_std",
+                    prior_std,
+                    "0 without a [composite] table: the gravity scale adapts on the \
+                     prediction error only",
+                ));
+            }
+            Some(Gravity {
+                prior_std,
+                initial_scale,
+                bounds,
+            })
+        }
+        None => None,
+    };
     let boundary_layer_m_s = ck.positive(
         "boundary_layer_m_s",
         config::required("boundary_layer_m_s", c.boundary_layer_m_s, KIND)?,
@@ -343,6 +487,8 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
         bounds,
         initial,
         friction_feedforward: c.friction_feedforward,
+        composite,
+        gravity,
     }))
 }
 
@@ -356,8 +502,14 @@ impl ControllerConfig for RobustAdaptiveJointConfig {
             (Regressor::Measured, false) => "Kim, Kim & Ryu".to_string(),
             _ => "Kim, Kim & Ryu, protected".to_string(),
         };
+        if self.gravity.is_some() {
+            name.push_str(" + gravity");
+        }
         if self.friction_feedforward.is_some() {
             name.push_str(" + friction feed-forward");
+        }
+        if self.composite.is_some() {
+            name.push_str(", composite");
         }
         name
     }
@@ -371,8 +523,15 @@ impl ControllerConfig for RobustAdaptiveJointConfig {
 /// of the joint-space inertia `J⁻ᵀ M J⁻¹`, what one slider feels with the
 /// others held.
 pub fn effective_masses_kg(model: &Model) -> Vector6<f64> {
+    effective_masses_at_kg(model, model.home())
+}
+
+/// The effective mass of every axis at `pose` [kg] (as
+/// [`effective_masses_kg`]); NaN where the legs cannot reach it or the
+/// Jacobian is singular.
+pub fn effective_masses_at_kg(model: &Model, pose: &Pose) -> Vector6<f64> {
     let mut data = model.make_data();
-    if inverse_position(model, &mut data, model.home()).is_err() {
+    if inverse_position(model, &mut data, pose).is_err() {
         return Vector6::repeat(f64::NAN);
     }
     let j_inv = match data.jacobian.try_inverse() {
@@ -413,6 +572,22 @@ pub struct RobustAdaptiveJoint {
     /// Sum over the adapting ticks of `T γ_m a1 s ė` per axis [kg]: the share
     /// of `m̂`'s change that the `−a1 ė` inside `q̈_r` contributes.
     drift_kg: Vector6<f64>,
+    composite: Option<Composite>,
+    gravity: Option<Gravity>,
+    /// The controller's own model and scratch, for `G(x_d)` (with gravity).
+    gravity_model: Option<(Box<Model>, Box<Data>)>,
+    /// `ĝ` per axis.
+    gravity_scale: Vector6<f64>,
+    /// The composite's least-squares covariance `P` per axis, over
+    /// `[m̂, ĉ, k̂, f̂, ĝ]`.
+    covariance: [Matrix5<f64>; LEGS],
+    /// The composite's estimates before projection, per axis: the law uses
+    /// them clamped into the bounds, and least squares goes on from them
+    /// unclamped, or a bound would bend every later step.
+    unprojected: [Vector5<f64>; LEGS],
+    /// Since when `|q̇_d|` has been at least the composite's speed, per axis
+    /// [s] (`None`: it is not).
+    fast_since_s: [Option<f64>; LEGS],
 }
 
 impl RobustAdaptiveJoint {
@@ -482,6 +657,15 @@ impl RobustAdaptiveJoint {
             s_m_s: Vector6::zeros(),
             adapting: [false; LEGS],
             drift_kg: Vector6::zeros(),
+            composite: config.composite,
+            gravity: config.gravity,
+            gravity_model: config
+                .gravity
+                .map(|_| (Box::new(model.clone()), Box::new(model.make_data()))),
+            gravity_scale: Vector6::zeros(),
+            covariance: [Matrix5::zeros(); LEGS],
+            unprojected: [Vector5::zeros(); LEGS],
+            fast_since_s: [None; LEGS],
         };
         c.reset();
         c
@@ -500,6 +684,11 @@ impl RobustAdaptiveJoint {
     /// `θ̂ = [m̂, ĉ, k̂, f̂]` of axis `i`.
     pub fn estimates_of(&self, i: usize) -> Vector4<f64> {
         self.theta.column(i).into()
+    }
+
+    /// `ĝ` of every axis (0 without the gravity term) [1].
+    pub fn gravity_scales(&self) -> &Vector6<f64> {
+        &self.gravity_scale
     }
 
     /// The combined errors `s` [m/s].
@@ -556,11 +745,28 @@ impl Controller for RobustAdaptiveJoint {
         self.s_m_s = Vector6::zeros();
         self.adapting = [false; LEGS];
         self.drift_kg = Vector6::zeros();
+        self.gravity_scale = Vector6::repeat(self.gravity.map_or(0.0, |g| g.initial_scale));
+        if let Some(c) = self.composite {
+            let g = self.gravity.map_or(0.0, |g| g.prior_std);
+            let [m, d, k, f] = c.prior_std;
+            let p0 = Vector5::new(m, d, k, f, g).map(|x| (x / c.noise_n).powi(2));
+            self.covariance = [Matrix5::from_diagonal(&p0); LEGS];
+        }
+        let i = &self.initial;
+        let g0 = self.gravity_scale[0];
+        self.unprojected = [Vector5::new(i[0], i[1], i[2], i[3], g0); LEGS];
+        self.fast_since_s = [None; LEGS];
     }
 
     fn step(&mut self, input: &ControlInput) -> Result<TaskVector, ControlError> {
         let (m, r, t) = (input.measured, input.reference, input.period_s);
         let g = self.gains;
+        // the force along each axis that holds the controller's model still
+        // at the desired pose
+        let gravity = match &mut self.gravity_model {
+            Some((model, data)) => *dynamics::static_forces(model, data, &r.pose)?,
+            None => TaskVector::zeros(),
+        };
         let mut u = TaskVector::zeros();
         for i in 0..LEGS {
             let (q, qd) = (m.q_m[i], m.qd_m_s[i]);
@@ -577,7 +783,11 @@ impl Controller for RobustAdaptiveJoint {
             };
             let th = self.theta.column(i).into_owned();
             // m̂ multiplies q̈_r in the law whichever regressor adapts it
-            let model = th[0] * qdd_r + th[1] * y[1] + th[2] * y[2] + th[3] * y[3];
+            let model = th[0] * qdd_r
+                + th[1] * y[1]
+                + th[2] * y[2]
+                + th[3] * y[3]
+                + self.gravity_scale[i] * gravity[i];
             let feedforward = self
                 .feedforward
                 .as_ref()
@@ -588,24 +798,67 @@ impl Controller for RobustAdaptiveJoint {
                 - g.robust_gain_n * sat(s / g.boundary_layer_m_s);
 
             self.s_m_s[i] = s;
-            self.adapting[i] = s.abs() >= g.boundary_layer_m_s;
-            if self.adapting[i] {
+            let tracking = s.abs() >= g.boundary_layer_m_s;
+            let predicting = match self.composite {
+                Some(c) if qd_d.abs() >= c.min_speed_m_s => {
+                    let since = *self.fast_since_s[i].get_or_insert(input.time_s);
+                    input.time_s - since >= c.settle_s
+                }
+                _ => {
+                    self.fast_since_s[i] = None;
+                    false
+                }
+            };
+            self.adapting[i] = tracking || predicting;
+            if !self.adapting[i] {
+                continue;
+            }
+            // with the composite the steps go to its unprojected estimates
+            let mut next = match self.composite {
+                Some(_) => self.unprojected[i],
+                None => Vector5::new(th[0], th[1], th[2], th[3], self.gravity_scale[i]),
+            };
+            if tracking {
                 let drive = match self.adaptation_signal {
                     AdaptationSignal::Sliding => s,
                     AdaptationSignal::Delta => {
                         s - g.boundary_layer_m_s * sat(s / g.boundary_layer_m_s)
                     }
                 };
-                let mut next = th - self.adaptation_gains.component_mul(&y) * (t * drive);
-                for (k, b) in self.bounds.iter().enumerate() {
-                    if let Some([lo, hi]) = b {
-                        next[k] = next[k].clamp(*lo, *hi);
-                    }
+                let step = self.adaptation_gains.component_mul(&y) * (t * drive);
+                for k in 0..4 {
+                    next[k] -= step[k];
                 }
-                self.theta.set_column(i, &next);
                 if self.regressor == Regressor::Measured {
                     self.drift_kg[i] += t * self.adaptation_gains[0] * g.a1_per_s * drive * ed;
                 }
+            }
+            // the model's prediction of the force just applied, from the
+            // reference, against that force: what the feedback adds
+            if let (true, Some(c)) = (predicting, self.composite) {
+                let phi = Vector5::new(qdd_d, qd_d, q_d, sign(qd_d), gravity[i]);
+                let epsilon = self.unprojected[i].dot(&phi) + feedforward - u[i];
+                let lambda = c.forgetting_s.map_or(1.0, |f| (-t / f).exp());
+                let p = &mut self.covariance[i];
+                let p_phi = *p * phi;
+                let gain = p_phi / (lambda + phi.dot(&p_phi));
+                next -= gain * epsilon;
+                *p = (*p - gain * p_phi.transpose()) / lambda;
+                *p = (*p + p.transpose()) * 0.5;
+                self.unprojected[i] = next;
+            }
+            for (k, b) in self.bounds.iter().enumerate() {
+                if let Some([lo, hi]) = b {
+                    next[k] = next[k].clamp(*lo, *hi);
+                }
+            }
+            if let Some([lo, hi]) = self.gravity.and_then(|gr| gr.bounds) {
+                next[4] = next[4].clamp(lo, hi);
+            }
+            self.theta
+                .set_column(i, &Vector4::new(next[0], next[1], next[2], next[3]));
+            if self.gravity.is_some() {
+                self.gravity_scale[i] = next[4];
             }
         }
         Ok(u)
@@ -617,6 +870,9 @@ impl Controller for RobustAdaptiveJoint {
             names.extend((1..=LEGS).map(|i| format!("{p}_hat_leg{i}_{unit}")));
         }
         names.extend((1..=LEGS).map(|i| format!("adapting_leg{i}")));
+        if self.gravity.is_some() {
+            names.extend((1..=LEGS).map(|i| format!("g_hat_leg{i}")));
+        }
         names
     }
 
@@ -629,6 +885,9 @@ impl Controller for RobustAdaptiveJoint {
         }
         for i in 0..LEGS {
             out[5 * LEGS + i] = f64::from(u8::from(self.adapting[i]));
+        }
+        if self.gravity.is_some() {
+            out[6 * LEGS..7 * LEGS].copy_from_slice(self.gravity_scale.as_slice());
         }
     }
 
@@ -707,6 +966,9 @@ impl Controller for RobustAdaptiveJoint {
             ("loop_design".to_string(), design),
             ("adaptation".to_string(), adaptation),
         ];
+        if let Some(masses) = mass_adaptation(run, &t, &rows) {
+            out.push(("mass_adaptation".to_string(), masses));
+        }
         if self.regressor == Regressor::Measured {
             let change: Vec<f64> = (0..LEGS)
                 .map(|i| self.theta[(0, i)] - self.initial[0])
@@ -722,6 +984,54 @@ impl Controller for RobustAdaptiveJoint {
         }
         out
     }
+}
+
+/// Each axis's mass estimate at the first and the last tick of the window
+/// beside the effective mass on the plant at the pose it had there, and the
+/// worst relative errors (`None` without the columns).
+fn mass_adaptation(run: &dyn RunRecord, t: &[f64], rows: &[usize]) -> Option<serde_json::Value> {
+    let (&first, &last) = (rows.first()?, rows.last()?);
+    let pose_columns: Vec<Vec<f64>> = ["x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"]
+        .iter()
+        .map(|c| run.column(c))
+        .collect::<Option<_>>()?;
+    let truth_at = |k: usize| {
+        let p = |j: usize| pose_columns[j][k];
+        let pose = Pose::from_rpy(
+            nalgebra::Vector3::new(p(0), p(1), p(2)),
+            nalgebra::Vector3::new(p(3), p(4), p(5)),
+        );
+        effective_masses_at_kg(run.plant_at(t[k]), &pose)
+    };
+    let (truth_first, truth_last) = (truth_at(first), truth_at(last));
+    let (mut worst_start, mut worst_end) = (0.0_f64, 0.0_f64);
+    let mut axes = Vec::with_capacity(LEGS);
+    for i in 0..LEGS {
+        let m = run.column(&format!("m_hat_leg{}_kg", i + 1))?;
+        let (a, b) = (m[first], m[last]);
+        let (ta, tb) = (truth_first[i], truth_last[i]);
+        let (ea, eb) = ((a - ta) / ta, (b - tb) / tb);
+        worst_start = worst_start.max(ea.abs());
+        worst_end = worst_end.max(eb.abs());
+        axes.push(serde_json::json!({
+            "axis": i + 1,
+            "estimate_at_start_kg": a,
+            "true_at_start_kg": ta,
+            "error_at_start_percent": 100.0 * ea,
+            "estimate_at_end_kg": b,
+            "true_at_end_kg": tb,
+            "error_at_end_percent": 100.0 * eb,
+        }));
+    }
+    Some(serde_json::json!({
+        "at_s": [t[first], t[last]],
+        "worst_error": worst_start.max(worst_end),
+        "worst_error_at_start": worst_start,
+        "worst_error_at_end": worst_end,
+        "axes": axes,
+        "note": "m̂ at the window's first and last tick against the diagonal of the plant's \
+                 joint-space inertia at the pose it had there",
+    }))
 }
 
 /// The roots of `a p² + b p + c` as `[re, im]` pairs [rad/s].

@@ -9,7 +9,8 @@ use hexapod_control::direct_sliding_mode::{DirectSlidingMode, DirectSlidingModeG
 use hexapod_control::laws::sat;
 use hexapod_control::pd::{JointPd, JointPdGains};
 use hexapod_control::robust_adaptive_joint::{
-    AdaptationSignal, LoopDesign, Regressor, RobustAdaptiveJoint, RobustAdaptiveJointConfig,
+    AdaptationSignal, Composite, Gravity, LoopDesign, Regressor, RobustAdaptiveJoint,
+    RobustAdaptiveJointConfig,
 };
 use hexapod_control::{ControlInput, Controller, Measurement, Reference};
 use hexapod_core::dynamics::{self, newton_euler, FrictionMode};
@@ -332,6 +333,8 @@ fn kim(regressor: Regressor, gamma: [f64; 4]) -> RobustAdaptiveJointConfig {
         bounds: [None; 4],
         initial: (Some(90.0), [10.0, 5.0, 2.0]),
         friction_feedforward: None,
+        composite: None,
+        gravity: None,
     }
 }
 
@@ -406,6 +409,86 @@ fn kim_step_is_law_16_with_adaptation_24() {
             assert!(c.sliding()[0].abs() >= phi && c.sliding()[3].abs() >= phi);
             assert!(c.sliding()[1].abs() < phi && c.sliding()[2].abs() < phi);
         }
+    }
+}
+
+/// One step of the composite law by hand: the gravity term `ĝ g` with `g`
+/// the static forces of the model at the reference pose, the prediction
+/// error `ε = θ̂ᵀ[q̈_d, q̇_d, q_d, sgn q̇_d, g] − u` and the first step of
+/// recursive least squares from `P(0) = diag(σ²)/σ_n²`,
+/// `θ̂ ← θ̂ − P φ ε/(1 + φᵀPφ)`, on the axes where `|q̇_d| ≥ 10 mm/s`; the
+/// others (and the tracking term, whose gains are 0) leave their estimates.
+#[test]
+fn kim_composite_step_is_least_squares_on_the_prediction_error() {
+    let model = common::hexaslide();
+    let mut config = kim(Regressor::Desired, [0.0; 4]);
+    let (prior, noise, g_prior, g0) = ([100.0, 500.0, 0.0, 100.0], 10.0, 1.0, 0.5);
+    config.composite = Some(Composite {
+        prior_std: prior,
+        noise_n: noise,
+        min_speed_m_s: 0.01,
+        settle_s: 0.0,
+        forgetting_s: None,
+    });
+    config.gravity = Some(Gravity {
+        prior_std: g_prior,
+        initial_scale: g0,
+        bounds: None,
+    });
+    let mut c = RobustAdaptiveJoint::new(&model, &config);
+    let axes = [
+        (0.25, 0.05, 0.02, 0.25004, 0.062),
+        (0.30, -0.04, 0.01, 0.29999, -0.0405),
+        (0.20, 0.005, 0.0, 0.200002, 0.001),
+        (0.35, -0.02, -0.03, 0.3498, -0.015),
+        (0.28, 0.03, 0.0, 0.28, 0.03),
+        (0.22, 0.01, 0.05, 0.220001, 0.0095),
+    ];
+    let (r, m) = joint_state(&model, axes);
+    let mut data = model.make_data();
+    let g = *dynamics::static_forces(&model, &mut data, &r.pose).unwrap();
+    let u = c.step(&input(&r, &m)).unwrap();
+    let (a1, a0, b1, b2, h, phi, t) = (80.0, 1600.0, 1.2e4, 2.5e6, 100.0, 5e-3, 1e-3);
+    for (i, &(q_d, qd_d, qdd_d, q, qd)) in axes.iter().enumerate() {
+        let (e, ed) = (q - q_d, qd - qd_d);
+        let s = ed + a1 * e + a0 * t * e;
+        let qdd_r = qdd_d - a1 * ed - a0 * e;
+        let th = [90.0, 10.0, 5.0, 2.0, g0];
+        let phi_d = [qdd_d, qd_d, q_d, qd_d.signum(), g[i]];
+        let want_u = th[0] * qdd_r + th[1] * qd_d + th[2] * q_d + th[3] * qd_d.signum() + g0 * g[i]
+            - b1 * s
+            - b2 * t * s
+            - h * sat(s / phi);
+        assert!(
+            (u[i] - want_u).abs() < 1e-9 * want_u.abs().max(1.0),
+            "axis {i}"
+        );
+        let p0: Vec<f64> = prior
+            .iter()
+            .chain([g_prior].iter())
+            .map(|x| (x / noise).powi(2))
+            .collect();
+        let eps: f64 = (0..5).map(|k| th[k] * phi_d[k]).sum::<f64>() - u[i];
+        let denom = 1.0 + (0..5).map(|k| p0[k] * phi_d[k] * phi_d[k]).sum::<f64>();
+        let got = c.estimates_of(i);
+        for k in 0..4 {
+            let want = if qd_d.abs() >= 0.01 {
+                th[k] - p0[k] * phi_d[k] * eps / denom
+            } else {
+                th[k]
+            };
+            assert!(
+                (got[k] - want).abs() < 1e-9 * want.abs().max(1.0),
+                "axis {i} parameter {k}: {} vs {want}",
+                got[k]
+            );
+        }
+        let want_g = if qd_d.abs() >= 0.01 {
+            g0 - p0[4] * g[i] * eps / denom
+        } else {
+            g0
+        };
+        assert!((c.gravity_scales()[i] - want_g).abs() < 1e-12, "axis {i}");
     }
 }
 
