@@ -266,6 +266,19 @@ const BOUND_KEYS: [&str; 4] = [
     "coulomb_bounds_n",
 ];
 
+/// A bound `[lo, hi]` of `key`: finite, `lo < hi`.
+fn interval(ck: &config::Checker, key: &str, b: [f64; 2]) -> Result<[f64; 2], ConfigError> {
+    let b = ck.array(key, b)?;
+    if b[0] >= b[1] {
+        return Err(ck.invalid(
+            key,
+            format!("[{}, {}]", b[0], b[1]),
+            "[lo, hi] with lo < hi",
+        ));
+    }
+    Ok(b)
+}
+
 /// Read and check the keys of `kind = "robust-adaptive-joint"`
 /// (`docs/scenario-format.md`).
 pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigError> {
@@ -325,17 +338,9 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
     ];
     let mut bounds = [None; 4];
     for k in 0..4 {
-        if let Some(b) = raw_bounds[k] {
-            let b = ck.array(BOUND_KEYS[k], b)?;
-            if b[0] >= b[1] {
-                return Err(ck.invalid(
-                    BOUND_KEYS[k],
-                    format!("[{}, {}]", b[0], b[1]),
-                    "[lo, hi] with lo < hi",
-                ));
-            }
-            bounds[k] = Some(b);
-        }
+        bounds[k] = raw_bounds[k]
+            .map(|b| interval(&ck, BOUND_KEYS[k], b))
+            .transpose()?;
     }
     let initial = match c.initial_estimates {
         Some(v) => {
@@ -414,16 +419,9 @@ pub fn config(table: &toml::Table) -> Result<Box<dyn ControllerConfig>, ConfigEr
                 ck.array("gravity.initial_scale", [f.initial_scale.unwrap_or(1.0)])?[0];
             let bounds = f
                 .bounds
-                .map(|b| ck.array("gravity.bounds", b))
+                .map(|b| interval(&ck, "gravity.bounds", b))
                 .transpose()?;
             if let Some([lo, hi]) = bounds {
-                if lo >= hi {
-                    return Err(ck.invalid(
-                        "gravity.bounds",
-                        format!("[{lo}, {hi}]"),
-                        "[lo, hi] with lo < hi",
-                    ));
-                }
                 if initial_scale < lo || initial_scale > hi {
                     return Err(ck.invalid(
                         "gravity.initial_scale",
